@@ -1,0 +1,1 @@
+"""Sub-commands of the ``cfddem`` CLI, one module each."""

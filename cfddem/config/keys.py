@@ -1,0 +1,171 @@
+"""Declarative configuration keys and the resolver that validates a user's table against them.
+
+A schema is a nested ``dict`` whose leaves are :class:`Key` objects. :func:`resolve` walks a
+user table (from ``case.toml`` or ``--set`` overrides) against it, fills in defaults and raises
+:class:`ConfigError` naming the dotted key and the allowed values for anything unknown, of the
+wrong type or out of range. Nothing is computed before the whole table has been checked.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+from dataclasses import dataclass
+from typing import Any
+
+
+class ConfigError(ValueError):
+    """A bad input: the message names the key (dotted path) and what is allowed."""
+
+
+_TYPE_NAMES = {float: "a number", int: "an integer", str: "a string", bool: "true/false",
+               list: "a list", dict: "a table"}
+
+
+@dataclass(frozen=True)
+class Key:
+    """One configuration key.
+
+    Parameters
+    ----------
+    default : object
+        Value used when the key is absent; ``None`` means "required" only if ``required``.
+    unit : str
+        SI unit, ``"-"`` for dimensionless, ``""`` for names and flags.
+    doc : str
+        One-line description.
+    type : type
+        ``float``, ``int``, ``str``, ``bool``, ``list`` or ``dict``. Integers are accepted for floats.
+    lo, hi : float, optional
+        Bounds; ``lo_open`` / ``hi_open`` make them strict.
+    choices : tuple, optional
+        Allowed values for strings.
+    required : bool
+        The key must be given (no default).
+    nullable : bool
+        ``None`` (key absent, no default) is allowed and means "not set / derive it".
+    """
+
+    default: Any
+    unit: str
+    doc: str
+    type: type = float
+    lo: float | None = None
+    hi: float | None = None
+    lo_open: bool = False
+    hi_open: bool = False
+    choices: tuple | None = None
+    required: bool = False
+    nullable: bool = False
+
+    def allowed(self) -> str:
+        """Human-readable description of the allowed values."""
+        if self.choices is not None:
+            return "one of " + ", ".join(repr(c) for c in self.choices)
+        parts = [_TYPE_NAMES.get(self.type, self.type.__name__)]
+        if self.lo is not None:
+            parts.append(("> " if self.lo_open else ">= ") + f"{self.lo:g}")
+        if self.hi is not None:
+            parts.append(("< " if self.hi_open else "<= ") + f"{self.hi:g}")
+        text = " ".join(parts[:1]) + (" " + " and ".join(parts[1:]) if parts[1:] else "")
+        if self.unit not in ("", "-"):
+            text += f" (unit {self.unit})"
+        return text
+
+    def check(self, name: str, value: Any) -> Any:
+        """Return the validated (type-normalised) value or raise :class:`ConfigError`."""
+        if value is None:
+            if self.nullable:
+                return None
+            raise ConfigError(f"{name}: a value is required; allowed: {self.allowed()}")
+        t = self.type
+        if t is float:
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ConfigError(f"{name} = {value!r}: wrong type; allowed: {self.allowed()}")
+            value = float(value)
+            if not math.isfinite(value):
+                raise ConfigError(f"{name} = {value!r}: not finite; allowed: {self.allowed()}")
+        elif t is int:
+            if isinstance(value, bool) or not isinstance(value, int):
+                raise ConfigError(f"{name} = {value!r}: wrong type; allowed: {self.allowed()}")
+        elif t is bool:
+            if not isinstance(value, bool):
+                raise ConfigError(f"{name} = {value!r}: wrong type; allowed: {self.allowed()}")
+        elif not isinstance(value, t):
+            raise ConfigError(f"{name} = {value!r}: wrong type; allowed: {self.allowed()}")
+        if self.choices is not None and value not in self.choices:
+            raise ConfigError(f"{name} = {value!r}: unknown value; allowed: {self.allowed()}")
+        if self.lo is not None and (value <= self.lo if self.lo_open else value < self.lo):
+            raise ConfigError(f"{name} = {value!r}: out of range; allowed: {self.allowed()}")
+        if self.hi is not None and (value >= self.hi if self.hi_open else value > self.hi):
+            raise ConfigError(f"{name} = {value!r}: out of range; allowed: {self.allowed()}")
+        return value
+
+
+def _unknown(name: str, known: list[str]) -> str:
+    close = difflib.get_close_matches(name.rsplit(".", 1)[-1], known, n=1)
+    hint = f" (did you mean {close[0]!r}?)" if close else ""
+    return f"{name}: unknown key{hint}; allowed keys here: {', '.join(sorted(known))}"
+
+
+def resolve(user: dict, schema: dict, prefix: str = "") -> dict:
+    """Validate ``user`` against ``schema`` and return a new table with defaults filled in.
+
+    Raises
+    ------
+    ConfigError
+        For an unknown key, a wrong type or an out-of-range value, naming the dotted key.
+    """
+    if not isinstance(user, dict):
+        raise ConfigError(f"{prefix.rstrip('.') or 'case'}: expected a table, got {user!r}")
+    for name in user:
+        if name not in schema:
+            raise ConfigError(_unknown(prefix + name, list(schema)))
+    out = {}
+    for name, spec in schema.items():
+        dotted = prefix + name
+        if isinstance(spec, dict):
+            out[name] = resolve(user.get(name, {}), spec, dotted + ".")
+        else:
+            if name in user:
+                out[name] = spec.check(dotted, user[name])
+            elif spec.required:
+                raise ConfigError(f"{dotted}: missing required key; allowed: {spec.allowed()}")
+            else:
+                out[name] = spec.check(dotted, spec.default) if spec.default is not None \
+                    else spec.check(dotted, None)
+    return out
+
+
+def parse_override(text: str) -> tuple[list[str], Any]:
+    """Parse one ``--set section.key=value`` override; the value is read as a TOML value
+    (numbers, booleans, quoted or bare strings, lists)."""
+    import tomllib
+
+    if "=" not in text:
+        raise ConfigError(f"--set {text!r}: expected section.key=value")
+    path, raw = text.split("=", 1)
+    keys = [k.strip() for k in path.strip().split(".") if k.strip()]
+    if not keys:
+        raise ConfigError(f"--set {text!r}: empty key")
+    try:
+        value = tomllib.loads(f"v = {raw.strip()}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw.strip()  # a bare word: a string such as a model name
+    return keys, value
+
+
+def apply_overrides(user: dict, overrides: list[str]) -> dict:
+    """Return a copy of ``user`` with each ``section.key=value`` override applied."""
+    import copy
+
+    out = copy.deepcopy(user)
+    for text in overrides:
+        keys, value = parse_override(text)
+        node = out
+        for k in keys[:-1]:
+            node = node.setdefault(k, {})
+            if not isinstance(node, dict):
+                raise ConfigError(f"--set {text!r}: {k} is not a table")
+        node[keys[-1]] = value
+    return out

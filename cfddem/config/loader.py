@@ -1,0 +1,30 @@
+"""Read a case directory's ``case.toml``, apply overrides and validate against the schema."""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+
+from .keys import ConfigError, apply_overrides, resolve
+
+
+def read_case_toml(case: str | Path) -> tuple[Path, dict]:
+    """Return (case directory, raw table) for a case directory or a path to its case.toml."""
+    path = Path(case)
+    if path.is_dir():
+        path = path / "case.toml"
+    if not path.is_file():
+        raise ConfigError(f"case: no case.toml at {path} (give a case directory holding case.toml)")
+    try:
+        with open(path, "rb") as f:
+            table = tomllib.load(f)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{path}: not valid TOML: {exc}") from None
+    return path.parent, table
+
+
+def load_case(case: str | Path, overrides: list[str] | None, schema: dict) -> tuple[Path, dict]:
+    """Load, override and validate a case; returns (case directory, resolved configuration)."""
+    case_dir, table = read_case_toml(case)
+    table = apply_overrides(table, overrides or [])
+    return case_dir, resolve(table, schema)
