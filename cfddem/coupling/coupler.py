@@ -1,0 +1,185 @@
+"""Two-way coupling between the gas on a staggered grid and the DEM particles.
+
+One :class:`Coupler` per run. Per CFD step ``dt`` (see ``cfddem.simulation``):
+
+1. :meth:`Coupler.locate` places every particle's kernel sub-points on the three staggered grids
+   and returns the void fraction of the cells (solid volume spread with the kernel, divided by the
+   cell volume ``dx dy depth``, clipped at ``eps_min`` with a warning).
+2. :meth:`Coupler.exchange` evaluates beta_p of every particle from the current gas velocity and
+   returns the per-face fields the gas solver takes: ``beta_u`` [kg m^-3 s^-1], the implicit drag
+   coefficient, and ``src_u`` [N m^-3], the explicit source, so that the force on the gas per unit
+   volume of face control volume is ``src_u - beta_u u`` (and the same for v).
+   Semi-implicit: ``beta_u = sum w beta_p / V``, ``src_u = sum w beta_p v_p / V``.
+   Explicit: ``beta_u = 0``, ``src_u = -sum w F_drag / V`` with the gas velocity of the last step.
+3. After the gas step, :meth:`Coupler.particle_forces` gathers the gas velocity (the new one in the
+   semi-implicit scheme, the old one in the explicit) and the pressure gradient with the same
+   kernel and returns the fluid force on every particle: ``beta_p (u(x_p) - v_p) - V_p grad p``.
+
+Because gathering is the exact transpose of spreading and both use the same beta_p and particle
+velocities, the in-plane drag on the particles plus the force on the gas sums to zero to round-off
+in both schemes (tests/coupling/test_momentum_balance.py).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+
+from ..physics.drag import DRAG_LAWS
+from .forces import drag_coefficients, fluid_forces
+from .kernel import CELL, XFACE, YFACE, gather, locate, sphere_subpoints, spread
+
+VOID_FRACTION_METHODS = ("centroid", "divided")
+
+
+class Coupler:
+    """Void fraction, interpolation and momentum exchange on one staggered grid.
+
+    Parameters
+    ----------
+    grid : cfddem.cfd.grid.Grid
+        The gas grid (uniform, origin at 0).
+    rho_f, mu : float
+        Gas density [kg/m3] and viscosity [Pa s].
+    drag_law : str
+        A key of ``cfddem.physics.drag.DRAG_LAWS``.
+    method : str
+        ``"centroid"`` (the whole particle in the cell of its centre) or ``"divided"``
+        (``n_shells * n_directions`` equal-volume sub-points, see ``kernel``).
+    kernel_width : float
+        Smoothing diameter [m]; the kernel radius is ``max(R, kernel_width / 2)`` ("divided" only).
+    eps_min : float
+        Floor of the cell void fraction; clipped cells are counted and warned about.
+    implicit : bool
+        Semi-implicit drag in the gas momentum equation (True) or explicit (False).
+    axes : (int, int, int)
+        DEM axes mapped onto the grid's x, y and the depth (depth -1 for in-plane 2D DEM).
+    periodic_x : bool
+        The grid is periodic in x.
+    """
+
+    def __init__(self, grid, rho_f, mu, drag_law="gidaspow", method="divided",
+                 kernel_width=0.0, n_shells=4, n_directions=16, eps_min=0.3, implicit=True,
+                 axes=(0, 1, 2), periodic_x=False):
+        if drag_law not in DRAG_LAWS:
+            raise ValueError(f"drag_law {drag_law!r}: unknown; allowed: {sorted(DRAG_LAWS)}")
+        if method not in VOID_FRACTION_METHODS:
+            raise ValueError(f"method {method!r}: unknown; allowed: {VOID_FRACTION_METHODS}")
+        self.grid = grid
+        self.rho_f, self.mu = float(rho_f), float(mu)
+        self.law = DRAG_LAWS[drag_law]
+        self.offsets = (np.zeros((1, 3)) if method == "centroid"
+                        else sphere_subpoints(n_shells, n_directions))
+        self.kernel_width = 0.0 if method == "centroid" else float(kernel_width)
+        self.eps_min = float(eps_min)
+        self.implicit = bool(implicit)
+        self.ax, self.ay, self.az = (int(a) for a in axes)
+        self.periodic_x = bool(periodic_x)
+        self.n_clipped = 0
+        self._idx = {}
+
+    @property
+    def m(self) -> int:
+        """Sub-points per particle."""
+        return self.offsets.shape[0]
+
+    def locate(self, pos: np.ndarray, radius: np.ndarray) -> np.ndarray:
+        """Place the particles' sub-points; return the cell void fraction (nx, ny)."""
+        g = self.grid
+        n = pos.shape[0]
+        self.radius = radius
+        r_k = np.maximum(radius, 0.5 * self.kernel_width)
+        for loc in (CELL, XFACE, YFACE):
+            ii = np.empty((n, self.m), dtype=np.int64)
+            jj = np.empty((n, self.m), dtype=np.int64)
+            locate(pos, self.ax, self.ay, r_k, self.offsets, g.dx, g.dy, g.nx, g.ny, loc,
+                   self.periodic_x, ii, jj)
+            self._idx[loc] = (ii, jj)
+        solid = np.zeros((g.nx, g.ny))
+        spread(*self._idx[CELL], 4.0 / 3.0 * math.pi * radius ** 3, solid)
+        eps = 1.0 - solid / g.cell_volume
+        low = eps < self.eps_min
+        self.n_clipped = int(np.count_nonzero(low))
+        if self.n_clipped:
+            warnings.warn(f"void fraction below coupling.eps_min = {self.eps_min:g} in "
+                          f"{self.n_clipped} cell(s) (min {eps.min():.3f}): clipped; solid volume "
+                          "is no longer conserved there (coarser grid or kernel_width helps)",
+                          RuntimeWarning, stacklevel=2)
+            eps[low] = self.eps_min
+        self.eps = eps
+        return eps
+
+    def gather(self, loc: int, field: np.ndarray) -> np.ndarray:
+        """A grid field (at location CELL, XFACE or YFACE) averaged over each particle's kernel."""
+        ii, jj = self._idx[loc]
+        out = np.empty(ii.shape[0])
+        gather(ii, jj, np.ascontiguousarray(field, dtype=np.float64), out)
+        return out
+
+    def spread_per_volume(self, loc: int, amount: np.ndarray) -> np.ndarray:
+        """A per-particle quantity spread with the kernel, divided by the cell volume."""
+        g = self.grid
+        shape = {CELL: (g.nx, g.ny), XFACE: (g.nx + 1, g.ny), YFACE: (g.nx, g.ny + 1)}[loc]
+        out = np.zeros(shape)
+        spread(*self._idx[loc], np.ascontiguousarray(amount, dtype=np.float64), out)
+        return out / g.cell_volume
+
+    def exchange(self, u: np.ndarray, v: np.ndarray, vel: np.ndarray):
+        """Per-face drag fields ``(beta_u, src_u, beta_v, src_v)`` for the gas step, from the gas
+        velocity ``u`` (nx+1, ny), ``v`` (nx, ny+1) [m/s] and the particle velocities (N, 3)."""
+        self.vel = vel
+        self.eps_p = self.gather(CELL, self.eps)
+        self.ug_old = self.gather(XFACE, u)
+        self.vg_old = self.gather(YFACE, v)
+        beta_p = np.empty(vel.shape[0])
+        drag_coefficients(self.law, self.eps_p, self.ug_old, self.vg_old, vel, self.ax,
+                          self.ay, self.az, self.radius, self.rho_f, self.mu, beta_p)
+        if not np.all(np.isfinite(beta_p)):
+            bad = int(np.argmax(~np.isfinite(beta_p)))
+            raise FloatingPointError(f"drag coefficient not finite at particle row {bad} "
+                                     f"(eps {self.eps_p[bad]:.3g}): the run is unstable; "
+                                     "reduce the CFD time step (run.dt_cfd)")
+        self.beta_p = beta_p
+        vx, vy = vel[:, self.ax], vel[:, self.ay]
+        if self.implicit:
+            beta_u = self.spread_per_volume(XFACE, beta_p)
+            beta_v = self.spread_per_volume(YFACE, beta_p)
+            src_u = self.spread_per_volume(XFACE, beta_p * vx)
+            src_v = self.spread_per_volume(YFACE, beta_p * vy)
+        else:
+            beta_u = np.zeros((self.grid.nx + 1, self.grid.ny))
+            beta_v = np.zeros((self.grid.nx, self.grid.ny + 1))
+            src_u = self.spread_per_volume(XFACE, beta_p * (vx - self.ug_old))
+            src_v = self.spread_per_volume(YFACE, beta_p * (vy - self.vg_old))
+        return beta_u, src_u, beta_v, src_v
+
+    def pressure_gradient_faces(self, p: np.ndarray):
+        """(dp/dx on x faces, dp/dy on y faces) [Pa/m]; boundary faces are left 0 (unused by the
+        kernel, whose face boxes merge into the first interior face)."""
+        g = self.grid
+        dpdx = np.zeros((g.nx + 1, g.ny))
+        dpdx[1:-1] = (p[1:] - p[:-1]) / g.dx
+        if self.periodic_x:
+            dpdx[0] = (p[0] - p[-1]) / g.dx
+        dpdy = np.zeros((g.nx, g.ny + 1))
+        dpdy[:, 1:-1] = (p[:, 1:] - p[:, :-1]) / g.dy
+        return dpdx, dpdy
+
+    def particle_forces(self, u: np.ndarray, v: np.ndarray, p: np.ndarray):
+        """Fluid force on every particle after the gas step: ``(total, drag)``, each (N, 3) [N].
+
+        The drag uses the beta_p and particle velocities of :meth:`exchange`, with the new gas
+        velocity (semi-implicit) or the one :meth:`exchange` saw (explicit)."""
+        if self.implicit:
+            ug, vg = self.gather(XFACE, u), self.gather(YFACE, v)
+        else:
+            ug, vg = self.ug_old, self.vg_old
+        dpdx, dpdy = self.pressure_gradient_faces(p)
+        n = self.vel.shape[0]
+        drag = np.zeros((n, 3))
+        total = np.zeros((n, 3))
+        fluid_forces(self.beta_p, ug, vg, self.gather(XFACE, dpdx), self.gather(YFACE, dpdy),
+                     self.vel, self.ax, self.ay, self.az, self.radius, drag, total)
+        return total, drag
