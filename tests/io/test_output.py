@@ -74,7 +74,8 @@ def test_monitors_and_json(tmp_path):
     log.write({"time": 1e-3, "dp": np.float64(2.5)})
     with pytest.raises(KeyError):
         log.write({"time": 2e-3})
-    rows = list(csv.DictReader(open(tmp_path / "monitors.csv")))
+    with open(tmp_path / "monitors.csv") as f:
+        rows = list(csv.DictReader(f))
     assert [float(r["dp"]) for r in rows] == [1.5, 2.5]
     write_json(tmp_path / "s.json", {"a": np.float64(1.0), "b": np.arange(3), "c": {"d": (1, 2)}})
     assert json.loads((tmp_path / "s.json").read_text()) == {"a": 1.0, "b": [0, 1, 2],
