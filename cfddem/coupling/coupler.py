@@ -155,28 +155,17 @@ class Coupler:
             src_v = self.spread_per_volume(YFACE, beta_p * (vy - self.vg_old))
         return beta_u, src_u, beta_v, src_v
 
-    def pressure_gradient_faces(self, p: np.ndarray):
-        """(dp/dx on x faces, dp/dy on y faces) [Pa/m]; boundary faces are left 0 (unused by the
-        kernel, whose face boxes merge into the first interior face)."""
-        g = self.grid
-        dpdx = np.zeros((g.nx + 1, g.ny))
-        dpdx[1:-1] = (p[1:] - p[:-1]) / g.dx
-        if self.periodic_x:
-            dpdx[0] = (p[0] - p[-1]) / g.dx
-        dpdy = np.zeros((g.nx, g.ny + 1))
-        dpdy[:, 1:-1] = (p[:, 1:] - p[:, :-1]) / g.dy
-        return dpdx, dpdy
-
-    def particle_forces(self, u: np.ndarray, v: np.ndarray, p: np.ndarray):
+    def particle_forces(self, u: np.ndarray, v: np.ndarray, dpdx: np.ndarray, dpdy: np.ndarray):
         """Fluid force on every particle after the gas step: ``(total, drag)``, each (N, 3) [N].
 
-        The drag uses the beta_p and particle velocities of :meth:`exchange`, with the new gas
-        velocity (semi-implicit) or the one :meth:`exchange` saw (explicit)."""
+        ``dpdx`` (nx+1, ny) and ``dpdy`` (nx, ny+1) are the pressure gradient on the faces
+        [Pa/m] (``GasSolver.pressure_gradient``). The drag uses the beta_p and particle
+        velocities of :meth:`exchange`, with the new gas velocity (semi-implicit) or the one
+        :meth:`exchange` saw (explicit)."""
         if self.implicit:
             ug, vg = self.gather(XFACE, u), self.gather(YFACE, v)
         else:
             ug, vg = self.ug_old, self.vg_old
-        dpdx, dpdy = self.pressure_gradient_faces(p)
         n = self.vel.shape[0]
         drag = np.zeros((n, 3))
         total = np.zeros((n, 3))

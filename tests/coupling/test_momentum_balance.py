@@ -16,6 +16,14 @@ from cfddem.physics.drag import DRAG_LAWS, drag_beta_p
 RHO_F, MU = 1.2, 1.8e-5
 
 
+def face_gradients(grid, p):
+    dpdx = np.zeros((grid.nx + 1, grid.ny))
+    dpdx[1:-1] = (p[1:] - p[:-1]) / grid.dx
+    dpdy = np.zeros((grid.nx, grid.ny + 1))
+    dpdy[:, 1:-1] = (p[:, 1:] - p[:, :-1]) / grid.dy
+    return dpdx, dpdy
+
+
 def setup(implicit, law="gidaspow", **opts):
     grid = Grid(10, 16, 0.02, 0.032, depth=3e-3)
     rng = np.random.default_rng(7)
@@ -43,7 +51,7 @@ def test_gas_force_plus_particle_drag_is_zero(implicit, law, method):
     v_new = v - 0.02
     gas_x = np.sum((src_u - beta_u * u_new) * grid.cell_volume)
     gas_y = np.sum((src_v - beta_v * v_new) * grid.cell_volume)
-    _total, drag = c.particle_forces(u_new, v_new, p)
+    _total, drag = c.particle_forces(u_new, v_new, *face_gradients(grid, p))
     scale = np.sum(np.abs(drag[:, :2]))
     assert abs(gas_x + drag[:, 0].sum()) < 1e-13 * scale
     assert abs(gas_y + drag[:, 1].sum()) < 1e-13 * scale
@@ -58,7 +66,7 @@ def test_forces_have_model_a_form_at_uniform_fields():
     xc, yc = np.meshgrid(grid.xc, grid.yc, indexing="ij")
     p = dpdx * xc + dpdy * yc
     c.exchange(u, v, vel)
-    total, drag = c.particle_forces(u, v, p)
+    total, drag = c.particle_forces(u, v, *face_gradients(grid, p))
     eps_p = c.gather(CELL, c.eps)
     d = 2 * c.radius
     for k in (0, 17, 299):
