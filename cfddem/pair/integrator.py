@@ -9,6 +9,7 @@ law: solve_ivp in time of dh/dt = -v, m_eff dv/dt = -g(h) v + F_vw(h), with the 
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -31,7 +32,8 @@ def _stage_path(model, h_start, h_end, v_start, n, approach, vdw_sol):
     if vdw_sol is not None:
         v = np.sqrt(np.clip(vdw_sol.sol(hs)[0], 0.0, None))
     else:
-        steps = np.array([model.impulse(max(a, b), min(a, b)) for a, b in zip(hs[:-1], hs[1:])])
+        steps = np.array([model.impulse(max(a, b), min(a, b))
+                          for a, b in itertools.pairwise(hs)])
         v = v_start - np.concatenate(([0.0], np.cumsum(steps))) / model.m_eff
         v = np.clip(v, 0.0, None)
     f_lub = model.resistance(hs) * v

@@ -106,7 +106,8 @@ def build(config: dict) -> dict:
                           f"{gas.rho_f:g} kg/m^3 (u_t, u_mf need a settling particle)")
     r1 = 0.5 * p["diameter"]
     if p["wall"] and p["diameter2"] is not None:
-        raise ConfigError("particle.diameter2: not allowed with particle.wall = true")
+        raise ConfigError("particle.diameter2: not allowed with particle.wall (allowed: one of "
+                          "the two)")
     r2 = math.inf if p["wall"] else 0.5 * (p["diameter2"] or p["diameter"])
     geo = PairGeometry(r1, r2, mat.rho_p, mat.rho_p)
     rc = geo.r_cut
@@ -120,9 +121,11 @@ def build(config: dict) -> dict:
         raise ConfigError(f"collision.h0 = {h0:.4g} m: out of range; allowed: 0 < h0 <= r_cut "
                           f"= {rc:.4g} m (the lubrication area)")
     if not h_min < h0:
-        raise ConfigError(f"{hmin_key}: h_min = {h_min:.4g} m must be below h0 = {h0:.4g} m")
+        raise ConfigError(f"{hmin_key}: h_min = {h_min:.4g} m out of range; allowed: h_min < h0 "
+                          f"= {h0:.4g} m")
     if h_min < Z0:
-        raise ConfigError(f"{hmin_key}: h_min = {h_min:.4g} m is below Z0 = {Z0:g} m")
+        raise ConfigError(f"{hmin_key}: h_min = {h_min:.4g} m out of range; allowed: h_min >= "
+                          f"Z0 = {Z0:g} m")
     u_t = terminal_velocity(2 * r1, mat.rho_p, gas.rho_f, gas.mu, c["ut_law"])
     v0 = c["v0"] if c["v0"] is not None else c["v0_over_ut"] * u_t
     regime = select_regime(geo, gas.mu, gas.l0, mat.hamaker, h_min, h0, v0, c["e_c"])

@@ -24,10 +24,14 @@ def test_impulse_is_integral_of_resistance(name):
     lid = nc.LAW_IDS[name]
     t = table_for(name)
     for h_b, h_a in [(1e-9, 1e-7), (2.5e-8, 2.5e-5), (2.5e-6, 2.5e-5)]:
+        kinks = [math.log(0.01 * R)] if h_b < 0.01 * R < h_a else []
+        if name == "numerical":  # piecewise in ln h: split at the table nodes
+            nodes = t[nc.T_U0] + t[nc.T_DU] * np.arange(int(t[nc.T_N])) + math.log(R)
+            kinks = list(nodes[(nodes > math.log(h_b)) & (nodes < math.log(h_a))])
         ref = quad(lambda u: math.exp(u) * nc.lub_resistance(lid, math.exp(u), R_EFF, R_CUT, MU,
                                                             L0, t),
-                   math.log(h_b), math.log(h_a), epsabs=0, epsrel=1e-12, limit=200,
-                   points=[math.log(0.01 * R)] if h_b < 0.01 * R < h_a else None)[0]
+                   math.log(h_b), math.log(h_a), epsabs=0, epsrel=1e-12,
+                   limit=max(200, 4 * len(kinks)), points=kinks or None)[0]
         got = nc.lub_impulse(lid, h_a, h_b, R_EFF, R_CUT, MU, L0, t)
         assert got == pytest.approx(ref, rel=1e-8, abs=1e-30)
 

@@ -1,0 +1,147 @@
+"""Isolated-pair theory: the paper's stated numbers, closed forms against exact integrals."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+from cfddem.physics import pair_theory as pt
+from cfddem.physics.constants import Z0
+from cfddem.physics.materials import fluid, material
+from cfddem.physics.pair_geometry import PairGeometry
+from cfddem.physics.single_sphere import min_fluidization_wen_yu, terminal_velocity
+
+AIR = fluid("air_300K")
+R = 25e-6
+FCC = material("fcc")
+GB = material("gb")
+FCC_PAIR = PairGeometry(R, R, FCC.rho_p, FCC.rho_p)
+GB_PAIR = PairGeometry(R, R, GB.rho_p, GB.rho_p)
+U_T = terminal_velocity(2 * R, FCC.rho_p, AIR.rho_f, AIR.mu, "stokes")
+U_T_GB = terminal_velocity(2 * R, GB.rho_p, AIR.rho_f, AIR.mu, "stokes")
+
+
+def fcc(law="k1"):
+    return pt.PairModel(FCC_PAIR, AIR.mu, 0.0, law)
+
+
+def test_stokes_number_is_eq20_with_one_particle_mass():
+    m = FCC_PAIR.m1
+    assert fcc().stokes_number(0.01) == pytest.approx(m * 0.01 / (6 * math.pi * AIR.mu * R ** 2),
+                                                      rel=1e-14)
+    assert fcc().stokes_number(1.0) == pytest.approx(400.9, abs=0.1)
+
+
+def test_fcc_paper_outcomes_fig10():
+    """u_mf and u_t/50 never touch, u_t/20 touches but cannot escape, e -> 1 towards u_t."""
+    model = fcc()
+    u_mf = min_fluidization_wen_yu(2 * R, FCC.rho_p, AIR.rho_f, AIR.mu)
+    for v0 in (u_mf, U_T / 50):
+        assert pt.collide(model, v0, R, 0.1 * R).stage == "no_contact"
+        assert pt.paper_closed_form(model, v0, R, 0.1 * R)["e"] == 0.0
+    r20 = pt.collide(model, U_T / 20, R, 0.1 * R)
+    assert r20.contact and not r20.escape
+    es = [pt.collide(model, U_T / k, R, 0.1 * R).e for k in (10, 5, 2, 1)]
+    assert np.all(np.diff(es) > 0) and es[-1] > 0.94
+
+
+def test_fcc_characteristic_function_against_exact_k1_integral():
+    crit = pt.critical_numbers(fcc(), R, 0.1 * R)
+    f1 = pt.characteristic_f1(R, R) - pt.characteristic_f1(0.1 * R, R)
+    assert f1 == pytest.approx(2.0025, abs=1e-4)  # eq. (26): St_e* = 2 St_c*
+    assert crit["st_e"] == pytest.approx(2 * crit["st_c"])
+    assert crit["st_e"] == pytest.approx(f1, rel=0.01)  # fit of the K1 integral, ~0.6 % off
+    assert crit["st_e"] != pytest.approx(f1, rel=1e-3)
+
+
+def test_fig9_force_ratio_about_20():
+    model = fcc()
+    res = pt.collide(model, U_T / 5, R, 0.1 * R)
+    ratio = model.resistance_at(0.1 * R) * res.v_contact / (model.resistance_at(R) * U_T / 5)
+    assert ratio == pytest.approx(20, rel=0.05)
+
+
+@pytest.mark.parametrize("h_min_over_r", [0.1, 0.01, 0.001])
+def test_lubrication_negligible_above_st_1000(h_min_over_r):
+    model = fcc()
+    v0 = 1000 * model.stokes_scale / model.m_eff
+    assert 1 - pt.collide(model, v0, R, h_min_over_r * R).e < 0.01
+
+
+def test_eq27_is_the_integral_of_eq14_without_k2():
+    for h_min in (R / 1000, 10 * Z0):
+        f2 = pt.characteristic_f2(R, R, AIR.l0) - pt.characteristic_f2(h_min, R, AIR.l0)
+        slip = pt.PairModel(GB_PAIR, AIR.mu, AIR.l0, "slip")
+        assert pt.critical_numbers(slip, R, h_min)["st_e"] == pytest.approx(f2, rel=1e-9)
+        k2 = pt.PairModel(GB_PAIR, AIR.mu, AIR.l0, "slip_k2")
+        assert pt.critical_numbers(k2, R, h_min)["st_e"] > 1.3 * f2
+
+
+def test_general_contact_restitution_eq22():
+    model = fcc()
+    crit = pt.critical_numbers(model, R, 0.1 * R, e_c=0.8)
+    v0 = 3 * crit["v_e"]
+    res = pt.collide(model, v0, R, 0.1 * R, e_c=0.8)
+    st = model.stokes_number(v0)
+    assert res.e == pytest.approx(0.8 - 1.8 * crit["st_c"] / st, rel=1e-12)
+    assert crit["st_e"] == pytest.approx(crit["st_c"] * (1 + 1 / 0.8))
+    just_below = pt.collide(model, 0.999 * crit["v_e"], R, 0.1 * R, e_c=0.8)
+    assert just_below.contact and not just_below.escape
+
+
+def test_impulse_against_independent_quadrature_of_eq11():
+    model = fcc("paraboloid_r")
+    ref = quad(lambda h: 1.5 * math.pi * AIR.mu * R ** 2 * (1 / h - 1 / (h + R)), 0.1 * R, R,
+               epsrel=1e-13)[0]
+    assert model.impulse(R, 0.1 * R) == pytest.approx(ref, rel=1e-11)
+
+
+def test_gb_case3_collapse_distance_order_1e_minus_9():
+    h = pt.collapse_distance_eq18(GB_PAIR.r_eff, AIR.mu, AIR.l0, U_T_GB / 5, GB.hamaker)
+    assert 1e-9 <= h < 3e-9
+    lhs = 0.75 * math.pi * AIR.mu * R ** 2 * (U_T_GB / 5) / AIR.l0 * math.log(6 * AIR.l0 / h)
+    assert lhs == pytest.approx(GB.hamaker * R / (12 * h ** 2), rel=1e-9)  # eq. (18)
+
+
+def test_vdw_vanishing_hamaker_recovers_lubrication_only():
+    base = pt.PairModel(GB_PAIR, AIR.mu, AIR.l0, "slip_k15")
+    weak = pt.PairModel(GB_PAIR, AIR.mu, AIR.l0, "slip_k15", hamaker=1e-30)
+    for v0 in (U_T_GB / 5, U_T_GB):
+        assert pt.collide(weak, v0, R, 10 * Z0).e == pytest.approx(
+            pt.collide(base, v0, R, 10 * Z0).e, abs=1e-7)
+
+
+def test_vdw_adds_energy_on_approach_and_removes_it_on_rebound():
+    base = pt.PairModel(GB_PAIR, AIR.mu, AIR.l0, "slip_k15")
+    vdw = pt.PairModel(GB_PAIR, AIR.mu, AIR.l0, "slip_k15", hamaker=GB.hamaker)
+    r0 = pt.collide(base, U_T_GB / 5, R, Z0)
+    r1 = pt.collide(vdw, U_T_GB / 5, R, Z0)
+    assert r1.v_contact > r0.v_contact and r1.e < r0.e
+    assert abs(r1.e - r0.e) < 1e-3  # the paper: vdW barely changes e (Sec. 2.3)
+    v_e = pt.critical_escape_velocity(vdw, R, Z0)
+    assert pt.collide(vdw, 1.001 * v_e, R, Z0).escape
+    assert not pt.collide(vdw, 0.999 * v_e, R, Z0).escape
+
+
+def test_reduced_mass_reading_is_the_one_matching_the_paper():
+    """With m instead of m/2 in eq. (2) the u_t/50 FCC pair would touch, against Fig. 10."""
+    model = fcc()
+    st_c = pt.critical_numbers(model, R, 0.1 * R)["st_c"]
+    assert model.stokes_number(U_T / 50) < st_c  # reduced mass: never touches
+    assert 2 * model.stokes_number(U_T / 50) > st_c  # full mass m: would touch
+
+
+def test_sphere_wall_and_unequal_pairs():
+    wall = PairGeometry(R, math.inf, FCC.rho_p, 0.0)
+    assert (wall.r_eff, wall.m_eff, wall.r_cut) == (R, wall.m1, R)
+    assert wall.a_cut == pytest.approx(R / 2, rel=1e-15)
+    big = PairGeometry(R, 1e7 * R, FCC.rho_p, FCC.rho_p)
+    assert big.r_eff == pytest.approx(R, rel=1e-6) and big.m_eff == pytest.approx(wall.m1,
+                                                                                  rel=1e-6)
+    for law in ("k1", "slip_k2"):
+        a = pt.critical_numbers(pt.PairModel(wall, AIR.mu, AIR.l0, law), R, 0.01 * R)
+        b = pt.critical_numbers(pt.PairModel(big, AIR.mu, AIR.l0, law), R, 0.01 * R)
+        assert a["st_c"] == pytest.approx(b["st_c"], rel=1e-5)
+    same = PairGeometry(R, R, FCC.rho_p, FCC.rho_p)
+    assert (same.r_eff, same.m_eff, same.r_cut) == pytest.approx((R / 2, same.m1 / 2, R))
