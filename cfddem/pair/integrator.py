@@ -9,7 +9,6 @@ law: solve_ivp in time of dh/dt = -v, m_eff dv/dt = -g(h) v + F_vw(h), with the 
 
 from __future__ import annotations
 
-import itertools
 import math
 
 import numpy as np
@@ -21,6 +20,7 @@ from ..physics.pair_theory import (
     approach_with_vdw,
     collide,
     separation_with_vdw,
+    velocity_along,
 )
 
 REST_FRACTION = 1e-9  # time domain: 'at rest' when |v| falls below this fraction of its start
@@ -32,10 +32,7 @@ def _stage_path(model, h_start, h_end, v_start, n, approach, vdw_sol):
     if vdw_sol is not None:
         v = np.sqrt(np.clip(vdw_sol.sol(hs)[0], 0.0, None))
     else:
-        steps = np.array([model.impulse(max(a, b), min(a, b))
-                          for a, b in itertools.pairwise(hs)])
-        v = v_start - np.concatenate(([0.0], np.cumsum(steps))) / model.m_eff
-        v = np.clip(v, 0.0, None)
+        v = velocity_along(model, hs, v_start)
     f_lub = model.resistance(hs) * v
     return {"h": hs.tolist(), "v": v.tolist(), "f_lub": f_lub.tolist(),
             "f_vdw": model.vdw(hs).tolist(), "approach": approach}

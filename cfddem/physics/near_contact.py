@@ -320,7 +320,7 @@ def law_table(law, r1: float, r2: float, l0: float, r_cut: float | None = None) 
         Lubrication-area radius [m], default min(r1, r2).
 
     See the module docstring for the layout and which geometries a table is valid for.
-    Tables are cached: identical arguments return the same (read-only) array.
+    Tables are cached; each call returns a fresh (writable) copy.
     """
     from .law_tables import build_table
 
@@ -328,7 +328,7 @@ def law_table(law, r1: float, r2: float, l0: float, r_cut: float | None = None) 
     if lid not in TABULATED:
         return EMPTY_TABLE
     return build_table(lid, float(r1), float(r2), float(l0),
-                       None if r_cut is None else float(r_cut))
+                       None if r_cut is None else float(r_cut)).copy()
 
 
 def table_matches(table: np.ndarray, law, r1: float, r2: float, l0: float,

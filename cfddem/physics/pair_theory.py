@@ -23,6 +23,7 @@ for the slip laws; f3 = f2 with h_min -> h_collapse (eq. 18) in Case 3.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -169,6 +170,15 @@ class CollisionResult:
     h_stop: float
     stage: str
     extra: dict = field(default_factory=dict)
+
+
+def velocity_along(model: PairModel, hs, v_start: float, clip: bool = True) -> np.ndarray:
+    """Speed at the gaps ``hs`` (monotonic, from the start of a stage) without van der Waals:
+    v = v_start - |I(hs[0], h)| / m_eff, accumulated interval by interval (clipped at 0)."""
+    hs = np.asarray(hs, dtype=float)
+    steps = [abs(model.impulse(a, b)) for a, b in itertools.pairwise(hs)]
+    v = v_start - np.concatenate(([0.0], np.cumsum(steps))) / model.m_eff
+    return np.clip(v, 0.0, None) if clip else v
 
 
 def critical_numbers(model: PairModel, h0: float, h_min: float, e_c: float = 1.0) -> dict:
@@ -332,6 +342,57 @@ def collapse_distance_eq18(r_eff: float, mu: float, l0: float, v: float, hamaker
     if i == 0:
         return Z0
     return brentq(net, hs[i - 1], hs[i], xtol=1e-18, rtol=1e-12)
+
+
+def collapse_distance_eq19(st: float, e_hat: float, l0: float, z0: float, h0: float) -> float:
+    """h_collapse [m] from the paper's dimensionless eq. (19), as printed (brentq):
+
+        E St^2 = (1/4) (l0/Z0) h^2 ln(6/h) (St + (1/4) h0 ln(h0/16.3)),  h = h_collapse/l0,
+
+    with St = m v0 / (6 pi mu R^2) and E = A R / (6 Z0 m v0^2) (eq. 20, one particle's mass m).
+    Derivation (checked): eq. (18) gives the velocity at collapse; the energy balance with the
+    eq. (18) law, m_eff dv = g dh with m_eff = m/2, integrated from h0 (int ln(6 l0/h) dh =
+    h ln(6 e l0 / h), 6 e = 16.3) gives St(h_c) = St + (1/4) h0 ln(h0/16.3) - (1/4) h_c
+    ln(h_c/16.3); eq. (19) drops the last, small term. (The Fig. 8 axis printed as
+    A/(216 pi^2 Z0 mu^2 R^3) equals E St^2 only with a factor m: E St^2 = A m / (216 pi^2 Z0
+    mu^2 R^3).) The root is taken on the rising branch h < 6 e^{-1/2}; nan if there is none
+    (the pair is stopped by lubrication first, or attraction dominates everywhere).
+    """
+    h0_hat = h0 / l0
+    bracket = st + 0.25 * h0_hat * math.log(h0_hat / 16.3)
+    if bracket <= 0.0:
+        return math.nan
+
+    def f(x):
+        return 0.25 * (l0 / z0) * x * x * math.log(6.0 / x) * bracket - e_hat * st * st
+
+    hi = 6.0 * math.exp(-0.5)
+    lo = 1e-12
+    if f(hi) < 0.0:
+        return math.nan
+    return l0 * brentq(f, lo, hi, xtol=1e-16, rtol=1e-12)
+
+
+def collapse_distance_on_path(model: PairModel, v0: float, h0: float, h_lo: float) -> float:
+    """Self-consistent collapse distance [m]: the largest gap where F_vw(h) = g(h) v(h), with
+    v(h) the exact approach velocity of the lubrication law alone (v0 - I(h0, h)/m_eff).
+    h_lo if lubrication dominates down to h_lo; nan if the pair stops before any collapse."""
+    m = model.m_eff
+    hs = np.geomspace(h0, h_lo, 300)
+    v = velocity_along(model, hs, v0, clip=False)
+    net = model.vdw(hs) - model.resistance(hs) * np.clip(v, 0.0, None)
+    hit = np.nonzero((net >= 0.0) & (v > 0.0))[0]
+    if hit.size == 0:
+        return h_lo if v[-1] > 0.0 else math.nan
+    i = hit[0]
+    if i == 0:
+        return h0
+
+    def f(h):
+        vh = v0 - model.impulse(h0, h) / m
+        return model.vdw_at(h) - model.resistance_at(h) * vh
+
+    return brentq(f, hs[i], hs[i - 1], xtol=1e-18, rtol=1e-12)
 
 
 def collapse_distance(model: PairModel, v: float, h_lo: float, h_hi: float) -> float:

@@ -145,3 +145,31 @@ def test_sphere_wall_and_unequal_pairs():
         assert a["st_c"] == pytest.approx(b["st_c"], rel=1e-5)
     same = PairGeometry(R, R, FCC.rho_p, FCC.rho_p)
     assert (same.r_eff, same.m_eff, same.r_cut) == pytest.approx((R / 2, same.m1 / 2, R))
+
+
+def test_eq19_is_eq18_with_the_reduced_mass_energy_balance():
+    """Solve eq. (18) with v(h) from m_eff dv = g dh of the eq. (18) law (1.5 x eq. 15),
+    independently by quadrature, and compare with the eq. (19) root."""
+    m, mu, l0, a = GB_PAIR.m1, AIR.mu, AIR.l0, GB.hamaker
+    h0 = 20 * l0  # a short path, where the dropped h_c term stays small
+    for v0 in (U_T_GB / 5, U_T_GB):
+        st = m * v0 / (6 * math.pi * mu * R ** 2)
+        e_hat = a * R / (6 * Z0 * m * v0 ** 2)
+        h_c = pt.collapse_distance_eq19(st, e_hat, l0, Z0, h0)
+
+        def g(h):
+            return 0.75 * math.pi * mu * R ** 2 / l0 * math.log(6 * l0 / h)
+
+        v_c = v0 - quad(g, h_c, h0, epsrel=1e-12)[0] / (m / 2)
+        dropped = 0.25 * h_c / l0 * math.log(h_c / l0 / 16.3) * 6 * math.pi * mu * R ** 2 / m
+        # rel 5e-4: eq. (19) prints 16.3 for 6 e = 16.3097 (a 1e-4 relative effect here)
+        assert g(h_c) * (v_c + dropped) == pytest.approx(a * R / (12 * h_c ** 2), rel=5e-4)
+
+
+def test_collapse_on_path_is_where_vdw_equals_lubrication():
+    model = pt.PairModel(GB_PAIR, AIR.mu, AIR.l0, "slip_k15", hamaker=GB.hamaker)
+    v0 = U_T_GB / 5
+    h_c = pt.collapse_distance_on_path(model, v0, R, Z0)
+    v_c = v0 - model.impulse(R, h_c) / model.m_eff
+    assert model.vdw_at(h_c) == pytest.approx(model.resistance_at(h_c) * v_c, rel=1e-8)
+    assert h_c > pt.collapse_distance(model, v0, Z0, R)  # the slower pair collapses earlier
