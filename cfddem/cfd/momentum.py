@@ -1,0 +1,321 @@
+"""Assembly of the staggered momentum equations (numba loop kernel + point functions).
+
+One kernel serves both components. It works in a frame ``(a, b)``: ``a`` is the direction
+of the velocity component ``q`` being assembled, ``b`` the other one, and ``w`` is the
+other component. For ``u``: ``a = x``, ``q = u`` (``(nx+1, ny)``), ``w = v``. For ``v`` the
+caller passes every array transposed (``a = y``), so ``q = v.T`` and ``w = u.T``.
+
+Discretisation of model A (volume-averaged, pressure shared between phases) on the face
+control volume of ``q`` (volume ``V``, the half cell on an outlet face):
+
+    (eps^n rho V / dt) (q - q^n) + sum_f F_f (q_f - q_P)
+        = sum_f eps_f mu A_f dq/dn - eps_P A (p_+ - p_-) + eps_P rho g_a V
+          - beta V q + src V
+
+i.e. Patankar's non-conservative form of d(eps rho q)/dt + div(eps rho u q) (the
+conservative form minus q_P times the discrete continuity of the control volume), with
+``F_f = rho eps_f u_f A_f`` interpolated from the pressure-cell fluxes. The viscous term is
+div(eps mu grad q) (the transpose part of the stress is dropped; it vanishes for eps = 1 and
+a divergence-free field). Convection is first-order upwind in the matrix; the van Leer TVD
+face value (a bounded second-order scheme) enters by deferred correction
+``-sum_f F_f (q_f^TVD - q_f^UD)`` on the right-hand side, falling back to upwind where the
+far-upwind node is outside the grid.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .boundary import INLET, OUTLET, PERIODIC, WALL
+
+UPWIND, VANLEER = 0, 1
+SCHEME_IDS = {"upwind": UPWIND, "vanleer": VANLEER}
+
+
+@njit(cache=True)
+def van_leer_excess(flux, q_up, q_c_pos, q_d_pos, q_up_neg, has_up_pos, has_up_neg):
+    """TVD minus upwind face value ``q_f^TVD - q_f^UD`` on a face between two nodes.
+
+    ``q_c_pos`` / ``q_d_pos`` are the nodes behind / ahead of the face in the + direction,
+    ``q_up`` the node behind ``q_c_pos`` and ``q_up_neg`` the node ahead of ``q_d_pos``.
+    Van Leer (1974) limiter psi(r) = (r + |r|) / (1 + |r|); face value
+    q_C + psi(r) (q_D - q_C) / 2 with r = (q_C - q_U) / (q_D - q_C).
+    """
+    if flux >= 0.0:
+        if not has_up_pos:
+            return 0.0
+        qc, qd, qu = q_c_pos, q_d_pos, q_up
+    else:
+        if not has_up_neg:
+            return 0.0
+        qc, qd, qu = q_d_pos, q_c_pos, q_up_neg
+    den = qd - qc
+    if abs(den) < 1e-30:
+        return 0.0
+    r = (qc - qu) / den
+    psi = (r + abs(r)) / (1.0 + abs(r))
+    return 0.5 * psi * den
+
+
+@njit(cache=True)
+def assemble_momentum(q, w, q_old, eps, eps_old, p, bc, qn_lo, qn_hi, qt_lo, qt_hi,
+                      p_lo, p_hi, da, db, depth, rho, mu, inv_dt, alpha, g_a, beta, src,
+                      scheme, simplec, vals, rhs, d, ap0):
+    """Fill the 5-point rows ``vals[r] = [a_P/alpha, -a_W, -a_E, -a_S, -a_N]`` and ``rhs``.
+
+    Row ``r = i * nb + j`` is face ``(i, j)`` of ``q`` (``(na+1, nb)``). Also writes the
+    pressure-correction coefficient ``d`` (m^2 s / kg, zero on fixed faces) and the
+    unrelaxed diagonal ``ap0`` (kg/s, zero on fixed rows; normalises residuals). ``bc`` holds the codes
+    ``[lo_a, hi_a, lo_b, hi_b]``; ``qn_lo/qn_hi`` the fixed normal values on the a-sides,
+    ``qt_lo/qt_hi`` the tangential values on the b-sides, ``p_lo/p_hi`` outlet pressures.
+    """
+    na1, nb = q.shape
+    na = na1 - 1
+    per_a = bc[0] == PERIODIC
+    per_b = bc[2] == PERIODIC
+    ab = db * depth          # face area normal to a
+    aa = da * depth          # face area normal to b
+    vol_full = da * db * depth
+    for i in range(na1):
+        for j in range(nb):
+            r = i * nb + j
+            for s in range(5):
+                vals[r, s] = 0.0
+            d[r] = 0.0
+            lo_out = (not per_a) and i == 0 and bc[0] == OUTLET
+            hi_out = (not per_a) and i == na and bc[1] == OUTLET
+            fixed = (not per_a) and ((i == 0 and not lo_out) or (i == na and not hi_out))
+            if fixed:
+                vals[r, 0] = 1.0
+                rhs[r] = qn_lo[j] if i == 0 else qn_hi[j]
+                ap0[r] = 0.0
+                continue
+            if per_a and i == na:
+                # periodic twin of face 0: q[na] - q[0] = 0 (W slot points at face 0)
+                vals[r, 0] = 1.0
+                vals[r, 1] = -1.0
+                rhs[r] = 0.0
+                ap0[r] = 0.0
+                continue
+            # cells west (iw) and east (ie) of the face; -1 when outside (outlet half-CV)
+            iw = i - 1
+            ie = i
+            if per_a and i == 0:
+                iw = na - 1
+            if lo_out:
+                iw = -1
+            if hi_out:
+                ie = -1
+            half = lo_out or hi_out
+            vol = 0.5 * vol_full if half else vol_full
+            frac = 0.5 if half else 1.0
+            eps_f = _eps_aface(eps, i, j, per_a)
+            eps_fo = _eps_aface(eps_old, i, j, per_a)
+            # neighbour q-node indices along a (wrapping for periodic)
+            im = i - 1
+            ip = i + 1
+            if per_a:
+                im = (i - 1) % na
+                ip = (i + 1) % na
+            # a-direction fluxes through the CV faces (positive along +a)
+            fq_p = rho * eps_f * q[i, j] * ab
+            dw = 0.0
+            de = 0.0
+            if iw >= 0:
+                fw = 0.5 * (rho * _eps_aface(eps, im, j, per_a) * q[im, j] * ab + fq_p)
+                dw = mu * eps[iw, j] * ab / da
+            else:
+                fw = fq_p
+            if ie >= 0:
+                fe = 0.5 * (fq_p + rho * _eps_aface(eps, ip, j, per_a) * q[ip, j] * ab)
+                de = mu * eps[ie, j] * ab / da
+            else:
+                fe = fq_p
+            # b-direction fluxes at the CV's south (j) and north (j+1) faces
+            fs = 0.0
+            fn = 0.0
+            eps_s = 0.0
+            eps_n = 0.0
+            nc = 0
+            for ic in (iw, ie):
+                if ic >= 0:
+                    fs += 0.5 * rho * _eps_bface(eps, ic, j, per_b) * w[ic, j] * aa
+                    fn += 0.5 * rho * _eps_bface(eps, ic, j + 1, per_b) * w[ic, j + 1] * aa
+                    nc += 1
+            # diffusion conductances across the b-faces (corner void fraction)
+            jm = j - 1
+            jp = j + 1
+            if per_b:
+                jm = (j - 1) % nb
+                jp = (j + 1) % nb
+            ds = 0.0
+            dn = 0.0
+            a_sb = 0.0
+            a_nb = 0.0
+            south_bnd = (not per_b) and j == 0
+            north_bnd = (not per_b) and j == nb - 1
+            for ic in (iw, ie):
+                if ic >= 0:
+                    if not south_bnd:
+                        eps_s += 0.25 * (eps[ic, j] + eps[ic, jm])
+                    else:
+                        eps_s += 0.5 * eps[ic, j]
+                    if not north_bnd:
+                        eps_n += 0.25 * (eps[ic, j] + eps[ic, jp])
+                    else:
+                        eps_n += 0.5 * eps[ic, j]
+            if nc == 1:
+                eps_s *= 2.0
+                eps_n *= 2.0
+            if south_bnd:
+                if bc[2] == WALL or bc[2] == INLET:
+                    a_sb = 2.0 * mu * eps_s * aa * frac / db + max(fs, 0.0)
+            else:
+                ds = mu * eps_s * aa * frac / db
+            if north_bnd:
+                if bc[3] == WALL or bc[3] == INLET:
+                    a_nb = 2.0 * mu * eps_n * aa * frac / db + max(-fn, 0.0)
+            else:
+                dn = mu * eps_n * aa * frac / db
+            # upwind neighbour coefficients (zero gradient across an outlet face)
+            aw = dw + max(fw, 0.0) if iw >= 0 else 0.0
+            ae = de + max(-fe, 0.0) if ie >= 0 else 0.0
+            as_ = ds + max(fs, 0.0) if not south_bnd else 0.0
+            an = dn + max(-fn, 0.0) if not north_bnd else 0.0
+            a_tr = rho * eps_fo * vol * inv_dt
+            ap = aw + ae + as_ + an + a_sb + a_nb + a_tr + beta[i, j] * vol
+            b = a_tr * q_old[i, j] + src[i, j] * vol + eps_f * rho * g_a * vol
+            b += a_sb * qt_lo[i] + a_nb * qt_hi[i]
+            p_minus = p[iw, j] if iw >= 0 else p_lo
+            p_plus = p[ie, j] if ie >= 0 else p_hi
+            b += eps_f * ab * (p_minus - p_plus)
+            if scheme == VANLEER:
+                b -= _dc_a(q, i, j, fe, fw, iw, ie, na, per_a)
+                b -= _dc_b(q, i, j, fn, fs, nb, per_b)
+            ap_r = ap / alpha
+            b += (1.0 - alpha) * ap_r * q[i, j]
+            vals[r, 0] = ap_r
+            vals[r, 1] = -aw
+            vals[r, 2] = -ae
+            vals[r, 3] = -as_
+            vals[r, 4] = -an
+            rhs[r] = b
+            ap0[r] = ap
+            denom = ap_r - (aw + ae + as_ + an) if simplec else ap_r
+            d[r] = eps_f * ab / denom
+
+
+@njit(cache=True)
+def _eps_aface(eps, i, j, per_a):
+    """Void fraction on the a-face ``i`` of row ``j`` (one-sided at a non-periodic boundary)."""
+    na = eps.shape[0]
+    if per_a:
+        return 0.5 * (eps[(i - 1) % na, j] + eps[i % na, j])
+    if i == 0:
+        return eps[0, j]
+    if i == na:
+        return eps[na - 1, j]
+    return 0.5 * (eps[i - 1, j] + eps[i, j])
+
+
+@njit(cache=True)
+def _eps_bface(eps, ic, jf, per_b):
+    """Void fraction on the b-face ``jf`` of cell column ``ic`` (one-sided at a boundary)."""
+    nb = eps.shape[1]
+    if per_b:
+        return 0.5 * (eps[ic, (jf - 1) % nb] + eps[ic, jf % nb])
+    if jf == 0:
+        return eps[ic, 0]
+    if jf == nb:
+        return eps[ic, nb - 1]
+    return 0.5 * (eps[ic, jf - 1] + eps[ic, jf])
+
+
+@njit(cache=True)
+def _dc_a(q, i, j, fe, fw, iw, ie, na, per_a):
+    """Deferred-correction source along a: outward sum of F (q^TVD - q^UD)."""
+    out = 0.0
+    if ie >= 0:
+        # east face between q[i] and q[i+1]
+        if per_a:
+            ok_p, ok_n = True, True
+            qu, qc, qd, qn = q[(i - 1) % na, j], q[i, j], q[(i + 1) % na, j], q[(i + 2) % na, j]
+        else:
+            ok_p, ok_n = i - 1 >= 0, i + 2 <= na
+            qu = q[i - 1, j] if ok_p else 0.0
+            qn = q[i + 2, j] if ok_n else 0.0
+            qc, qd = q[i, j], q[i + 1, j]
+        out += fe * van_leer_excess(fe, qu, qc, qd, qn, ok_p, ok_n)
+    if iw >= 0:
+        # west face between q[i-1] and q[i]
+        if per_a:
+            ok_p, ok_n = True, True
+            qu, qc, qd, qn = q[(i - 2) % na, j], q[(i - 1) % na, j], q[i, j], q[(i + 1) % na, j]
+        else:
+            ok_p, ok_n = i - 2 >= 0, i + 1 <= na
+            qu = q[i - 2, j] if ok_p else 0.0
+            qn = q[i + 1, j] if ok_n else 0.0
+            qc, qd = q[i - 1, j], q[i, j]
+        out -= fw * van_leer_excess(fw, qu, qc, qd, qn, ok_p, ok_n)
+    return out
+
+
+@njit(cache=True)
+def _dc_b(q, i, j, fn, fs, nb, per_b):
+    """Deferred-correction source along b (upwind only next to a b-boundary)."""
+    out = 0.0
+    if per_b:
+        out += fn * van_leer_excess(fn, q[i, (j - 1) % nb], q[i, j], q[i, (j + 1) % nb],
+                                    q[i, (j + 2) % nb], True, True)
+        out -= fs * van_leer_excess(fs, q[i, (j - 2) % nb], q[i, (j - 1) % nb], q[i, j],
+                                    q[i, (j + 1) % nb], True, True)
+        return out
+    if j + 1 <= nb - 1:
+        ok_p, ok_n = j - 1 >= 0, j + 2 <= nb - 1
+        qu = q[i, j - 1] if ok_p else 0.0
+        qn = q[i, j + 2] if ok_n else 0.0
+        out += fn * van_leer_excess(fn, qu, q[i, j], q[i, j + 1], qn, ok_p, ok_n)
+    if j - 1 >= 0:
+        ok_p, ok_n = j - 2 >= 0, j + 1 <= nb - 1
+        qu = q[i, j - 2] if ok_p else 0.0
+        qn = q[i, j + 1] if ok_n else 0.0
+        out -= fs * van_leer_excess(fs, qu, q[i, j - 1], q[i, j], qn, ok_p, ok_n)
+    return out
+
+
+def stencil_columns(n1: int, n2: int, wrap1: int, wrap2: bool, tie_last: bool):
+    """Column index and validity of the 5-point slots ``[P, W, E, S, N]`` of each row.
+
+    Rows are ``r = i * n2 + j``. ``wrap1`` > 0 wraps direction 1 modulo ``wrap1``
+    (periodic); ``tie_last`` makes row ``i = n1 - 1`` a periodic twin coupled only to row
+    ``i = 0`` through its W slot. ``wrap2`` wraps direction 2.
+    """
+    i, j = np.meshgrid(np.arange(n1), np.arange(n2), indexing="ij")
+    i, j = i.ravel(), j.ravel()
+    cols = np.empty((i.size, 5), dtype=np.int64)
+    valid = np.ones((i.size, 5), dtype=bool)
+    cols[:, 0] = i * n2 + j
+    if wrap1:
+        iw, ie = (i - 1) % wrap1, (i + 1) % wrap1
+    else:
+        iw, ie = i - 1, i + 1
+        valid[:, 1] = i >= 1
+        valid[:, 2] = i <= n1 - 2
+    if wrap2:
+        js, jn = (j - 1) % n2, (j + 1) % n2
+    else:
+        js, jn = j - 1, j + 1
+        valid[:, 3] = j >= 1
+        valid[:, 4] = j <= n2 - 2
+    cols[:, 1] = iw * n2 + j
+    cols[:, 2] = ie * n2 + j
+    cols[:, 3] = i * n2 + js
+    cols[:, 4] = i * n2 + jn
+    if tie_last:
+        last = i == n1 - 1
+        cols[last, 1] = j[last]
+        valid[last, 2:] = False
+        valid[last, 1] = True
+    cols[~valid] = 0
+    return cols, valid

@@ -1,0 +1,96 @@
+"""Kernels against their pure-Python versions, the TVD bound, errors and helpers."""
+
+import math
+
+import numpy as np
+import pytest
+
+from cfddem.cfd import (
+    Boundaries,
+    DivergenceError,
+    Fluid,
+    GasSolver,
+    Grid,
+    NoSlipWall,
+    Periodic,
+    PressureOutlet,
+    SolverOptions,
+    VelocityInlet,
+)
+from cfddem.cfd.momentum import VANLEER, assemble_momentum, van_leer_excess
+
+
+def kernel_args(rng, per_a=False):
+    na, nb = 5, 4
+    bc = np.array([4, 4, 0, 0]) if per_a else np.array([2, 3, 0, 1])
+    q = rng.normal(size=(na + 1, nb))
+    if per_a:
+        q[-1] = q[0]
+    return (q, rng.normal(size=(na, nb + 1)), rng.normal(size=(na + 1, nb)),
+            rng.uniform(0.4, 1.0, (na, nb)), rng.uniform(0.4, 1.0, (na, nb)),
+            rng.normal(size=(na, nb)), bc, rng.normal(size=nb), rng.normal(size=nb),
+            rng.normal(size=na + 1), rng.normal(size=na + 1), 0.3, -0.2, 0.1, 0.2, 0.05,
+            1.2, 1.8e-2, 10.0, 0.7, -9.81, rng.uniform(0, 5, (na + 1, nb)),
+            rng.normal(size=(na + 1, nb)), VANLEER, True)
+
+
+@pytest.mark.parametrize("per_a", [False, True])
+def test_momentum_kernel_equals_py_func(per_a):
+    args = kernel_args(np.random.default_rng(3), per_a)
+    n = args[0].size
+    outs = [tuple(np.zeros((n, 5)) if k == 0 else np.zeros(n) for k in range(4))
+            for _ in range(2)]
+    assemble_momentum(*args, *outs[0])
+    assemble_momentum.py_func(*args, *outs[1])
+    for a, b in zip(*outs):
+        assert np.allclose(a, b, rtol=1e-13, atol=1e-15)
+
+
+def test_van_leer_face_value_is_bounded_and_second_order():
+    rng = np.random.default_rng(0)
+    for _ in range(1000):
+        qu, qc, qd, qn = rng.normal(size=4)
+        face = qc + van_leer_excess(1.0, qu, qc, qd, qn, True, True)
+        assert min(qc, qd) - 1e-12 <= face <= max(qc, qd) + 1e-12
+    # smooth linear data: the limiter gives the exact midpoint (psi(1) = 1)
+    assert van_leer_excess(1.0, 1.0, 2.0, 3.0, 4.0, True, True) == pytest.approx(0.5)
+    assert van_leer_excess(-1.0, 1.0, 2.0, 3.0, 4.0, True, True) == pytest.approx(-0.5)
+    assert van_leer_excess(1.0, 1.0, 2.0, 3.0, 4.0, False, True) == 0.0
+
+
+def test_divergence_names_equation_location_and_settings():
+    grid = Grid(16, 16, 1.0, 1.0)
+    bcs = Boundaries(NoSlipWall(), NoSlipWall(), NoSlipWall(), NoSlipWall(velocity=1.0))
+    s = GasSolver(grid, Fluid(1.0, 0.01), bcs, SolverOptions(alpha_u=1.0, alpha_p=1.0))
+    with pytest.raises(DivergenceError) as err:
+        s.step(math.inf)
+    msg = str(err.value)
+    assert "diverged" in msg and "(i, j) = (" in msg
+    assert any(eq in msg for eq in ("u-momentum", "v-momentum", "continuity"))
+    assert "alpha_u" in msg and "alpha_p" in msg and "dt" in msg
+
+
+def test_non_finite_input_is_refused():
+    grid = Grid(4, 4, 1.0, 1.0)
+    bcs = Boundaries(NoSlipWall(), NoSlipWall(), NoSlipWall(), NoSlipWall(velocity=1.0))
+    s = GasSolver(grid, Fluid(), bcs)
+    beta = np.zeros((5, 4))
+    beta[2, 1] = np.nan
+    with pytest.raises(ValueError, match="beta_u"):
+        s.step(1e-3, beta_u=beta)
+
+
+def test_periodic_pair_and_ramp_and_helpers():
+    with pytest.raises(ValueError, match="Periodic"):
+        Boundaries(Periodic(), NoSlipWall(), NoSlipWall(), NoSlipWall())
+    inlet = VelocityInlet(2.0, ramp_time=0.1)
+    assert inlet.speed(0.05, np.zeros(3)) == pytest.approx(1.0)
+    grid = Grid(6, 8, 0.06, 0.08)
+    bcs = Boundaries(NoSlipWall(), NoSlipWall(), inlet, PressureOutlet(0.0))
+    s = GasSolver(grid, Fluid(), bcs)
+    s.step(0.05)
+    assert np.allclose(s.v[:, 0], 1.0)
+    uc, vc = s.cell_velocity()
+    assert uc.shape == vc.shape == (6, 8)
+    gx, gy = s.pressure_gradient()
+    assert gx.shape == (7, 8) and gy.shape == (6, 9)
