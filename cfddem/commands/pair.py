@@ -8,7 +8,6 @@ command and ``cases/*/case.toml`` share one validator; errors name the option.
 from __future__ import annotations
 
 import json
-import math
 
 from ..config.keys import ConfigError, resolve
 from ..pair import scene
@@ -71,6 +70,8 @@ def _option_names(text: str) -> str:
 
 
 def _fmt(x) -> str:
+    if x is None:
+        return "none"
     return f"{x:.6g}" if isinstance(x, float) else str(x)
 
 
@@ -81,7 +82,7 @@ def main(args) -> int:
     except ConfigError as exc:
         raise ConfigError(_option_names(str(exc))) from None
     if args.json:
-        print(json.dumps(summary, indent=1, default=lambda o: None if o is None else str(o)))
+        print(json.dumps(summary, indent=1, allow_nan=False))
         return 0
     ex, reg, inp = summary["exact"], summary["regime"], summary["inputs"]
     print(f"pair: {inp['material']} in {inp['fluid']}, r1 = {_fmt(inp['r1'])} m, r2 = "
@@ -105,6 +106,6 @@ def main(args) -> int:
         e_diff = paper["e"] - ex["e"]
         print(f"paper closed form (eqs. 22-28): St_c* = {_fmt(paper['st_c'])}, St_e* = "
               f"{_fmt(paper['st_e'])}, e = {_fmt(paper['e'])} (paper - exact = {e_diff:+.3g})")
-    if summary["fig9_force_ratio"] is not None and not math.isnan(summary["fig9_force_ratio"]):
+    if summary["fig9_force_ratio"] is not None:
         print(f"F_L(h_min) / F_L(h0) on approach = {_fmt(summary['fig9_force_ratio'])}")
     return 0

@@ -173,10 +173,23 @@ def evaluate(config: dict, path: bool = False) -> dict:
         "paper_closed_form": paper,
         "fig9_force_ratio": stages[0]["f_lub"][-1] / stages[0]["f_lub"][0]
         if result.contact else None,
+        "notes": "None marks a value that does not exist (no collapse distance without "
+                 "attraction; St_e* and v_e* for e_c = 0; h_stop of an escaped pair)",
     }
     if path:
         summary["path"] = stages
-    return summary
+    return _finite_or_none(summary)
+
+
+def _finite_or_none(obj):
+    """Replace non-finite floats (nan, inf) by None so the summary is strict JSON."""
+    if isinstance(obj, dict):
+        return {k: _finite_or_none(v) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [_finite_or_none(v) for v in obj]
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
 
 
 def describe(config: dict) -> list[str]:
@@ -234,7 +247,7 @@ def run(case_dir, config: dict, out_dir) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     summary = evaluate(config, path=True)
     with open(out / "pair.json", "w") as fh:
-        json.dump({"config": config, "summary": summary}, fh, indent=1, default=str)
+        json.dump({"config": config, "summary": summary}, fh, indent=1, allow_nan=False)
     if config["output"]["figure"]:
         write_figure(summary, out / "pair_fig9.png")
     ex = summary["exact"]

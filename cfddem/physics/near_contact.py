@@ -56,9 +56,17 @@ one value of 6 l0 / a_cut; ``numerical`` tables for one shape (r1/a_cut, r2/a_cu
 The kernels take ``l0`` from their arguments for closed-form laws and ignore it for tabulated
 laws (the table's own 6 l0/a_cut is used).
 
-Regimes (Sec. 2.2): Case 1 (h_min > l0): ``k1``; Case 2 (Z0 < h_min < l0): ``slip_k2``;
-Case 3 (h_min ~ Z0, A > 0): ``slip_k15`` + van der Waals (eq. 17). See
-:mod:`cfddem.physics.regime` for the selection and its reasons.
+Regimes (Sec. 2.2): Case 1 (continuum, h_min >= 10 l0): ``k1``; Case 2 (slip, h_min < 10 l0):
+``slip_k2``; Case 3 (A > 0 and the collapse distance >= h_min): ``slip_k15`` + van der Waals
+(eq. 17). ``paper_law_id(case)`` returns the id; :func:`cfddem.physics.regime.select_regime`
+picks the case and says why.
+
+Other point functions: ``lub_ghat``/``lub_big_g`` (dimensionless g and its antiderivative in
+x = h/a_cut), ``k1_factor``, ``k2_factor``, ``vdw_energy``, ``slip_limit_resistance`` (eq. 15).
+Typical use in a pair kernel: the force ``-lub_resistance(law, max(h, h_min), r_eff, r_cut, mu,
+l0, table) * v_n`` along the normal for h < h_on; or, to take a stiff step exactly, reduce the
+magnitude of the relative normal speed by ``abs(lub_impulse(law, h_old, h_new, ...)) / m_eff``
+when the gap moves from h_old to h_new (if that exceeds the speed, the pair stops in between).
 """
 
 from __future__ import annotations
@@ -104,6 +112,14 @@ LAW_EQUATIONS = {
 
 PAPER_LAW = {1: "k1", 2: "slip_k2", 3: "slip_k15"}
 """The paper's lubrication law for Case 1, 2 and 3 (Sec. 2.2)."""
+
+
+def paper_law_id(case: int) -> int:
+    """Law id of the paper's model for regime ``case`` (1, 2 or 3); Case 3 also needs
+    ``vdw_force``. The case itself comes from ``cfddem.physics.regime.select_regime``."""
+    if case not in PAPER_LAW:
+        raise ValueError(f"case = {case!r}: allowed: 1, 2, 3")
+    return LAW_IDS[PAPER_LAW[case]]
 
 TABULATED = (LAW_K1, LAW_SLIP_K2, LAW_NUMERICAL)
 """Law ids whose impulse (and, for ``numerical``, resistance) come from a table."""
