@@ -18,7 +18,8 @@ magnitude [N] (>= 0), pulling the surfaces together.
 
 Range. No cut-off in h is applied here: the caller applies the laws in the lubrication area
 h_min <= h < h_on (the paper uses h_on = h0 = R). Gaps are floored at ``Z0`` = 4e-10 m
-(minimum molecular distance): the caller should keep h >= h_min >= Z0 and flag smaller gaps.
+(minimum molecular distance): g is held at g(Z0) below Z0 and the impulse gains nothing there;
+the caller should keep h >= h_min >= Z0 and flag smaller gaps.
 
 Laws (``LAW_IDS``; the paper's model per regime is ``PAPER_LAW``)
 -----------------------------------------------------------------

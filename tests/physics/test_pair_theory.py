@@ -173,3 +173,16 @@ def test_collapse_on_path_is_where_vdw_equals_lubrication():
     v_c = v0 - model.impulse(R, h_c) / model.m_eff
     assert model.vdw_at(h_c) == pytest.approx(model.resistance_at(h_c) * v_c, rel=1e-8)
     assert h_c > pt.collapse_distance(model, v0, Z0, R)  # the slower pair collapses earlier
+
+
+def test_geometry_kernels_equal_py_func():
+    from cfddem.physics import pair_geometry as pg
+
+    for r1, r2 in ((R, R), (R, 3 * R), (R, math.inf)):
+        for f in (pg.reduced_radius, pg.reduced_mass, pg.cut_radius):
+            assert f(r1, r2) == f.py_func(r1, r2)
+        assert pg.cut_gap(r1, R) == pg.cut_gap.py_func(r1, R)
+        assert pg.exact_gap(1e-7, 0.3 * R, r1, r2) == pg.exact_gap.py_func(1e-7, 0.3 * R, r1, r2)
+    # eq. (8) for identical spheres, written without cancellation
+    assert pg.exact_gap(1e-7, 0.3 * R, R, R) == pytest.approx(
+        1e-7 + 2 * R - 2 * math.sqrt(R ** 2 - (0.3 * R) ** 2), rel=1e-12)
