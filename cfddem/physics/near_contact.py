@@ -31,7 +31,7 @@ Laws (``LAW_IDS``; the paper's model per regime is ``PAPER_LAW``)
 - ``k1``: eq. (10) x eq. (11), K1 = 1.041 - 0.281 lg x - 0.035 lg^2 x, x = h/a_cut. The fit is
   stated for 0.01 < x < 1; outside it x is clamped to [0.01, 1] (K1 held at 1.463 below and
   1.041 above: the quadratic is not extrapolated, it would turn over near x = 1e-4 and go
-  negative near x = 3e-10). Case 1 model of the paper.
+  negative near x = 1.6e-11). Case 1 model of the paper.
 - ``slip``: eq. (14), Maxwell slip (eq. 12) with the paraboloid gap, K2 = 1:
   g = 12 pi mu r_eff^2 / (6 l0)^2 [(h + 6l0) ln(1 + 6l0/h) - (h + a_cut + 6l0) ln(1 +
   6l0/(h + a_cut))]; tends to ``paraboloid_r`` as l0 -> 0 (used exactly for 6 l0 < 1e-7 a_cut).
@@ -254,6 +254,8 @@ def lub_big_g(law, x, lam, table):
 @njit(cache=True)
 def lub_resistance(law, h, r_eff, r_cut, mu, l0, table):
     """Lubrication resistance g(h) [N s/m], F_L = -g v_n (opposes the relative normal velocity).
+
+    An unknown law id gives 0: validate names and ids in Python (``law_id``).
 
     Parameters
     ----------

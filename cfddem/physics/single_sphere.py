@@ -68,7 +68,7 @@ def terminal_velocity(d: float, rho_p: float, rho_f: float, mu: float,
             - (rho_p - rho_f) * g * d
 
     hi = u_stokes
-    while residual(hi) < 0.0:  # Stokes drag is a lower bound for these laws: u_t <= u_stokes
+    while residual(hi) < 0.0:  # Dallavalle drags less than Stokes at small Re: widen
         hi *= 2.0
     return brentq(residual, 1e-12 * u_stokes, hi, xtol=1e-15, rtol=1e-13)
 
