@@ -1,0 +1,58 @@
+"""Failure flags set by kernels (which raise nothing) and turned into errors in Python.
+
+``flags`` is an int64 array ``[code, particle, partner, step]`` and ``fvals`` a float64 array
+``[value]``; the first failure seen wins (parallel iterations may race to write a *valid*
+failing particle; which of several simultaneous failures is reported is unspecified).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+FLAG_OK = 0
+FLAG_NAN = 1
+FLAG_OVERLAP = 2
+FLAG_LEFT_DOMAIN = 3
+
+
+class DEMFailure(RuntimeError):
+    """The DEM stopped: the message names the particle, the step and the setting to change."""
+
+
+def new_flags() -> tuple[np.ndarray, np.ndarray]:
+    return np.zeros(4, dtype=np.int64), np.zeros(1)
+
+
+@njit(cache=True)
+def raise_flag(flags, fvals, code, i, j, value):
+    """Record a failure (code, particle i, partner j: >= 0 particle, -2-k wall k, -1 none)."""
+    if flags[0] == FLAG_OK:
+        flags[0] = code
+        flags[1] = i
+        flags[2] = j
+        fvals[0] = value
+
+
+def check_flags(flags, fvals, pid, step: int, dt: float, max_overlap: float) -> None:
+    """Raise :class:`DEMFailure` if a kernel set a flag; ``pid`` maps storage rows to ids."""
+    code = int(flags[0])
+    if code == FLAG_OK:
+        return
+    i = int(pid[flags[1]])
+    j = int(flags[2])
+    partner = f"particle {int(pid[j])}" if j >= 0 else (f"wall {-2 - j}" if j <= -2 else "")
+    where = f"particle {i}" + (f" (with {partner})" if partner else "") + f" at step {step}"
+    if code == FLAG_NAN:
+        msg = (f"non-finite force on {where}; reduce the time step dem.dt (now {dt:.3g} s) "
+               "or check the material constants")
+    elif code == FLAG_OVERLAP:
+        msg = (f"overlap {fvals[0]:.3g} x radius exceeds dem.max_overlap = {max_overlap:g} on "
+               f"{where}; reduce dem.dt (now {dt:.3g} s), raise the stiffness (young) or the "
+               "allowed dem.max_overlap")
+    elif code == FLAG_LEFT_DOMAIN:
+        msg = (f"{where} left the domain (through a wall or the box); reduce dem.dt "
+               f"(now {dt:.3g} s) or enlarge the domain box")
+    else:
+        msg = f"unknown DEM failure code {code} on {where}"
+    raise DEMFailure(msg)

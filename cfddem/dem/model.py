@@ -1,0 +1,202 @@
+"""The contact sub-model chain, built once in Python: names -> integer ids + float64 constants.
+
+Kinds and their choices (each with a ``none`` where it makes sense):
+
+- normal: ``hertz`` (LIGGGHTS ``model hertz``), ``linear`` (spring-dashpot);
+- tangential: ``history`` (spring with Coulomb limit), ``none``;
+- rolling: ``none``, ``cdt`` (constant directional torque);
+- near_contact: ``None`` or a :class:`NearContact` (lubrication law, slip through the mean free
+  path, van der Waals, h_min, h0, integration scheme, event record).
+
+Incompatible choices are refused here with a message naming both.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..physics.constants import Z0
+from ..physics.contact import NORMAL_IDS, ROLLING_IDS, TANGENTIAL_IDS, pair_params
+from ..physics.near_contact import LAW_IDS, LAW_K1, LAW_NONE, TABULATED, law_table
+from .kernels import (
+    M_LAW,
+    M_NEAR,
+    M_NORMAL,
+    M_RECORD,
+    M_ROLLING,
+    M_SCHEME,
+    M_TANGENTIAL,
+    N_MODEL_IDS,
+)
+from .near import SCHEME_IDS, near_params
+
+
+@dataclass(frozen=True)
+class SolidMaterial:
+    """Elastic constants of a particle (or wall) material: Young's modulus [Pa], Poisson [-]."""
+
+    young: float
+    poisson: float
+
+
+@dataclass(frozen=True)
+class NearContact:
+    """Near-contact sub-model settings (SI units).
+
+    Attributes
+    ----------
+    law : str
+        Lubrication law name from :data:`cfddem.physics.near_contact.LAW_IDS`.
+    mu : float
+        Fluid viscosity [Pa s].
+    h_min : float
+        Roughness-set minimum gap [m]; the solid contact engages at h = h_min.
+    l0 : float
+        Mean free path [m] (slip laws; 0 = continuum).
+    hamaker : float
+        Hamaker constant [J]; 0 = no van der Waals.
+    z0 : float
+        Minimum molecular distance [m] (vdW floor).
+    h0_over_r : float
+        Lubrication cut-off h0 in units of r_cut = min(R1, R2) (1: h0 = R, the paper's choice;
+        a sphere and a wall: R).
+    scheme : str
+        Time integration of the lubrication force: ``path`` (default), ``exponential``,
+        ``explicit`` (see :mod:`cfddem.dem.near`).
+    record : bool
+        Record each pair's passage through the lubrication area (entry/exit velocity, touch).
+    """
+
+    law: str
+    mu: float
+    h_min: float
+    l0: float = 0.0
+    hamaker: float = 0.0
+    z0: float = Z0
+    h0_over_r: float = 1.0
+    scheme: str = "path"
+    record: bool = False
+
+
+class ContactModel:
+    """Sub-model chain and its per-material-pair constants.
+
+    Parameters
+    ----------
+    materials : list of SolidMaterial
+        Material table; particles refer to rows by ``ParticleState.mat``.
+    restitution, friction, rolling_friction : float or (n_mat, n_mat) array
+        Normal restitution e (0 < e <= 1), Coulomb friction and rolling friction per pair.
+    normal, tangential, rolling : str
+        Sub-model names (module docstring).
+    kn_linear : float
+        Normal stiffness of ``linear`` [N/m] (required > 0 for it).
+    kt_ratio : float
+        k_t / k_n of ``linear`` [-].
+    wall_material : int
+        Material row of the walls.
+    near_contact : NearContact or None
+        Near-contact sub-model (None: dry).
+    """
+
+    def __init__(self, materials, restitution, friction, rolling_friction=0.0, normal="hertz",
+                 tangential="history", rolling="none", kn_linear=0.0, kt_ratio=2.0 / 7.0,
+                 wall_material=0, near_contact: NearContact | None = None):
+        for kind, name, table in (("normal", normal, NORMAL_IDS),
+                                  ("tangential", tangential, TANGENTIAL_IDS),
+                                  ("rolling", rolling, ROLLING_IDS)):
+            if name not in table:
+                raise ValueError(f"{kind} = {name!r}: unknown; allowed: " + ", ".join(table))
+        if normal == "linear" and not kn_linear > 0.0:
+            raise ValueError(f"normal = 'linear' needs kn_linear > 0 (got {kn_linear!r})")
+        if normal == "hertz" and kn_linear:
+            raise ValueError("kn_linear is a parameter of normal = 'linear', not 'hertz'")
+        n_mat = len(materials)
+        e = np.broadcast_to(np.asarray(restitution, dtype=float), (n_mat, n_mat))
+        mu = np.broadcast_to(np.asarray(friction, dtype=float), (n_mat, n_mat))
+        mur = np.broadcast_to(np.asarray(rolling_friction, dtype=float), (n_mat, n_mat))
+        if rolling == "cdt" and not np.all(mur > 0.0):
+            raise ValueError("rolling = 'cdt' needs rolling_friction > 0 for every pair")
+        if rolling == "none" and np.any(mur != 0.0):
+            raise ValueError("rolling_friction > 0 needs rolling = 'cdt' (it is 'none')")
+        if not 0 <= wall_material < n_mat:
+            raise ValueError(f"wall_material = {wall_material}: allowed 0..{n_mat - 1}")
+        self.materials = list(materials)
+        self.n_mat = n_mat
+        self.names = {"normal": normal, "tangential": tangential, "rolling": rolling}
+        self.wall_material = int(wall_material)
+        self.pp = np.zeros((n_mat * n_mat, 0))
+        rows = []
+        for a in range(n_mat):
+            for b in range(n_mat):
+                ma, mb = materials[a], materials[b]
+                rows.append(pair_params(ma.young, ma.poisson, mb.young, mb.poisson, e[a, b],
+                                        mu[a, b], mur[a, b], kn_linear, kt_ratio))
+        self.pp = np.ascontiguousarray(np.array(rows))
+        self.ids = np.zeros(N_MODEL_IDS, dtype=np.int64)
+        self.ids[M_NORMAL] = NORMAL_IDS[normal]
+        self.ids[M_TANGENTIAL] = TANGENTIAL_IDS[tangential]
+        self.ids[M_ROLLING] = ROLLING_IDS[rolling]
+        self.near = near_contact
+        self.ncp = near_params(0.0, 1.0, 0.0, 0.0, 0.0, Z0)
+        if near_contact is not None:
+            nc = near_contact
+            if nc.law not in LAW_IDS:
+                raise ValueError(f"near_contact.law = {nc.law!r}: unknown; allowed: "
+                                 + ", ".join(LAW_IDS))
+            if nc.scheme not in SCHEME_IDS:
+                raise ValueError(f"near_contact.scheme = {nc.scheme!r}: unknown; allowed: "
+                                 + ", ".join(SCHEME_IDS))
+            if nc.hamaker > 0.0 and nc.h_min < nc.z0:
+                raise ValueError(f"near_contact.h_min = {nc.h_min:g} m is below z0 = "
+                                 f"{nc.z0:g} m, where van der Waals is floored")
+            if LAW_IDS[nc.law] != LAW_NONE and nc.mu <= 0.0:
+                raise ValueError(f"near_contact.law = {nc.law!r} needs mu > 0")
+            if nc.h_min < 0.0 or nc.h0_over_r <= 0.0:
+                raise ValueError("near_contact: h_min >= 0 and h0_over_r > 0 required")
+            self.ids[M_NEAR] = 1
+            self.ids[M_LAW] = LAW_IDS[nc.law]
+            self.ids[M_SCHEME] = SCHEME_IDS[nc.scheme]
+            self.ids[M_RECORD] = int(bool(nc.record))
+            self.ncp = near_params(nc.h_min, nc.h0_over_r, nc.mu, nc.l0, nc.hamaker, nc.z0)
+
+    def law_tables(self, radius: np.ndarray) -> np.ndarray:
+        """(2, L) tables of the lubrication law: row 0 particle pairs, row 1 particle-wall.
+
+        Tabulated laws other than ``k1`` hold for one geometry, so they need monodisperse
+        particles; refused otherwise."""
+        if self.near is None or LAW_IDS[self.near.law] not in TABULATED:
+            return np.zeros((2, 1))
+        r = float(np.max(radius))
+        lid = LAW_IDS[self.near.law]
+        if lid != LAW_K1 and not np.allclose(radius, r, rtol=1e-12):
+            raise ValueError(f"near_contact.law = {self.near.law!r} is tabulated for one "
+                             "geometry and needs monodisperse particles; use a closed-form "
+                             "law (e.g. 'slip_k15', 'paraboloid_r') or 'k1'")
+        pair = law_table(lid, r, r, self.near.l0)
+        wall = law_table(lid, r, math.inf, self.near.l0)
+        out = np.zeros((2, max(pair.size, wall.size)))
+        out[0, :pair.size] = pair
+        out[1, :wall.size] = wall
+        return out
+
+    def reach(self, r_max: float) -> float:
+        """Largest interaction gap over pairs of radius <= r_max [m] (0 when dry)."""
+        if self.near is None:
+            return 0.0
+        return max(self.near.h0_over_r * r_max, self.near.h_min)  # h0 = f r_cut, r_cut <= r_max
+
+    def describe(self) -> list[str]:
+        """One line per sub-model."""
+        lines = [f"{k}: {v}" for k, v in self.names.items()]
+        if self.near is None:
+            lines.append("near_contact: none (dry)")
+        else:
+            nc = self.near
+            lines.append(f"near_contact: law {nc.law}, mu {nc.mu:g} Pa s, l0 {nc.l0:g} m, "
+                         f"A {nc.hamaker:g} J, h_min {nc.h_min:g} m, h0 {nc.h0_over_r:g} "
+                         f"r_cut, scheme {nc.scheme}")
+        return lines

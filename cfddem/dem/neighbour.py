@@ -1,0 +1,225 @@
+"""Neighbour search: cell lists and a half Verlet list (pairs i < j within reach + skin).
+
+The list is CSR (``start[i] .. start[i+1]`` index ``nbr`` and the per-slot contact history).
+History belongs to the contact: at a rebuild each new slot (i, j) copies the history of the
+old slot holding the same pair, found through the permutation that cell sorting applied
+(``perm[k]`` = old row of new row k), so it survives both rebuilds and re-sorting.
+A reverse index (slots where a particle is j) lets forces be gathered without races.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+
+@njit(cache=True)
+def cell_sort(x, lo, cell, dims):
+    """Counting sort of particles by cell (``cell``: (3,) widths): (order, cell_start, cid).
+
+    ``order`` lists particle rows cell by cell (x fastest), ``cell_start`` (n_cells + 1) the
+    CSR offsets, ``cid`` each particle's cell. Points outside the grid go to its edge cells."""
+    n = x.shape[0]
+    nx, ny, nz = dims[0], dims[1], dims[2]
+    n_cells = nx * ny * nz
+    cid = np.empty(n, dtype=np.int64)
+    counts = np.zeros(n_cells + 1, dtype=np.int64)
+    for i in range(n):
+        cx = min(max(int((x[i, 0] - lo[0]) / cell[0]), 0), nx - 1)
+        cy = min(max(int((x[i, 1] - lo[1]) / cell[1]), 0), ny - 1)
+        cz = min(max(int((x[i, 2] - lo[2]) / cell[2]), 0), nz - 1)
+        c = cx + nx * (cy + ny * cz)
+        cid[i] = c
+        counts[c + 1] += 1
+    for c in range(n_cells):
+        counts[c + 1] += counts[c]
+    cell_start = counts.copy()
+    order = np.empty(n, dtype=np.int64)
+    fill = counts[:n_cells].copy()
+    for i in range(n):
+        c = cid[i]
+        order[fill[c]] = i
+        fill[c] += 1
+    return order, cell_start, cid
+
+
+@njit(cache=True)
+def _cell_range(c, n):
+    return max(c - 1, 0), min(c + 2, n)
+
+
+@njit(cache=True, parallel=True)
+def count_pairs(x, radius, extra, cid, order, cell_start, dims, counts):
+    """counts[i] = number of j > i with |x_i - x_j| < r_i + r_j + extra."""
+    n = x.shape[0]
+    nx, ny = dims[0], dims[1]
+    for i in prange(n):
+        c = cid[i]
+        cx = c % nx
+        cy = (c // nx) % ny
+        cz = c // (nx * ny)
+        k = 0
+        x0, x1 = _cell_range(cx, nx)
+        y0, y1 = _cell_range(cy, ny)
+        z0, z1 = _cell_range(cz, dims[2])
+        for zz in range(z0, z1):
+            for yy in range(y0, y1):
+                for xx in range(x0, x1):
+                    cc = xx + nx * (yy + ny * zz)
+                    for q in range(cell_start[cc], cell_start[cc + 1]):
+                        j = order[q]
+                        if j <= i:
+                            continue
+                        lim = radius[i] + radius[j] + extra
+                        dx = x[i, 0] - x[j, 0]
+                        dy = x[i, 1] - x[j, 1]
+                        dz = x[i, 2] - x[j, 2]
+                        if dx * dx + dy * dy + dz * dz < lim * lim:
+                            k += 1
+        counts[i] = k
+
+
+@njit(cache=True, parallel=True)
+def fill_pairs(x, radius, extra, cid, order, cell_start, dims, start, nbr, hist, perm,
+               old_start, old_nbr, old_hist):
+    """Fill the half list (sorted by j within each i) and carry the history over."""
+    n = x.shape[0]
+    nx, ny = dims[0], dims[1]
+    nh = hist.shape[1]
+    for i in prange(n):
+        c = cid[i]
+        cx = c % nx
+        cy = (c // nx) % ny
+        cz = c // (nx * ny)
+        s = start[i]
+        x0, x1 = _cell_range(cx, nx)
+        y0, y1 = _cell_range(cy, ny)
+        z0, z1 = _cell_range(cz, dims[2])
+        for zz in range(z0, z1):
+            for yy in range(y0, y1):
+                for xx in range(x0, x1):
+                    cc = xx + nx * (yy + ny * zz)
+                    for q in range(cell_start[cc], cell_start[cc + 1]):
+                        j = order[q]
+                        if j <= i:
+                            continue
+                        lim = radius[i] + radius[j] + extra
+                        dx = x[i, 0] - x[j, 0]
+                        dy = x[i, 1] - x[j, 1]
+                        dz = x[i, 2] - x[j, 2]
+                        if dx * dx + dy * dy + dz * dz < lim * lim:
+                            nbr[s] = j
+                            s += 1
+        # insertion sort by j (short lists): memory-order access in the force loop
+        for a in range(start[i] + 1, s):
+            v = nbr[a]
+            b = a - 1
+            while b >= start[i] and nbr[b] > v:
+                nbr[b + 1] = nbr[b]
+                b -= 1
+            nbr[b + 1] = v
+        # carry the contact history of the same pair over from the old list
+        for a in range(start[i], s):
+            pi = perm[i]
+            pj = perm[nbr[a]]
+            lo = min(pi, pj)
+            hi = max(pi, pj)
+            found = -1
+            if lo < old_start.shape[0] - 1:
+                for b in range(old_start[lo], old_start[lo + 1]):
+                    if old_nbr[b] == hi:
+                        found = b
+                        break
+            if found >= 0:
+                for k in range(nh):
+                    hist[a, k] = old_hist[found, k]
+            else:
+                for k in range(nh):
+                    hist[a, k] = 0.0
+
+
+@njit(cache=True)
+def reverse_index(n, start, nbr):
+    """CSR of the slots where each particle is the partner j: (rev_start, rev_slot)."""
+    m = nbr.shape[0]
+    rev_start = np.zeros(n + 1, dtype=np.int64)
+    for s in range(m):
+        rev_start[nbr[s] + 1] += 1
+    for i in range(n):
+        rev_start[i + 1] += rev_start[i]
+    fill = rev_start[:n].copy()
+    rev_slot = np.empty(m, dtype=np.int64)
+    for i in range(n):
+        for s in range(start[i], start[i + 1]):
+            j = nbr[s]
+            rev_slot[fill[j]] = s
+            fill[j] += 1
+    return rev_start, rev_slot
+
+
+class NeighbourList:
+    """Half Verlet list with skin over a cell grid covering the box [lo, hi].
+
+    Parameters
+    ----------
+    lo, hi : (3,) float64
+        Box corners [m] (the grid covers it; particles outside go to edge cells).
+    reach : float
+        Largest gap at which any pair interacts [m] (0 dry; h0 with near-contact on).
+    skin : float
+        Verlet skin [m]; the list is rebuilt when a particle moved more than skin/2.
+    r_max : float
+        Largest particle radius [m] (sets the cell size 2 r_max + reach + skin).
+    n_hist : int
+        Contact-history floats per slot.
+    """
+
+    def __init__(self, lo, hi, reach, skin, r_max, n_hist):
+        self.lo = np.asarray(lo, dtype=np.float64)
+        self.hi = np.asarray(hi, dtype=np.float64)
+        self.extra = float(reach + skin)
+        self.skin = float(skin)
+        width = 2.0 * r_max + self.extra
+        span = np.maximum(self.hi - self.lo, width)
+        self.dims = np.array([max(1, math.floor(s / width)) for s in span],
+                             dtype=np.int64)
+        # cells at least `width` wide: a 27-cell stencil holds every pair within reach
+        self.cell = span / self.dims
+        self.n_hist = n_hist
+        self.start = np.zeros(1, dtype=np.int64)
+        self.nbr = np.zeros(0, dtype=np.int64)
+        self.hist = np.zeros((0, n_hist))
+        self.rev_start = np.zeros(1, dtype=np.int64)
+        self.rev_slot = np.zeros(0, dtype=np.int64)
+        self.builds = 0
+
+    def sort_order(self, x) -> np.ndarray:
+        """Permutation that orders particles by cell (new row k = old row order[k])."""
+        order, _, _ = cell_sort(x, self.lo, self.cell, self.dims)
+        return order
+
+    def build(self, x, radius, perm=None) -> None:
+        """Rebuild for positions ``x``; ``perm`` maps new rows to the rows of the last build
+        (identity if None) so that each pair keeps its contact history."""
+        n = x.shape[0]
+        if perm is None:
+            perm = np.arange(n, dtype=np.int64)
+        order, cell_start, cid = cell_sort(x, self.lo, self.cell, self.dims)
+        counts = np.zeros(n, dtype=np.int64)
+        count_pairs(x, radius, self.extra, cid, order, cell_start, self.dims, counts)
+        start = np.zeros(n + 1, dtype=np.int64)
+        np.cumsum(counts, out=start[1:])
+        m = int(start[-1])
+        nbr = np.empty(m, dtype=np.int64)
+        hist = np.empty((m, self.n_hist))
+        fill_pairs(x, radius, self.extra, cid, order, cell_start, self.dims, start, nbr, hist,
+                   perm, self.start, self.nbr, self.hist)
+        self.start, self.nbr, self.hist = start, nbr, hist
+        self.rev_start, self.rev_slot = reverse_index(n, start, nbr)
+        self.builds += 1
+
+    @property
+    def n_slots(self) -> int:
+        return self.nbr.shape[0]

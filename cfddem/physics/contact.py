@@ -1,0 +1,167 @@
+"""Dry contact sub-models as numba point functions (one contact, scalars in, scalars out).
+
+The normal and tangential laws follow LIGGGHTS 3.8 ``pair_style gran model hertz tangential
+history`` (doc page ``gran_model_hertz``, source ``normal_model_hertz.h`` and
+``tangential_model_history.h``) so that cfddem and LIGGGHTS can be compared like for like:
+
+    1/Y* = (1 - nu1^2)/Y1 + (1 - nu2^2)/Y2
+    1/G* = 2 (2 - nu1)(1 + nu1)/Y1 + 2 (2 - nu2)(1 + nu2)/Y2
+    S_n = 2 Y* sqrt(R* delta),  S_t = 8 G* sqrt(R* delta)
+    k_n = 4/3 Y* sqrt(R* delta),  k_t = S_t
+    gamma_n = -2 sqrt(5/6) beta sqrt(S_n m*),  gamma_t = -2 sqrt(5/6) beta sqrt(S_t m*)
+    beta = ln(e) / sqrt(ln(e)^2 + pi^2)
+
+with R*, m* the reduced radius and mass (a wall: R* = R, m* = m). The normal force is
+``k_n delta - gamma_n v_n`` (``v_n`` = relative normal velocity, negative when approaching);
+as in LIGGGHTS (``limitForce off``) it is not clipped at zero.
+
+The linear spring-dashpot uses constant k_n and the damping that gives restitution e for a
+linear oscillator (e.g. Schwager & Poeschel 2007, Granular Matter 9, 465):
+gamma_n = 2 sqrt(m* k_n) (-ln e) / sqrt(pi^2 + ln(e)^2), k_t = ratio x k_n.
+
+Coulomb limit: the tangential force (spring + dashpot) is capped at ``mu |F_n|`` and the
+spring elongation is reset to the capped force (LAMMPS ``pair granular`` ``mindlin``
+convention). LIGGGHTS caps the spring part only and adds the dashpot when not sliding, which
+can exceed ``mu |F_n|`` by the dashpot force; cfddem enforces ``|f_t| <= mu |f_n|`` exactly.
+
+Rolling resistance: constant directional torque (LIGGGHTS ``rolling_friction cdt``,
+Ai et al. 2011, Powder Technol. 206, 269): ``M_r = -mu_r k_n delta R* w_rel/|w_rel|``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+SQRT_5_6 = math.sqrt(5.0 / 6.0)
+
+NORMAL_IDS = {"hertz": 0, "linear": 1}
+TANGENTIAL_IDS = {"none": 0, "history": 1}
+ROLLING_IDS = {"none": 0, "cdt": 1}
+
+# Columns of the per-material-pair parameter row (float64), derived once in Python.
+P_YEFF = 0      # Y* [Pa]
+P_GEFF = 1      # G* [Pa]
+P_BETA = 2      # -beta (>= 0) for Hertz damping [-]
+P_MU = 3        # Coulomb friction coefficient [-]
+P_MU_ROLL = 4   # rolling friction coefficient [-]
+P_KN_LIN = 5    # linear normal stiffness [N/m]
+P_KT_RATIO = 6  # linear tangential / normal stiffness [-]
+P_DAMP_LIN = 7  # linear damping factor (-ln e)/sqrt(pi^2 + ln^2 e) [-]
+P_E = 8         # prescribed normal restitution [-]
+N_PARAMS = 9
+
+
+def beta_from_restitution(e: float) -> float:
+    """LIGGGHTS ``beta = ln(e) / sqrt(ln(e)^2 + pi^2)`` (gran_model_hertz doc); e in (0, 1]."""
+    if e >= 1.0:
+        return 0.0
+    le = math.log(e)
+    return le / math.sqrt(le * le + math.pi * math.pi)
+
+
+def effective_moduli(y1: float, nu1: float, y2: float, nu2: float) -> tuple[float, float]:
+    """Return (Y*, G*) by the LIGGGHTS definitions (gran_model_hertz doc page) [Pa]."""
+    y_eff = 1.0 / ((1.0 - nu1 * nu1) / y1 + (1.0 - nu2 * nu2) / y2)
+    g_eff = 1.0 / (2.0 * (2.0 - nu1) * (1.0 + nu1) / y1 + 2.0 * (2.0 - nu2) * (1.0 + nu2) / y2)
+    return y_eff, g_eff
+
+
+def pair_params(y1, nu1, y2, nu2, e, mu, mu_roll=0.0, kn_linear=0.0, kt_ratio=2.0 / 7.0):
+    """Parameter row (length N_PARAMS) for one material pair; see the P_* column names."""
+    if not 0.0 < e <= 1.0:
+        raise ValueError(f"restitution e = {e!r}: allowed 0 < e <= 1")
+    y_eff, g_eff = effective_moduli(y1, nu1, y2, nu2)
+    row = np.zeros(N_PARAMS)
+    row[P_YEFF] = y_eff
+    row[P_GEFF] = g_eff
+    row[P_BETA] = -beta_from_restitution(e)
+    row[P_MU] = mu
+    row[P_MU_ROLL] = mu_roll
+    row[P_KN_LIN] = kn_linear
+    row[P_KT_RATIO] = kt_ratio
+    row[P_DAMP_LIN] = -beta_from_restitution(e)
+    row[P_E] = e
+    return row
+
+
+@njit(cache=True)
+def normal_coeffs(normal, y_eff, g_eff, beta, kn_lin, kt_ratio, damp_lin, delta, r_eff, m_eff):
+    """Return (k_n, gamma_n, k_t, gamma_t) of the normal law ``normal`` at overlap ``delta``.
+
+    ``y_eff, g_eff, beta`` (= -beta >= 0), ``kn_lin, kt_ratio, damp_lin`` are the P_* columns.
+    Hertz: LIGGGHTS ``normal_model_hertz.h`` formulas (module docstring); k_n here is the
+    secant stiffness, F_n,elastic = k_n delta = 4/3 Y* sqrt(R*) delta^(3/2).
+    Linear: constant k_n, gamma_n = 2 sqrt(m* k_n) (-ln e)/sqrt(pi^2 + ln^2 e), k_t = ratio k_n,
+    gamma_t = 0.
+    Units: N/m and N s/m.
+    """
+    if normal == 0:
+        sq = math.sqrt(r_eff * delta)
+        s_n = 2.0 * y_eff * sq
+        s_t = 8.0 * g_eff * sq
+        k_n = 4.0 / 3.0 * y_eff * sq
+        g_n = 2.0 * SQRT_5_6 * beta * math.sqrt(s_n * m_eff)
+        g_t = 2.0 * SQRT_5_6 * beta * math.sqrt(s_t * m_eff)
+        return k_n, g_n, s_t, g_t
+    g_n = 2.0 * math.sqrt(m_eff * kn_lin) * damp_lin
+    return kn_lin, g_n, kt_ratio * kn_lin, 0.0
+
+
+@njit(cache=True)
+def coulomb_tangential(tangential, mu, k_t, g_t, f_n, sx, sy, sz, vtx, vty, vtz):
+    """Tangential force with spring history and the Coulomb limit |f_t| <= mu |f_n|.
+
+    ``(sx, sy, sz)`` is the tangential spring elongation already updated for this step and
+    projected on the tangent plane, ``(vtx, vty, vtz)`` the tangential relative velocity at the
+    contact point (i relative to j). Returns (ftx, fty, ftz, sx, sy, sz): the force on i [N] and
+    the (possibly reset) elongation [m]. ``tangential == 0`` (none) returns zeros.
+    """
+    if tangential == 0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    ftx = -k_t * sx - g_t * vtx
+    fty = -k_t * sy - g_t * vty
+    ftz = -k_t * sz - g_t * vtz
+    ft2 = ftx * ftx + fty * fty + ftz * ftz
+    f_max = mu * abs(f_n)
+    if ft2 > f_max * f_max:
+        ratio = f_max / math.sqrt(ft2)
+        ftx *= ratio
+        fty *= ratio
+        ftz *= ratio
+        if k_t > 0.0:
+            # elongation consistent with the capped force (the dashpot part removed)
+            sx = -(ftx + g_t * vtx) / k_t
+            sy = -(fty + g_t * vty) / k_t
+            sz = -(ftz + g_t * vtz) / k_t
+    return ftx, fty, ftz, sx, sy, sz
+
+
+@njit(cache=True)
+def rolling_torque(rolling, mu_roll, f_n_elastic, r_eff, wx, wy, wz):
+    """Rolling-resistance torque on i (CDT model, Ai et al. 2011) for relative spin w_i - w_j.
+
+    Returns (mx, my, mz) [N m]; j receives the opposite torque. ``rolling == 0`` -> zeros.
+    """
+    if rolling == 0:
+        return 0.0, 0.0, 0.0
+    wm = math.sqrt(wx * wx + wy * wy + wz * wz)
+    if wm == 0.0:
+        return 0.0, 0.0, 0.0
+    s = -mu_roll * abs(f_n_elastic) * r_eff / wm
+    return s * wx, s * wy, s * wz
+
+
+def hertz_contact_time(y_eff: float, r_eff: float, m_eff: float, v0: float) -> float:
+    """Elastic Hertz contact duration t_c = 2.868 (m*^2 / (R* Y*^2 v0))^(1/5) [s]
+    (Johnson 1985, Contact Mechanics, eq. 11.24 with F = 4/3 Y* sqrt(R*) delta^1.5)."""
+    return 2.8682 * (m_eff ** 2 / (r_eff * y_eff ** 2 * v0)) ** 0.2
+
+
+def rayleigh_time(radius: float, density: float, young: float, poisson: float) -> float:
+    """Rayleigh wave time t_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766) [s]
+    (Li, Xu & Thornton 2005, Powder Technol. 160, 219)."""
+    shear = young / (2.0 * (1.0 + poisson))
+    return math.pi * radius * math.sqrt(density / shear) / (0.1631 * poisson + 0.8766)
