@@ -115,9 +115,11 @@ def fig10(d: float = 50e-6) -> dict:
     return out
 
 
-def fig11() -> dict:
-    """Fig. 11: e against v0 (u_mf to u_t of each size) for FCC d = 25-100 um, K1 law."""
-    fig, ax = plt.subplots(figsize=(6.2, 4.5))
+def fig11(v_fixed=(0.005, 0.01, 0.02, 0.05, 0.1, 0.2)) -> dict:
+    """Fig. 11: e for FCC d = 25-100 um and v0 from u_mf to u_t, K1 law, h_min = 0.1 R.
+    Left: e against v0, one curve per size; right: e against d at fixed v0 (shown only where
+    u_mf(d) <= v0 <= u_t(d)). The paper's axes are not in its caption: both readings are shown."""
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4.5))
     out = {}
     for d, c in zip(DIAMETERS, COLORS):
         R = 0.5 * d
@@ -126,14 +128,23 @@ def fig11() -> dict:
         v = _velocity_grid(lo, hi, 80, [pt.critical_numbers(mdl, R, 0.1 * R)["v_e"] * 1.001])
         e = np.array([restitution(mdl, vv, R, 0.1 * R) for vv in v])
         ax.semilogx(v, e, "-", color=c, label=f"d = {d * 1e6:g} um")
-        out[f"d_{d * 1e6:g}um"] = {"u_mf": lo, "u_t": hi, "e_at_u_t": float(e[-1]),
-                                   "e_at_0.05": float(np.interp(0.05, v, e))
-                                   if lo < 0.05 < hi else None}
+        out[f"d_{d * 1e6:g}um"] = {"u_mf": lo, "u_t": hi, "e_at_u_t": float(e[-1])}
+    sizes = np.linspace(DIAMETERS[0], DIAMETERS[-1], 31)
+    for v0, c in zip(v_fixed, COLORS):
+        e = np.full(sizes.size, np.nan)
+        for i, d in enumerate(sizes):
+            if u_mf(FCC, d) <= v0 <= u_t(FCC, d):
+                e[i] = restitution(model(FCC, d, "k1"), v0, 0.5 * d, 0.05 * d)
+        ax2.plot(sizes * 1e6, e, "o-", ms=3, color=c, label=f"v0 = {v0:g} m/s")
+        out[f"e_vs_d_at_v0_{v0:g}"] = {"d_um": (sizes * 1e6).tolist(), "e": e.tolist()}
     ax.set_xlabel("initial approach velocity v0 [m/s] (u_mf to u_t of each size)")
-    ax.set_ylabel("restitution coefficient e")
-    ax.set_ylim(0, 1)
+    ax2.set_xlabel("particle diameter d [um]")
+    for a in (ax, ax2):
+        a.set_ylabel("restitution coefficient e")
+        a.set_ylim(0, 1)
+        a.legend(fontsize=8)
     ax.set_title("Fig. 11: FCC, h0 = R, h_min = 0.1 R, K1 law", fontsize=10)
-    ax.legend(fontsize=8)
+    ax2.set_title("the same at fixed v0 (within u_mf..u_t of each size)", fontsize=10)
     save(fig, "fig11_e_vs_v0_fcc_sizes.png")
     return out
 
