@@ -9,9 +9,10 @@ CONVECTION_SCHEMES = ("upwind", "vanleer")
 PRESSURE_SOLVERS = ("auto", "direct", "amg")
 MOMENTUM_SOLVERS = ("direct", "bicgstab")
 
-# Measured crossovers (validation/cfd/pressure_scaling.py, validation/cfd/README.md): below
-# this many unknowns a sparse direct solve is faster than AMG-preconditioned CG.
-DIRECT_PRESSURE_MAX_CELLS = 20_000
+# Measured crossover (validation/cfd/pressure_scaling.py, see validation/cfd/README.md): splu
+# (factorised for every new matrix) against AMG-CG with the hierarchy built once per 50 solves
+# break even at about 2.1e3 unknowns; above it AMG wins (4x at 1.6e4, 8x at 2.6e5).
+DIRECT_PRESSURE_MAX_CELLS = 2048
 
 
 @dataclass

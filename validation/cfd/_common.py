@@ -1,0 +1,76 @@
+"""Shared helpers of the gas-solver validations: output files and the cavity set-up.
+
+Import this module before numpy in every script: it pins OpenBLAS to one thread (on the
+shared 2-core machine a multi-threaded BLAS made each vector dot product ~50x slower).
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault("MPLBACKEND", "Agg")
+
+import json
+import math
+import platform
+import time
+from pathlib import Path
+
+import numpy as np
+
+from cfddem.cfd import (
+    Boundaries,
+    Fluid,
+    GasSolver,
+    Grid,
+    NoSlipWall,
+    SolverOptions,
+)
+from cfddem.cfd.ghia import GHIA_U, GHIA_V, SUSPECT_POINTS, centreline_profiles
+
+HERE = Path(__file__).resolve().parent
+
+
+def write_json(name: str, data: dict) -> Path:
+    """Write ``validation/cfd/<name>.json`` with the machine notes added."""
+    data = dict(data)
+    data["machine"] = {"python": platform.python_version(), "cpus": os.cpu_count(),
+                       "note": "shared 2-core machine; timings are noisy"}
+    path = HERE / f"{name}.json"
+    path.write_text(json.dumps(data, indent=1, default=float) + "\n")
+    return path
+
+
+def run_cavity(re: float, n: int, scheme: str = "vanleer", algorithm: str = "simplec",
+               tol: float = 1e-6, max_iter: int = 20000) -> dict:
+    """Steady lid-driven cavity (unit square, U = 1, rho = 1, mu = 1/Re) and its Ghia errors."""
+    grid = Grid(n, n, 1.0, 1.0, 1.0)
+    bcs = Boundaries(NoSlipWall(), NoSlipWall(), NoSlipWall(), NoSlipWall(velocity=1.0))
+    relax = {"simple": (0.7, 0.3), "simplec": (0.8, 1.0)}[algorithm]
+    opts = SolverOptions(algorithm=algorithm, convection=scheme, alpha_u=relax[0],
+                         alpha_p=relax[1], max_iter=max_iter, tol=tol)
+    solver = GasSolver(grid, Fluid(rho=1.0, mu=1.0 / re), bcs, opts)
+    t0 = time.perf_counter()
+    info = solver.step(math.inf)
+    wall = time.perf_counter() - t0
+    u, v = centreline_profiles(solver.u, solver.v)
+    du = np.abs(u - GHIA_U[int(re)])
+    dv = np.abs(v - GHIA_V[int(re)])
+    keep_v = np.ones(dv.size, bool)
+    keep_v[SUSPECT_POINTS.get(int(re), {}).get("v", [])] = False
+    return {"re": re, "n": n, "scheme": scheme, "algorithm": algorithm,
+            "alpha_u": relax[0], "alpha_p": relax[1], "tol": tol,
+            "iterations": info.iterations, "converged": info.converged,
+            "continuity": info.continuity, "wall_seconds": wall,
+            "seconds_per_iteration": wall / info.iterations,
+            "y": solver_points("y"), "u": u.tolist(), "x": solver_points("x"), "v": v.tolist(),
+            "max_dev_u": float(du.max()), "max_dev_v": float(dv.max()),
+            "max_dev": float(max(du.max(), dv.max())),
+            "max_dev_without_suspect": float(max(du.max(), dv[keep_v].max()))}
+
+
+def solver_points(axis: str) -> list[float]:
+    from cfddem.cfd.ghia import GHIA_X, GHIA_Y
+    return (GHIA_Y if axis == "y" else GHIA_X).tolist()

@@ -1,0 +1,108 @@
+"""Lid-driven cavity at Re = 100 and 400 against Ghia, Ghia & Shin (1982), and the speed
+against accuracy of both convection schemes.
+
+    python validation/cfd/cavity.py                      # sweep: cavity.json + 2 PNGs
+    python validation/cfd/cavity.py --re 100 --n 128 --json   # one run, one JSON line
+
+Pass criterion of the sweep (stated before running): van Leer at n >= 64 within 0.01 of Ghia
+(Re = 100) and 0.02 (Re = 400, the suspected misprint v(0.9063) excluded).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+import _common  # noqa: F401  (sets the BLAS threads before numpy)
+import matplotlib.pyplot as plt
+from _common import HERE, run_cavity, write_json
+
+from cfddem.cfd.ghia import GHIA_U, GHIA_V, GHIA_X, GHIA_Y
+
+TOLERANCE = {100: 0.01, 400: 0.02}
+GRIDS = (16, 32, 64, 128)
+SCHEMES = ("upwind", "vanleer")
+
+
+def sweep() -> int:
+    runs = []
+    for re in (100, 400):
+        for scheme in SCHEMES:
+            for n in GRIDS:
+                r = run_cavity(re, n, scheme)
+                print(f"Re={re} {scheme:8s} n={n:4d}: max dev {r['max_dev']:.4f} "
+                      f"({r['iterations']} it, {r['wall_seconds']:.1f} s)", flush=True)
+                runs.append(r)
+    checks = []
+    for r in runs:
+        if r["scheme"] == "vanleer" and r["n"] >= 64:
+            checks.append({"re": r["re"], "n": r["n"], "max_dev": r["max_dev_without_suspect"],
+                           "tolerance": TOLERANCE[r["re"]],
+                           "pass": r["max_dev_without_suspect"] <= TOLERANCE[r["re"]]})
+    passed = all(c["pass"] for c in checks) and all(r["converged"] for r in runs)
+    write_json("cavity", {"reference": "Ghia, Ghia & Shin, J. Comput. Phys. 48 (1982) "
+                          "387-411, Tables I and II", "runs": runs, "checks": checks,
+                          "pass": passed})
+    plot_profiles(runs)
+    plot_speed_accuracy(runs)
+    print("PASS" if passed else "FAIL")
+    return 0 if passed else 1
+
+
+def plot_profiles(runs):
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
+    for ax, re in zip(axes, (100, 400)):
+        ax.plot(GHIA_U[re], GHIA_Y, "ko", mfc="none", label="Ghia u(y)")
+        ax.plot(GHIA_X, GHIA_V[re], "ks", mfc="none", label="Ghia v(x)")
+        for r in runs:
+            if r["re"] == re and r["n"] == max(GRIDS):
+                ls = "-" if r["scheme"] == "vanleer" else "--"
+                ax.plot(r["u"], r["y"], "b" + ls, label=f"u, {r['scheme']} {r['n']}^2")
+                ax.plot(r["x"], r["v"], "r" + ls, label=f"v, {r['scheme']} {r['n']}^2")
+        ax.set_title(f"Re = {re}: centre lines")
+        ax.set_xlabel("u/U (vs y),  x (for v)")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(HERE / "cavity_profiles.png", dpi=120)
+
+
+def plot_speed_accuracy(runs):
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
+    for ax, re in zip(axes, (100, 400)):
+        for scheme, mk in zip(SCHEMES, ("o--", "s-")):
+            sel = [r for r in runs if r["re"] == re and r["scheme"] == scheme]
+            t = [r["wall_seconds"] for r in sel]
+            e = [r["max_dev"] for r in sel]
+            ax.loglog(t, e, mk, label=scheme)
+            for r in sel:
+                ax.annotate(f"{r['n']}^2", (r["wall_seconds"], r["max_dev"]), fontsize=7)
+        ax.set_xlabel("wall time of the steady solve, s")
+        ax.set_ylabel("max |deviation from Ghia|")
+        ax.set_title(f"Re = {re}")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend()
+    fig.tight_layout()
+    fig.savefig(HERE / "cavity_speed_accuracy.png", dpi=120)
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--re", type=int, choices=(100, 400))
+    ap.add_argument("--n", type=int, help="cells per side (even)")
+    ap.add_argument("--scheme", default="vanleer", choices=SCHEMES)
+    ap.add_argument("--algorithm", default="simplec", choices=("simple", "simplec"))
+    ap.add_argument("--json", action="store_true", help="print one JSON line, write no files")
+    a = ap.parse_args()
+    if a.re is None and a.n is None:
+        return sweep()
+    r = run_cavity(a.re or 100, a.n or 64, a.scheme, a.algorithm)
+    if a.json:
+        print(json.dumps(r))
+    else:
+        print(f"max deviation from Ghia: {r['max_dev']:.4f} (u {r['max_dev_u']:.4f}, "
+              f"v {r['max_dev_v']:.4f}); {r['wall_seconds']:.1f} s, {r['iterations']} it")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
