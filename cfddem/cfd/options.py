@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 ALGORITHMS = ("simple", "simplec")
+TIME_SCHEMES = ("euler", "bdf2")
 CONVECTION_SCHEMES = ("upwind", "vanleer")
 PRESSURE_SOLVERS = ("auto", "direct", "amg")
 MOMENTUM_SOLVERS = ("direct", "bicgstab")
@@ -42,6 +43,10 @@ class SolverOptions:
     ----------
     algorithm : str
         ``"simple"`` (d = eps A / a_P) or ``"simplec"`` (d = eps A / (a_P - sum a_nb)).
+    time_scheme : str
+        ``"euler"`` (implicit Euler, first order) or ``"bdf2"`` (second-order backward
+        differences for momentum and the d(eps)/dt of continuity; the first step and any
+        step whose dt differs from the previous one fall back to implicit Euler).
     convection : str
         ``"upwind"`` (first order) or ``"vanleer"`` (bounded second-order TVD, van Leer
         limiter, by deferred correction on the upwind matrix).
@@ -82,6 +87,7 @@ class SolverOptions:
     """
 
     algorithm: str = "simple"
+    time_scheme: str = "euler"
     convection: str = "vanleer"
     alpha_u: float = 0.7
     alpha_p: float = 0.3
@@ -97,7 +103,8 @@ class SolverOptions:
     divergence_limit: float = 1e4
 
     def __post_init__(self):
-        for name, allowed in (("algorithm", ALGORITHMS), ("convection", CONVECTION_SCHEMES),
+        for name, allowed in (("algorithm", ALGORITHMS), ("time_scheme", TIME_SCHEMES),
+                              ("convection", CONVECTION_SCHEMES),
                               ("pressure_solver", PRESSURE_SOLVERS),
                               ("momentum_solver", MOMENTUM_SOLVERS)):
             if getattr(self, name) not in allowed:

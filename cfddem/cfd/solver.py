@@ -97,6 +97,7 @@ class GasSolver:
         self.eps = np.ones((nx, ny)) if eps is None else self._field(eps, "eps")
         self.t = 0.0
         self.n_steps = 0
+        self._older = None   # (u, v, eps, dt) of the previous time level, for BDF2
         per = bcs.periodic_x
         self._per = per
         self._mat_u = StencilMatrix(nx + 1, ny, wrap1=nx if per else 0, tie_last=per)
@@ -189,7 +190,7 @@ class GasSolver:
              eps_old: np.ndarray | None = None, beta_u: np.ndarray | None = None,
              beta_v: np.ndarray | None = None, src_u: np.ndarray | None = None,
              src_v: np.ndarray | None = None) -> StepInfo:
-        """Advance the gas by ``dt`` (implicit Euler; ``dt = inf`` for a steady solve).
+        """Advance the gas by ``dt`` (implicit Euler or BDF2; ``dt = inf``: steady solve).
 
         Parameters
         ----------
@@ -237,13 +238,14 @@ class GasSolver:
             if codes[2 if sl == 0 else 3] != OUTLET:
                 self.v[:, sl] = normal[side]
         u_old, v_old = self.u.copy(), self.v.copy()
-        eps_old_t = np.ascontiguousarray(eps_old.T)
+        # transient terms enter the kernel as a_tr = rho e_tr V / dt, b = a_tr q_tr
+        e_tr, u_tr, v_tr, deps_dt = self._time_terms(dt, steady, eps_new, eps_old, u_old, v_old)
+        eps_old_t = np.ascontiguousarray(e_tr.T)
         eps_new_t = np.ascontiguousarray(eps_new.T)
         beta_vt = np.ascontiguousarray(beta_v.T)
         src_vt = np.ascontiguousarray(src_v.T)
-        v_old_t = np.ascontiguousarray(v_old.T)
+        v_old_t = np.ascontiguousarray(v_tr.T)
         eu, ev = face_eps(eps_new, self._per)
-        deps_dt = (eps_new - eps_old) * inv_dt
         # velocity scale of residuals and of the divergence check: boundary speeds, the old
         # field, and the free-fall speed sqrt(a L) of the body forces (gravity, sources)
         accel = math.hypot(*f.gravity) + max(np.max(np.abs(src_u)), np.max(np.abs(src_v))) / rho
@@ -260,7 +262,7 @@ class GasSolver:
         for it in range(1, o.max_iter + 1):
             # --- u momentum (frame a = x)
             vals, rhs, du, apu = self._work_u
-            assemble_momentum(self.u, self.v, u_old, eps_new, eps_old, self.p, self._bc_u,
+            assemble_momentum(self.u, self.v, u_tr, eps_new, e_tr, self.p, self._bc_u,
                               normal["west"], normal["east"], tang["south"], tang["north"],
                               pout[0], pout[1], g.dx, g.dy, g.depth, rho, mu, inv_dt,
                               o.alpha_u, gx, beta_u, src_u, scheme, simplec, vals, rhs, du, apu)
@@ -331,10 +333,36 @@ class GasSolver:
                     f"continuity residual {cont:.3e} above SolverOptions.mass_tol = "
                     f"{o.mass_tol:g} after the final projection (step {self.n_steps + 1}); "
                     "use pressure_solver='direct' or lower pressure_rtol")
+        self._older = None if steady else (u_old, v_old, eps_old.copy(), dt)
         self.t = t_new
         self.eps = eps_new.copy()
         self.n_steps += 1
         return StepInfo(it, converged, res_u, res_v, res_m, cont, ref, p_iters)
+
+    def _time_terms(self, dt, steady, eps_new, eps_old, u_old, v_old):
+        """Transient coefficients ``(e_tr, u_tr, v_tr, d(eps)/dt)`` of Euler or BDF2.
+
+        Non-conservative form of d(eps q)/dt (q times discrete continuity subtracted):
+        Euler: e_tr = eps^n, q_tr = q^n, d(eps)/dt = (eps^{n+1} - eps^n) / dt.
+        BDF2: e_tr = (4 eps^n - eps^{n-1}) / 2, q_tr = (2 eps^n q^n - eps^{n-1} q^{n-1} / 2)
+        / e_tr (face values), d(eps)/dt = (3 eps^{n+1} - 4 eps^n + eps^{n-1}) / (2 dt).
+        """
+        if steady:
+            return eps_old, u_old, v_old, np.zeros_like(eps_new)
+        old = self._older
+        if self.options.time_scheme != "bdf2" or old is None or abs(old[3] - dt) > 1e-12 * dt:
+            return eps_old, u_old, v_old, (eps_new - eps_old) / dt
+        um, vm, em, _ = old
+        e_tr = 0.5 * (4.0 * eps_old - em)
+        if np.any(e_tr <= 0.0):
+            raise ValueError("BDF2: 4 eps^n - eps^(n-1) <= 0 (void fraction changed too fast); "
+                             "use time_scheme='euler' or a smaller dt")
+        eu0, ev0 = face_eps(eps_old, self._per)
+        eum, evm = face_eps(em, self._per)
+        eut, evt = face_eps(e_tr, self._per)
+        u_tr = (2.0 * eu0 * u_old - 0.5 * eum * um) / eut
+        v_tr = (2.0 * ev0 * v_old - 0.5 * evm * vm) / evt
+        return e_tr, u_tr, v_tr, (3.0 * eps_new - 4.0 * eps_old + em) / (2.0 * dt)
 
     # ------------------------------------------------------------------ divergence
     def _check(self, eq, res, vec, shape, kind, it, dt, transposed=False):

@@ -26,25 +26,32 @@ def eps_field(grid, t):
         * np.cos(40.0 * t) + 0.05 * np.sin(60.0 * t)
 
 
-def own_imbalance(grid, s, eps_new, eps_old, dt):
-    """Continuity residual recomputed here, independently of cfddem.cfd.pressure."""
+def own_imbalance(grid, s, eps_new, eps_old, dt, eps_older=None):
+    """Continuity residual recomputed here, independently of cfddem.cfd.pressure.
+
+    d(eps)/dt by implicit Euler, or by BDF2 when ``eps_older`` is given."""
     e = np.pad(eps_new, 1, mode="edge")
     eu = 0.5 * (e[:-1, 1:-1] + e[1:, 1:-1])
     ev = 0.5 * (e[1:-1, :-1] + e[1:-1, 1:])
     qx = eu * s.u * grid.dy * grid.depth
     qy = ev * s.v * grid.dx * grid.depth
-    return (qx[1:] - qx[:-1] + qy[:, 1:] - qy[:, :-1]
-            + grid.cell_volume * (eps_new - eps_old) / dt)
+    if eps_older is None:
+        deps = (eps_new - eps_old) / dt
+    else:
+        deps = (3 * eps_new - 4 * eps_old + eps_older) / (2 * dt)
+    return qx[1:] - qx[:-1] + qy[:, 1:] - qy[:, :-1] + grid.cell_volume * deps
 
 
-@pytest.mark.parametrize("psolver", ["direct", "amg"])
-def test_mass_conservation_with_eps_varying_in_space_and_time(psolver):
+@pytest.mark.parametrize("psolver, scheme", [("direct", "euler"), ("amg", "euler"),
+                                             ("direct", "bdf2")])
+def test_mass_conservation_with_eps_varying_in_space_and_time(psolver, scheme):
     grid = Grid(12, 20, 0.06, 0.1, 0.01)
     inlet = VelocityInlet(0.3, ramp_time=5e-3)
     bcs = Boundaries(NoSlipWall(), FreeSlipWall(), inlet, PressureOutlet(0.0))
-    opts = SolverOptions(max_iter=8, pressure_solver=psolver)
+    opts = SolverOptions(max_iter=8, pressure_solver=psolver, time_scheme=scheme)
     s = GasSolver(grid, Fluid(1.2, 1.8e-5, (0.0, -9.81)), bcs, opts, eps=eps_field(grid, 0.0))
     dt = 1e-3
+    eps_older = None
     for n in range(1, 11):
         eps_old = s.eps
         eps_new = eps_field(grid, n * dt)
@@ -52,7 +59,10 @@ def test_mass_conservation_with_eps_varying_in_space_and_time(psolver):
         assert info.continuity < 1e-8
         q_in = np.sum(eps_new[:, 0] * inlet.speed(n * dt, grid.xc)) * grid.dx * grid.depth
         assert info.ref_flux == pytest.approx(q_in)
-        assert np.sum(np.abs(own_imbalance(grid, s, eps_new, eps_old, dt))) < 1e-8 * q_in
+        res = own_imbalance(grid, s, eps_new, eps_old, dt, eps_older)
+        assert np.sum(np.abs(res)) < 1e-8 * q_in
+        if scheme == "bdf2":
+            eps_older = eps_old
 
 
 def small_cavity(eps=None, **extra):
