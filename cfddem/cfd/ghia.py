@@ -36,9 +36,11 @@ GHIA_V = {
 SUSPECT_POINTS = {400: {"v": [5]}}   # index into GHIA_X of the suspected misprint
 
 
-def centreline_profiles(u: np.ndarray, v: np.ndarray, lid: float = 1.0
+def centreline_profiles(u: np.ndarray, v: np.ndarray, lid: float = 1.0,
+                        y: np.ndarray = GHIA_Y, x: np.ndarray = GHIA_X
                         ) -> tuple[np.ndarray, np.ndarray]:
-    """u/U on x = 0.5 at ``GHIA_Y`` and v/U on y = 0.5 at ``GHIA_X`` (unit square, even n).
+    """u/U on x = 0.5 at ``y`` and v/U on y = 0.5 at ``x`` (unit square, even n; default:
+    Ghia's points).
 
     The staggered nodes on the centre lines (u faces at x = 0.5, v faces at y = 0.5) plus
     the wall values are interpolated with a cubic spline.
@@ -53,4 +55,4 @@ def centreline_profiles(u: np.ndarray, v: np.ndarray, lid: float = 1.0
     vline = np.concatenate([[0.0], v[:, ny // 2], [0.0]]) / lid
     ys = np.concatenate([[0.0], yc, [1.0]])
     xs = np.concatenate([[0.0], xc, [1.0]])
-    return CubicSpline(ys, uline)(GHIA_Y), CubicSpline(xs, vline)(GHIA_X)
+    return CubicSpline(ys, uline)(y), CubicSpline(xs, vline)(x)

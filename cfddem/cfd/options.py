@@ -43,6 +43,9 @@ class SolverOptions:
     ----------
     algorithm : str
         ``"simple"`` (d = eps A / a_P) or ``"simplec"`` (d = eps A / (a_P - sum a_nb)).
+        Default SIMPLEC with alpha_u = 0.8, alpha_p = 1: fewest outer iterations in our
+        stability map, steady and transient (validation/cfd/stability.json); the classic
+        SIMPLE setting is alpha_u = 0.7, alpha_p = 0.3.
     time_scheme : str
         ``"euler"`` (implicit Euler, first order) or ``"bdf2"`` (second-order backward
         differences for momentum and the d(eps)/dt of continuity; the first step and any
@@ -86,11 +89,11 @@ class SolverOptions:
         :class:`~cfddem.cfd.solver.DivergenceError`, -.
     """
 
-    algorithm: str = "simple"
+    algorithm: str = "simplec"
     time_scheme: str = "euler"
     convection: str = "vanleer"
-    alpha_u: float = 0.7
-    alpha_p: float = 0.3
+    alpha_u: float = 0.8
+    alpha_p: float = 1.0
     max_iter: int = 50
     tol: float = 1e-6
     mass_tol: float = 1e-8

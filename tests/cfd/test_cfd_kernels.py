@@ -61,7 +61,8 @@ def test_van_leer_face_value_is_bounded_and_second_order():
 def test_divergence_names_equation_location_and_settings():
     grid = Grid(16, 16, 1.0, 1.0)
     bcs = Boundaries(NoSlipWall(), NoSlipWall(), NoSlipWall(), NoSlipWall(velocity=1.0))
-    s = GasSolver(grid, Fluid(1.0, 0.01), bcs, SolverOptions(alpha_u=1.0, alpha_p=1.0))
+    s = GasSolver(grid, Fluid(1.0, 0.01), bcs,
+                  SolverOptions(algorithm="simple", alpha_u=1.0, alpha_p=1.0))
     with pytest.raises(DivergenceError) as err:
         s.step(math.inf)
     msg = str(err.value)

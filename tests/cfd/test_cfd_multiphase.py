@@ -68,7 +68,9 @@ def test_mass_conservation_with_eps_varying_in_space_and_time(psolver, scheme):
 def small_cavity(eps=None, **extra):
     grid = Grid(12, 12, 1.0, 1.0, 0.1)
     bcs = Boundaries(NoSlipWall(), NoSlipWall(), NoSlipWall(), NoSlipWall(velocity=1.0))
-    s = GasSolver(grid, Fluid(1.0, 0.01), bcs, SolverOptions(max_iter=20), eps=eps)
+    # a fixed number of outer iterations (tol = 0), so that runs are comparable iterate by
+    # iterate whatever the residual normalisation
+    s = GasSolver(grid, Fluid(1.0, 0.01), bcs, SolverOptions(max_iter=20, tol=0.0), eps=eps)
     for _ in range(5):
         s.step(0.05, **extra)
     return s

@@ -58,6 +58,8 @@ def run_cavity(re: float, n: int, scheme: str = "vanleer", algorithm: str = "sim
     u, v = centreline_profiles(solver.u, solver.v)
     du = np.abs(u - GHIA_U[int(re)])
     dv = np.abs(v - GHIA_V[int(re)])
+    fine = np.linspace(0.0, 1.0, 2001)
+    uf, vf = centreline_profiles(solver.u, solver.v, y=fine, x=fine)
     keep_v = np.ones(dv.size, bool)
     keep_v[SUSPECT_POINTS.get(int(re), {}).get("v", [])] = False
     return {"re": re, "n": n, "scheme": scheme, "algorithm": algorithm,
@@ -66,6 +68,9 @@ def run_cavity(re: float, n: int, scheme: str = "vanleer", algorithm: str = "sim
             "continuity": info.continuity, "wall_seconds": wall,
             "seconds_per_iteration": wall / info.iterations,
             "y": solver_points("y"), "u": u.tolist(), "x": solver_points("x"), "v": v.tolist(),
+            "u_min": float(uf.min()), "y_at_u_min": float(fine[uf.argmin()]),
+            "v_max": float(vf.max()), "x_at_v_max": float(fine[vf.argmax()]),
+            "v_min": float(vf.min()), "x_at_v_min": float(fine[vf.argmin()]),
             "max_dev_u": float(du.max()), "max_dev_v": float(dv.max()),
             "max_dev": float(max(du.max(), dv.max())),
             "max_dev_without_suspect": float(max(du.max(), dv[keep_v].max()))}

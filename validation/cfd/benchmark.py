@@ -2,7 +2,7 @@
 
     python validation/cfd/benchmark.py      # benchmark.json
 
-Transient lid-driven cavity (Re = 100, van Leer, SIMPLE 0.7 / 0.3, default linear solvers:
+Transient lid-driven cavity (Re = 100, default options: van Leer, SIMPLEC 0.8 / 1, solvers:
 BiCGStab momentum, pressure by ``auto``) at 64^2, 256^2 and 1024^2. The first step (numba
 JIT, AMG setup) is excluded; then ``STEPS`` steps with a fixed number of outer iterations are
 timed (median per iteration). Pressure solves per second: the solver's own pressure
@@ -72,7 +72,7 @@ def main() -> int:
         rows.append(bench(n, steps, iters))
         print({k: (f"{v:.3g}" if isinstance(v, float) else v) for k, v in rows[-1].items()},
               flush=True)
-    write_json("benchmark", {"case": "transient cavity Re=100, vanleer, SIMPLE",
+    write_json("benchmark", {"case": "transient cavity Re=100, default SolverOptions (vanleer, SIMPLEC 0.8/1)",
                              "rows": rows, "pass": True})
     return 0
 

@@ -11,10 +11,12 @@ Pass criterion of the sweep (stated before running): van Leer at n >= 64 within 
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 
 import _common  # noqa: F401  (sets the BLAS threads before numpy)
 import matplotlib.pyplot as plt
+import numpy as np
 from _common import HERE, run_cavity, write_json
 
 from cfddem.cfd.ghia import GHIA_U, GHIA_V, GHIA_X, GHIA_Y
@@ -40,13 +42,30 @@ def sweep() -> int:
                            "tolerance": TOLERANCE[r["re"]],
                            "pass": r["max_dev_without_suspect"] <= TOLERANCE[r["re"]]})
     passed = all(c["pass"] for c in checks) and all(r["converged"] for r in runs)
-    write_json("cavity", {"reference": "Ghia, Ghia & Shin, J. Comput. Phys. 48 (1982) "
+    write_json("cavity", {"self_convergence": self_convergence(runs),"reference": "Ghia, Ghia & Shin, J. Comput. Phys. 48 (1982) "
                           "387-411, Tables I and II", "runs": runs, "checks": checks,
                           "pass": passed})
     plot_profiles(runs)
     plot_speed_accuracy(runs)
     print("PASS" if passed else "FAIL")
     return 0 if passed else 1
+
+
+def self_convergence(runs):
+    """Max change of the centre-line values between grids n and 2n, and its observed order."""
+    out = []
+    for re in (100, 400):
+        for scheme in SCHEMES:
+            sel = sorted((r for r in runs if r["re"] == re and r["scheme"] == scheme),
+                         key=lambda r: r["n"])
+            diffs = [max(np.max(np.abs(np.subtract(a["u"], b["u"]))),
+                         np.max(np.abs(np.subtract(a["v"], b["v"]))))
+                     for a, b in itertools.pairwise(sel)]
+            orders = [float(np.log2(d0 / d1)) for d0, d1 in itertools.pairwise(diffs)]
+            out.append({"re": re, "scheme": scheme, "pairs": [[a["n"], b["n"]] for a, b in
+                                                               itertools.pairwise(sel)],
+                        "max_change": [float(d) for d in diffs], "observed_order": orders})
+    return out
 
 
 def plot_profiles(runs):
