@@ -44,7 +44,7 @@ def write_json(name: str, data: dict) -> Path:
 
 
 def run_cavity(re: float, n: int, scheme: str = "vanleer", algorithm: str = "simplec",
-               tol: float = 1e-6, max_iter: int = 20000) -> dict:
+               tol: float = 1e-8, max_iter: int = 40000) -> dict:
     """Steady lid-driven cavity (unit square, U = 1, rho = 1, mu = 1/Re) and its Ghia errors."""
     grid = Grid(n, n, 1.0, 1.0, 1.0)
     bcs = Boundaries(NoSlipWall(), NoSlipWall(), NoSlipWall(), NoSlipWall(velocity=1.0))

@@ -4,7 +4,8 @@ against accuracy of both convection schemes.
     python validation/cfd/cavity.py                      # sweep: cavity.json + 2 PNGs
     python validation/cfd/cavity.py --re 100 --n 128 --json   # one run, one JSON line
 
-Pass criterion of the sweep (stated before running): van Leer at n >= 64 within 0.01 of Ghia
+Steady SIMPLEC (alpha_u 0.8, alpha_p 1) to normalised residuals below 1e-8 (at 1e-6 the 64^2
+extrema still moved by 4e-4). Pass criterion of the sweep (stated before running): van Leer at n >= 64 within 0.01 of Ghia
 (Re = 100) and 0.02 (Re = 400, the suspected misprint v(0.9063) excluded).
 """
 
