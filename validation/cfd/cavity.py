@@ -3,6 +3,7 @@ against accuracy of both convection schemes.
 
     python validation/cfd/cavity.py                      # sweep: cavity.json + 2 PNGs
     python validation/cfd/cavity.py --re 100 --n 128 --json   # one run, one JSON line
+    python validation/cfd/cavity.py --replot             # redraw the PNGs from cavity.json
 
 Steady SIMPLEC (alpha_u 0.8, alpha_p 1) to normalised residuals below 1e-8 (at 1e-6 the 64^2
 extrema still moved by 4e-4). Pass criterion of the sweep (stated before running): van Leer at n >= 64 within 0.01 of Ghia
@@ -86,21 +87,36 @@ def plot_profiles(runs):
     fig.savefig(HERE / "cavity_profiles.png", dpi=120)
 
 
+def richardson_reference(runs, re):
+    """Centre-line values extrapolated from van Leer 64^2 and 128^2 (order 2)."""
+    by_n = {r["n"]: r for r in runs if r["re"] == re and r["scheme"] == "vanleer"}
+    fine, coarse = by_n[max(GRIDS)], by_n[max(GRIDS) // 2]
+    return {k: np.asarray(fine[k]) + (np.asarray(fine[k]) - np.asarray(coarse[k])) / 3.0
+            for k in ("u", "v")}
+
+
 def plot_speed_accuracy(runs):
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
-    for ax, re in zip(axes, (100, 400)):
+    """Error against wall time: vs Ghia (suspect point excluded) and vs our extrapolation."""
+    fig, axes = plt.subplots(2, 2, figsize=(10, 8))
+    for col, re in enumerate((100, 400)):
+        ref = richardson_reference(runs, re)
         for scheme, mk in zip(SCHEMES, ("o--", "s-")):
             sel = [r for r in runs if r["re"] == re and r["scheme"] == scheme]
             t = [r["wall_seconds"] for r in sel]
-            e = [r["max_dev"] for r in sel]
-            ax.loglog(t, e, mk, label=scheme)
-            for r in sel:
-                ax.annotate(f"{r['n']}^2", (r["wall_seconds"], r["max_dev"]), fontsize=7)
-        ax.set_xlabel("wall time of the steady solve, s")
-        ax.set_ylabel("max |deviation from Ghia|")
-        ax.set_title(f"Re = {re}")
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend()
+            e_ghia = [r["max_dev_without_suspect"] for r in sel]
+            e_ref = [max(np.max(np.abs(np.asarray(r["u"]) - ref["u"])),
+                         np.max(np.abs(np.asarray(r["v"]) - ref["v"]))) for r in sel]
+            for row, e in enumerate((e_ghia, e_ref)):
+                ax = axes[row, col]
+                ax.loglog(t, e, mk, label=scheme)
+                for r, ei in zip(sel, e):
+                    ax.annotate(f"{r['n']}^2", (r["wall_seconds"], ei), fontsize=7)
+        axes[0, col].set_title(f"Re = {re}: max |dev| from Ghia (misprint excluded)")
+        axes[1, col].set_title(f"Re = {re}: max |dev| from Richardson(64, 128 van Leer)")
+        for ax in axes[:, col]:
+            ax.set_xlabel("wall time of the steady solve, s (shared CPU)")
+            ax.grid(True, which="both", alpha=0.3)
+            ax.legend()
     fig.tight_layout()
     fig.savefig(HERE / "cavity_speed_accuracy.png", dpi=120)
 
@@ -112,7 +128,13 @@ def main() -> int:
     ap.add_argument("--scheme", default="vanleer", choices=SCHEMES)
     ap.add_argument("--algorithm", default="simplec", choices=("simple", "simplec"))
     ap.add_argument("--json", action="store_true", help="print one JSON line, write no files")
+    ap.add_argument("--replot", action="store_true", help="redraw the PNGs from cavity.json")
     a = ap.parse_args()
+    if a.replot:
+        runs = json.loads((HERE / "cavity.json").read_text())["runs"]
+        plot_profiles(runs)
+        plot_speed_accuracy(runs)
+        return 0
     if a.re is None and a.n is None:
         return sweep()
     r = run_cavity(a.re or 100, a.n or 64, a.scheme, a.algorithm)
