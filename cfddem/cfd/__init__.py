@@ -40,7 +40,9 @@ Arrays (numpy float64, indexed ``[i, j]``, i along x):
   alpha_p); bad input raises ``ValueError``.
 
 Settings live in :class:`Fluid` and :class:`SolverOptions` (dataclasses, SI units, documented
-defaults). Modules: ``grid`` (mesh), ``boundary`` (conditions), ``momentum`` (numba
+defaults: SIMPLEC, alpha_u 0.8, alpha_p 1, van Leer, implicit Euler (``time_scheme="bdf2"``
+for second order), pressure by splu up to 2048 cells and pyamg-CG above, tol 1e-6,
+mass_tol 1e-8). Validation and measured numbers: ``validation/cfd/README.md``. Modules: ``grid`` (mesh), ``boundary`` (conditions), ``momentum`` (numba
 assembly kernel, upwind + van Leer deferred correction), ``pressure`` (continuity and the
 pressure-correction equation), ``linear`` (fixed-pattern CSR, pyamg / splu / BiCGStab),
 ``solver`` (SIMPLE/SIMPLEC loop), ``ghia`` (cavity reference data).

@@ -76,9 +76,3 @@ class Grid:
     def yf(self) -> np.ndarray:
         """y-face coordinates, shape ``(ny + 1,)``, m."""
         return np.arange(self.ny + 1) * self.dy
-
-    def cell_index(self, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Indices ``(i, j)`` of the cells holding points ``(x, y)`` (clipped to the grid)."""
-        i = np.clip((np.asarray(x) / self.dx).astype(np.int64), 0, self.nx - 1)
-        j = np.clip((np.asarray(y) / self.dy).astype(np.int64), 0, self.ny - 1)
-        return i, j
