@@ -46,8 +46,13 @@ def add_arguments(p):
                        help=f"{spec.doc}{unit} (default: {spec.default}){allowed}")
     p.add_argument("--wall", action="store_true", help="particle 2 is a plane wall")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
-    # A later ``--dem`` option (DEM simulation of the same scene) adds its result to the summary
-    # in main(), after scene.evaluate().
+    p.add_argument("--dem", action="store_true",
+                   help="also simulate the same scene with the DEM and report e_DEM beside the "
+                        "exact e (with the time step and near-contact scheme used)")
+    p.add_argument("--dem-scheme", default="path", choices=("path", "exponential", "explicit"),
+                   help="near-contact time integration of the --dem run (default: path)")
+    p.add_argument("--dem-dt", type=float, default=None,
+                   help="DEM time step [s] (default: automatic)")
 
 
 def config_from_args(args) -> dict:
@@ -81,6 +86,13 @@ def main(args) -> int:
         summary = scene.evaluate(config)
     except ConfigError as exc:
         raise ConfigError(_option_names(str(exc))) from None
+    if args.dem:
+        from ..dem.pair_run import simulate_pair
+
+        dem = simulate_pair(scene.build(config), args.dem_scheme, args.dem_dt)
+        dem["e_exact"] = summary["exact"]["e"]
+        dem["e_error"] = dem["e_dem"] - dem["e_exact"]
+        summary["dem"] = dem
     if args.json:
         print(json.dumps(summary, indent=1, allow_nan=False))
         return 0
@@ -108,4 +120,10 @@ def main(args) -> int:
               f"{_fmt(paper['st_e'])}, e = {_fmt(paper['e'])} (paper - exact = {e_diff:+.3g})")
     if summary["fig9_force_ratio"] is not None:
         print(f"F_L(h_min) / F_L(h0) on approach = {_fmt(summary['fig9_force_ratio'])}")
+    if "dem" in summary:
+        d = summary["dem"]
+        print(f"DEM:    e_DEM = {_fmt(d['e_dem'])} (exact {_fmt(d['e_exact'])}, error "
+              f"{d['e_error']:+.3g}), {d['outcome']}, scheme {d['scheme']}, dt = "
+              f"{_fmt(d['dt'])} s (auto {_fmt(d['dt_auto'])} s, limited by {d['dt_reason']}), "
+              f"{d['steps']} steps")
     return 0

@@ -4,8 +4,9 @@ Numba's on-disk cache checks only the source file of the cached function itself,
 loop kernels inline point functions from other files (``interaction.py``, ``near.py``,
 ``cfddem/physics/*.py``): after an edit there, a stale cached kernel with an old argument
 layout would run and corrupt memory. This locator (registered before any kernel is defined)
-adds a stamp of every source file in ``cfddem/dem`` and ``cfddem/physics`` to the freshness
-check of kernels defined in ``cfddem/dem``; other packages keep numba's default behaviour.
+adds a stamp of the files the kernels depend on (``_DEPENDENCIES``; extend it when a kernel
+calls into a new file) to the freshness check of kernels defined in ``cfddem/dem``; other
+packages keep numba's default behaviour.
 """
 
 from __future__ import annotations
@@ -16,15 +17,17 @@ from pathlib import Path
 from numba.core import caching
 
 _DEM = Path(__file__).resolve().parent
-_ROOTS = (_DEM, _DEM.parent / "physics")
+# every source file whose numba functions the DEM kernels call (and so compile inline)
+_DEPENDENCIES = tuple(_DEM / f for f in ("flags.py", "interaction.py", "kernels.py", "near.py",
+                                         "neighbour.py")) + \
+    tuple(_DEM.parent / "physics" / f for f in ("constants.py", "contact.py", "near_contact.py"))
 
 
 def _tree_stamp() -> str:
     digest = hashlib.sha1()
-    for root in _ROOTS:
-        for f in sorted(root.glob("*.py")):
-            st = f.stat()
-            digest.update(f"{f.name}:{st.st_mtime_ns}:{st.st_size};".encode())
+    for f in _DEPENDENCIES:
+        st = f.stat()
+        digest.update(f"{f.name}:{st.st_mtime_ns}:{st.st_size};".encode())
     return digest.hexdigest()
 
 

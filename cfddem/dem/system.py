@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from .flags import check_flags, new_flags
@@ -46,11 +47,17 @@ class DEMSystem:
         Re-sort particles by cell every this many neighbour rebuilds (0 = never).
     max_overlap : float
         Overlap (from h_min) above this fraction of the smaller radius stops the run.
+    threads : int or None
+        Numba threads for the kernels (default: numba's current setting); systems with fewer
+        than ``PARALLEL_MIN_PARTICLES`` particles always run on one thread, because waking a
+        second thread costs more than the work (and much more on a loaded machine).
     """
+
+    PARALLEL_MIN_PARTICLES = 2000
 
     def __init__(self, state: ParticleState, model, walls: Walls, lo, hi,
                  gravity=(0.0, 0.0, -9.81), dt=None, v_char=1.0, mode="3d", skin=None,
-                 sort_every=20, max_overlap=0.1):
+                 sort_every=20, max_overlap=0.1, threads=None):
         if mode not in MODES:
             raise ValueError(f"mode = {mode!r}: unknown; allowed: " + ", ".join(MODES))
         self.state = state
@@ -70,6 +77,7 @@ class DEMSystem:
         self.skin = 0.4 * r_max if skin is None else float(skin)
         self.sort_every = int(sort_every)
         self.max_overlap = float(max_overlap)
+        self.threads = 1 if state.n < self.PARALLEL_MIN_PARTICLES else threads
         self.nct = np.ascontiguousarray(model.law_tables(state.radius))
         self.dt_auto, self.dt_reason = auto_time_step(model, state.radius, state.mass, v_char,
                                                       self.nct)
@@ -145,6 +153,14 @@ class DEMSystem:
         DEMFailure
             NaN, excessive overlap or a particle leaving the domain, naming particle and step.
         """
+        prev = numba.get_num_threads()
+        numba.set_num_threads(min(self.threads or prev, numba.config.NUMBA_NUM_THREADS))
+        try:
+            self._advance(n_steps, f_ext)
+        finally:
+            numba.set_num_threads(prev)
+
+    def _advance(self, n_steps, f_ext) -> None:
         if f_ext is not None:
             self.f_ext[:] = f_ext
             self._has_ext = True

@@ -23,8 +23,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
-from cfddem.dem import ContactModel, DEMSystem, NearContact, ParticleState, SolidMaterial, \
-    Walls  # noqa: E402
+from cfddem.dem import (  # noqa: I001  (after the sys.path line: runs from a checkout)
+    ContactModel, DEMSystem, NearContact, ParticleState, SolidMaterial, Walls)
 
 D, RHO, A_LAT, JITTER = 1.0e-3, 2500.0, 1.1e-3, 0.01
 DT = 5.0e-6
@@ -44,14 +44,14 @@ def settle_state(nx: int, ny: int, nz: int) -> tuple[ParticleState, np.ndarray]:
     return ParticleState.spheres(x, 0.5 * D, RHO, v=v), hi
 
 
-def settle_system(nx, ny, nz, near=False) -> DEMSystem:
+def settle_system(nx, ny, nz, near=False, threads=None) -> DEMSystem:
     state, hi = settle_state(nx, ny, nz)
     nc = NearContact(law="k1", mu=1.8e-5, h_min=0.05 * D, l0=0.0) if near else None
     model = ContactModel([SolidMaterial(1.0e7, 0.3)], restitution=0.9, friction=0.3,
                          near_contact=nc)
     lo = np.zeros(3)
     return DEMSystem(state, model, Walls.box(lo, hi), lo, hi, gravity=(0.0, 0.0, -9.81),
-                     dt=DT, skin=0.2 * D)
+                     dt=DT, v_char=0.1, skin=0.2 * D, threads=threads)
 
 
 def main(argv=None) -> int:
@@ -65,7 +65,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     numba.set_num_threads(args.threads)
     settle_system(2, 2, 2, args.near_contact).advance(5)  # compile (or load cache): excluded
-    dem = settle_system(args.nx, args.ny, args.nz, args.near_contact)
+    dem = settle_system(args.nx, args.ny, args.nz, args.near_contact, args.threads)
     t0, c0 = time.perf_counter(), time.process_time()
     dem.advance(args.steps)
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0

@@ -1,0 +1,110 @@
+"""The isolated-pair scene simulated by the DEM: e_DEM for the same inputs as the exact theory.
+
+Two spheres (or a sphere and a plane wall) start just outside the lubrication area, h0, with
+relative approach velocity v0 along z (zero total momentum), no gravity, no gas drag: only
+the contact chain acts (lubrication and, if on, van der Waals for h < h0; the elastic contact
+at h_min, Hertz with the damping that gives e_c). The DEM's own passage record gives the
+normal velocity on entry and on exit at h0, so ``e_DEM = -v_out / v_in``.
+
+The run ends when the pair has left h0 (escaped), or is captured: inside h0, out of contact
+and slower than ``CAPTURE_SPEED`` x v0 (without van der Waals on approach or separation;
+with it only when separating, since an attracted pair always reaches contact). A capture is
+reported as e_DEM = 0; the criterion bounds the error of that e by CAPTURE_SPEED x e_c.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from ..physics.constants import Z0
+from .interaction import H_STATE
+from .model import ContactModel, NearContact, SolidMaterial
+from .state import ParticleState
+from .system import DEMSystem
+from .walls import Walls
+
+CAPTURE_SPEED = 1e-3
+CHUNK_STEPS = 20000
+MAX_CROSSINGS = 4000.0  # give up after this many free-flight times h0 / v0
+
+
+def pair_dem_system(built: dict, scheme: str = "path", dt: float | None = None) -> DEMSystem:
+    """A DEMSystem for the pair scene described by ``cfddem.pair.scene.build(config)``."""
+    geo, mat, mdl = built["geometry"], built["material"], built["model"]
+    v0, h0, h_min, e_c = built["v0"], built["h0"], built["h_min"], built["e_c"]
+    r1 = geo.r1
+    nc = NearContact(law=mdl.law, mu=mdl.mu, h_min=h_min, l0=mdl.l0, hamaker=mdl.hamaker,
+                     z0=mdl.z0, h0_over_r=h0 / geo.r_cut, scheme=scheme, record=True)
+    model = ContactModel([SolidMaterial(mat.youngs_modulus, mat.poisson_ratio)],
+                         restitution=max(e_c, 1e-6), friction=0.0, tangential="none",
+                         near_contact=nc)
+    u_vdw = mdl.hamaker * geo.r_eff / (6.0 * max(h_min, Z0))  # vdW energy gained at contact
+    v_char = math.sqrt(v0 * v0 + 2.0 * u_vdw / geo.m_eff)
+    if geo.wall:
+        x = np.array([[0.0, 0.0, r1 + h0 * (1.0 + 1e-9)]])
+        state = ParticleState.spheres(x, r1, geo.rho1, v=[0.0, 0.0, -v0])
+        span = 4.0 * (r1 + h0)
+        lo, hi = np.array([-span, -span, 0.0]), np.array([span, span, 2.0 * span])
+        walls = Walls.box(lo, hi, axes=(2,))
+        walls = Walls(walls.normal[:1], walls.offset[:1])  # the floor only
+    else:
+        r2 = geo.r2
+        m1, m2 = geo.m1, geo.m2
+        x = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, r1 + r2 + h0 * (1.0 + 1e-9)]])
+        v = np.array([[0.0, 0.0, v0 * m2 / (m1 + m2)], [0.0, 0.0, -v0 * m1 / (m1 + m2)]])
+        state = ParticleState.spheres(x, np.array([r1, r2]), geo.rho1, v=v)
+        span = 4.0 * (r1 + r2 + h0)
+        lo, hi = np.full(3, -span), np.full(3, 2.0 * span)
+        walls = Walls.none()
+    # the skin covers the whole run: one neighbour list, no rebuilds
+    return DEMSystem(state, model, walls, lo, hi, gravity=(0.0, 0.0, 0.0), dt=dt,
+                     v_char=v_char, skin=2.0 * span, sort_every=0, max_overlap=0.5)
+
+
+def _normal_velocity(dem: DEMSystem) -> tuple[float, float]:
+    """(relative normal velocity dh/dt [m/s], contact state) of the single pair."""
+    st = dem.state
+    if dem.walls.count:
+        return float(st.v[0, 2]), float(dem.whist[0, H_STATE])
+    k = np.argsort(st.pid)
+    d = st.x[k[0]] - st.x[k[1]]
+    return float(np.dot(st.v[k[1]] - st.v[k[0]], -d / np.linalg.norm(d))), \
+        float(dem.nlist.hist[0, H_STATE])
+
+
+def simulate_pair(built: dict, scheme: str = "path", dt: float | None = None) -> dict:
+    """Run the DEM pair scene; returns e_DEM, outcome, time step (and why), scheme, steps."""
+    dem = pair_dem_system(built, scheme, dt)
+    v0, h0 = built["v0"], built["h0"]
+    vdw = built["model"].hamaker > 0.0
+    t_max = MAX_CROSSINGS * h0 / v0
+    outcome, e_dem, touched = "timeout", float("nan"), False
+    t0 = time.perf_counter()
+    while dem.time < t_max:
+        dem.advance(CHUNK_STEPS)
+        events = dem.event_table()
+        if events.shape[0]:
+            ev = events[0]
+            e_dem, touched = float(-ev[5] / ev[3]), bool(ev[4])
+            outcome = "escaped"
+            break
+        vn, state = _normal_velocity(dem)
+        touched = touched or state == 2.0
+        slow = abs(vn) < CAPTURE_SPEED * v0 and state != 0.0
+        out_of_contact = dem.state.n and _gap(dem) > built["h_min"]
+        if slow and out_of_contact and (not vdw or (touched and vn >= 0.0)):
+            outcome, e_dem = ("captured" if touched else "no_contact"), 0.0
+            break
+    return {"e_dem": e_dem, "outcome": outcome, "touched": touched, "dt": dem.dt,
+            "dt_auto": dem.dt_auto, "dt_reason": dem.dt_reason, "scheme": scheme,
+            "steps": dem.step, "sim_time": dem.time, "wall_s": time.perf_counter() - t0}
+
+
+def _gap(dem: DEMSystem) -> float:
+    st = dem.state
+    if dem.walls.count:
+        return float(st.x[0, 2] - st.radius[0])
+    return float(np.linalg.norm(st.x[0] - st.x[1]) - st.radius[0] - st.radius[1])

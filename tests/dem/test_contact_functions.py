@@ -1,0 +1,78 @@
+"""Dry contact point functions (cfddem.physics.contact) against their formulas."""
+
+import math
+
+import numpy as np
+import pytest
+
+from cfddem.physics import contact as c
+
+
+def test_beta_mapping_limits():
+    assert c.beta_from_restitution(1.0) == 0.0
+    e = 0.5
+    b = c.beta_from_restitution(e)
+    assert b == pytest.approx(math.log(e) / math.sqrt(math.log(e) ** 2 + math.pi ** 2))
+    with pytest.raises(ValueError):
+        c.pair_params(1e7, 0.3, 1e7, 0.3, 0.0, 0.3)
+
+
+def test_effective_moduli_liggghts_definitions():
+    y, g = c.effective_moduli(1e7, 0.3, 2e7, 0.25)
+    assert y == pytest.approx(1.0 / ((1 - 0.09) / 1e7 + (1 - 0.0625) / 2e7))
+    assert g == pytest.approx(1.0 / (2 * 1.7 * 1.3 / 1e7 + 2 * 1.75 * 1.25 / 2e7))
+
+
+@pytest.mark.parametrize("normal", list(c.NORMAL_IDS.values()))
+def test_normal_coeffs_match_formulas_and_py_func(normal):
+    row = c.pair_params(1e7, 0.3, 1e7, 0.3, 0.8, 0.3, kn_linear=1e3)
+    args = (normal, row[c.P_YEFF], row[c.P_GEFF], row[c.P_BETA], row[c.P_KN_LIN],
+            row[c.P_KT_RATIO], row[c.P_DAMP_LIN], 2e-6, 2.5e-4, 6.5e-7)
+    got = c.normal_coeffs(*args)
+    assert got == pytest.approx(c.normal_coeffs.py_func(*args), rel=1e-14)
+    k_n, g_n, k_t, g_t = got
+    assert g_n > 0 and g_t >= 0 and k_t > 0
+    if normal == c.NORMAL_IDS["hertz"]:
+        y = row[c.P_YEFF]
+        assert k_n * 2e-6 == pytest.approx(4 / 3 * y * math.sqrt(2.5e-4) * 2e-6 ** 1.5)
+        s_n = 2 * y * math.sqrt(2.5e-4 * 2e-6)
+        assert g_n == pytest.approx(2 * math.sqrt(5 / 6) * row[c.P_BETA] * math.sqrt(s_n * 6.5e-7))
+    else:
+        assert k_n == 1e3
+
+
+def test_coulomb_limit_never_exceeded_and_py_func():
+    rng = np.random.default_rng(1)
+    for _ in range(200):
+        s = rng.normal(size=3) * 1e-5
+        vt = rng.normal(size=3) * 1e-2
+        f_n = rng.uniform(-1e-3, 1e-2)
+        args = (1, 0.3, 1e3, 1e-3, f_n, *s, *vt)
+        got = c.coulomb_tangential(*args)
+        assert np.allclose(got, c.coulomb_tangential.py_func(*args), rtol=1e-14, atol=0)
+        assert math.hypot(*got[:3]) <= 0.3 * abs(f_n) * (1 + 1e-12)
+    assert c.coulomb_tangential(0, 0.3, 1e3, 1e-3, 1.0, *s, *vt) == (0.0,) * 6
+
+
+def test_rolling_torque_opposes_relative_spin():
+    m = np.array(c.rolling_torque(1, 0.1, 2.0, 1e-3, 3.0, -4.0, 0.0))
+    assert np.linalg.norm(m) == pytest.approx(0.1 * 2.0 * 1e-3)
+    assert np.dot(m, [3.0, -4.0, 0.0]) < 0
+    assert c.rolling_torque(0, 0.1, 2.0, 1e-3, 3.0, -4.0, 0.0) == (0.0, 0.0, 0.0)
+
+
+def test_hertz_contact_time_against_ode():
+    """t_c of an undamped Hertz collision by solve_ivp equals the 2.868 closed form."""
+    from scipy.integrate import solve_ivp
+
+    y, r, m, v0 = 5e6, 2.5e-4, 6.5e-7, 0.3
+
+    def rhs(t, z):
+        return [z[1], -4 / 3 * y * math.sqrt(r) * max(z[0], 0.0) ** 1.5 / m]
+
+    def out(t, z):
+        return z[0]
+    out.terminal, out.direction = True, -1
+    sol = solve_ivp(rhs, [0, 1], [0.0, v0], events=out, rtol=1e-11, atol=1e-16,
+                    first_step=1e-9)
+    assert sol.t_events[0][0] == pytest.approx(c.hertz_contact_time(y, r, m, v0), rel=2e-4)
