@@ -27,8 +27,9 @@ from .system import DEMSystem
 from .walls import Walls
 
 CAPTURE_SPEED = 1e-3
-CHUNK_STEPS = 20000
+CHUNK_STEPS = 100000
 MAX_CROSSINGS = 4000.0  # give up after this many free-flight times h0 / v0
+BOX_HEIGHT = 0.05  # m: room along z for a chunk of free flight after the exit at h0
 
 
 def pair_dem_system(built: dict, scheme: str = "path", dt: float | None = None) -> DEMSystem:
@@ -47,7 +48,7 @@ def pair_dem_system(built: dict, scheme: str = "path", dt: float | None = None) 
         x = np.array([[0.0, 0.0, r1 + h0 * (1.0 + 1e-9)]])
         state = ParticleState.spheres(x, r1, geo.rho1, v=[0.0, 0.0, -v0])
         span = 4.0 * (r1 + h0)
-        lo, hi = np.array([-span, -span, 0.0]), np.array([span, span, 2.0 * span])
+        lo, hi = np.array([-span, -span, 0.0]), np.array([span, span, BOX_HEIGHT])
         walls = Walls.box(lo, hi, axes=(2,))
         walls = Walls(walls.normal[:1], walls.offset[:1])  # the floor only
     else:
@@ -57,11 +58,15 @@ def pair_dem_system(built: dict, scheme: str = "path", dt: float | None = None) 
         v = np.array([[0.0, 0.0, v0 * m2 / (m1 + m2)], [0.0, 0.0, -v0 * m1 / (m1 + m2)]])
         state = ParticleState.spheres(x, np.array([r1, r2]), geo.rho1, v=v)
         span = 4.0 * (r1 + r2 + h0)
-        lo, hi = np.full(3, -span), np.full(3, 2.0 * span)
+        lo = np.array([-span, -span, -BOX_HEIGHT])
+        hi = np.array([span, span, BOX_HEIGHT])
         walls = Walls.none()
     # the skin covers the whole run: one neighbour list, no rebuilds
+    # an isolated pair has no packing to carry Rayleigh waves: the Hertz contact time (at the
+    # largest impact speed) and the vdW well set the automatic dt
     return DEMSystem(state, model, walls, lo, hi, gravity=(0.0, 0.0, 0.0), dt=dt,
-                     v_char=v_char, skin=2.0 * span, sort_every=0, max_overlap=0.5)
+                     v_char=v_char, skin=2.0 * span, sort_every=0, max_overlap=0.5,
+                     dt_exclude=("rayleigh",))
 
 
 def _normal_velocity(dem: DEMSystem) -> tuple[float, float]:

@@ -38,6 +38,9 @@ class DEMSystem:
         automatic one gets a warning naming both.
     v_char : float
         Characteristic impact velocity for the automatic dt [m/s].
+    dt_exclude : tuple of str
+        Automatic-dt criteria to leave out (``cfddem.dem.timestep``), e.g. ``("rayleigh",)``
+        for an isolated pair.
     mode : str
         ``3d``, ``slab`` (3D motion; give front/back walls) or ``2d`` (motion in x-z, rotation
         about y only).
@@ -57,7 +60,7 @@ class DEMSystem:
 
     def __init__(self, state: ParticleState, model, walls: Walls, lo, hi,
                  gravity=(0.0, 0.0, -9.81), dt=None, v_char=1.0, mode="3d", skin=None,
-                 sort_every=20, max_overlap=0.1, threads=None):
+                 sort_every=20, max_overlap=0.1, threads=None, dt_exclude=()):
         if mode not in MODES:
             raise ValueError(f"mode = {mode!r}: unknown; allowed: " + ", ".join(MODES))
         self.state = state
@@ -80,7 +83,7 @@ class DEMSystem:
         self.threads = 1 if state.n < self.PARALLEL_MIN_PARTICLES else threads
         self.nct = np.ascontiguousarray(model.law_tables(state.radius))
         self.dt_auto, self.dt_reason = auto_time_step(model, state.radius, state.mass, v_char,
-                                                      self.nct)
+                                                      self.nct, dt_exclude)
         if dt is None:
             self.dt = self.dt_auto
         else:

@@ -62,9 +62,13 @@ def time_step_limits(model, radius, mass, v_char: float, law_table=None) -> dict
     return limits
 
 
-def auto_time_step(model, radius, mass, v_char: float, law_table=None) -> tuple[float, str]:
-    """(dt, name of the limiting criterion) = the smallest of :func:`time_step_limits`."""
-    limits = time_step_limits(model, radius, mass, v_char, law_table)
+def auto_time_step(model, radius, mass, v_char: float, law_table=None,
+                   exclude=()) -> tuple[float, str]:
+    """(dt, name of the limiting criterion) = the smallest of :func:`time_step_limits`, leaving
+    out the criteria named in ``exclude`` (e.g. ``rayleigh`` for an isolated pair, which has
+    no packing to carry Rayleigh waves)."""
+    limits = {k: v for k, v in time_step_limits(model, radius, mass, v_char, law_table).items()
+              if k not in exclude}
     name = min(limits, key=limits.get)
     return limits[name], name
 
