@@ -9,7 +9,13 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
+
+# One BLAS thread: the solvers' BLAS work is small vectors inside Krylov loops, where a
+# multi-threaded OpenBLAS on 2 shared cores made each dot product ~50x slower (measured,
+# validation/cfd/README.md); numba's own threads do the parallel work. Set before numpy loads.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from .config import ConfigError
 
@@ -21,7 +27,8 @@ COMMANDS = {
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="cfddem", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        prog="cfddem", description="cfddem: two-way coupled CFD-DEM for gas-solid fluidized beds")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, help_text in COMMANDS.items():
         module = importlib.import_module(f"cfddem.commands.{name}")
