@@ -17,7 +17,14 @@ Rows may be re-sorted by cell inside ``advance`` (``sort_every`` rebuilds; 0 dis
 always read the arrays from ``dem.state`` after the call, never keep references across calls,
 and use ``state.pid`` (or ``state.in_id_order(name)``) for particle identity. Failures raise
 :class:`DEMFailure` naming particle, step and the setting to change. ``dem.dt`` is the time
-step (automatic when ``dt=None``: ``dem.dt_auto``, ``dem.dt_reason``).
+step (automatic when ``dt=None``: ``dem.dt_auto``, ``dem.dt_reason``). Threads: ``threads=N``
+(default numba's setting); below 2,000 particles the kernels run on one thread.
+
+Near-contact passages (``NearContact(record=True)``): ``dem.event_table()`` rows
+(time, id_i, id_j or -2-k for wall k, v_in, touched, v_out) of pairs that left h0, and
+``dem.open_passages()`` for pairs still inside (captured or in passage).
+The isolated-pair scene through the DEM: :func:`cfddem.dem.pair_run.simulate_pair`
+(``cfddem pair --dem``).
 """
 
 from . import _cache  # noqa: F401  (must precede every kernel definition)

@@ -87,9 +87,13 @@ def simulate_pair(built: dict, scheme: str = "path", dt: float | None = None) ->
     vdw = built["model"].hamaker > 0.0
     t_max = MAX_CROSSINGS * h0 / v0
     outcome, e_dem, touched = "timeout", float("nan"), False
+    v_fast = max(v0, math.sqrt(2.0 * built["model"].hamaker * built["geometry"].r_eff
+                                / (6.0 * max(built["h_min"], Z0)) / built["geometry"].m_eff))
+    # a chunk of free flight after the exit must stay inside the box
+    chunk = max(1, min(CHUNK_STEPS, int(0.1 * BOX_HEIGHT / (v_fast * dem.dt))))
     t0 = time.perf_counter()
     while dem.time < t_max:
-        dem.advance(CHUNK_STEPS)
+        dem.advance(chunk)
         events = dem.event_table()
         if events.shape[0]:
             ev = events[0]

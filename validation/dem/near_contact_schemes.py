@@ -63,11 +63,13 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default=str(Path(__file__).parent / "out"))
     ap.add_argument("--dt-factors", type=float, nargs="+", default=[1.0, 4.0, 16.0])
+    ap.add_argument("--scenes", nargs="+", default=list(scenes()))
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     rows = []
-    for name, (table, st, young) in scenes().items():
+    for name in args.scenes:
+        table, st, young = scenes()[name]
         cfg, built = built_for(table, st, young)
         e_exact = scene.evaluate(cfg)["exact"]["e"]
         dt0 = pair_dem_system(built, "path").dt_auto
