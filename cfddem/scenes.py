@@ -13,6 +13,7 @@ from .config import ConfigError
 
 SCENES = {
     "pair": "cfddem.pair.scene",
+    "bed": "cfddem.bed.scene",
 }
 
 

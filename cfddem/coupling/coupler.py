@@ -29,7 +29,7 @@ import numpy as np
 
 from ..physics.drag import DRAG_LAWS
 from .forces import drag_coefficients, fluid_forces
-from .kernel import CELL, XFACE, YFACE, gather, locate, sphere_subpoints, spread
+from .kernel import CELL, XFACE, YFACE, gather, locate, sphere_subpoints, spread, spread2
 
 VOID_FRACTION_METHODS = ("centroid", "divided")
 
@@ -61,7 +61,7 @@ class Coupler:
     """
 
     def __init__(self, grid, rho_f, mu, drag_law="gidaspow", method="divided",
-                 kernel_width=0.0, n_shells=4, n_directions=16, eps_min=0.3, implicit=True,
+                 kernel_width=0.0, n_shells=2, n_directions=8, eps_min=0.3, implicit=True,
                  axes=(0, 1, 2), periodic_x=False):
         if drag_law not in DRAG_LAWS:
             raise ValueError(f"drag_law {drag_law!r}: unknown; allowed: {sorted(DRAG_LAWS)}")
@@ -79,6 +79,7 @@ class Coupler:
         self.periodic_x = bool(periodic_x)
         self.n_clipped = 0
         self._idx = {}
+        self._buf = None
 
     @property
     def m(self) -> int:
@@ -91,12 +92,12 @@ class Coupler:
         n = pos.shape[0]
         self.radius = radius
         r_k = np.maximum(radius, 0.5 * self.kernel_width)
-        for loc in (CELL, XFACE, YFACE):
-            ii = np.empty((n, self.m), dtype=np.int64)
-            jj = np.empty((n, self.m), dtype=np.int64)
-            locate(pos, self.ax, self.ay, r_k, self.offsets, g.dx, g.dy, g.nx, g.ny, loc,
-                   self.periodic_x, ii, jj)
-            self._idx[loc] = (ii, jj)
+        if self._buf is None or self._buf[0].shape[0] != n:
+            self._buf = [np.empty((n, self.m), dtype=np.int32) for _ in range(4)]
+        ic, jc, iu, jv = self._buf
+        locate(pos, self.ax, self.ay, r_k, self.offsets, g.dx, g.dy, g.nx, g.ny,
+               self.periodic_x, ic, jc, iu, jv)
+        self._idx = {CELL: (ic, jc), XFACE: (iu, jc), YFACE: (ic, jv)}
         solid = np.zeros((g.nx, g.ny))
         spread(*self._idx[CELL], 4.0 / 3.0 * math.pi * radius ** 3, solid)
         eps = 1.0 - solid / g.cell_volume
@@ -126,6 +127,14 @@ class Coupler:
         spread(*self._idx[loc], np.ascontiguousarray(amount, dtype=np.float64), out)
         return out / g.cell_volume
 
+    def spread2_per_volume(self, loc: int, a: np.ndarray, b: np.ndarray):
+        """Two per-particle quantities spread in one pass, each divided by the cell volume."""
+        g = self.grid
+        shape = {CELL: (g.nx, g.ny), XFACE: (g.nx + 1, g.ny), YFACE: (g.nx, g.ny + 1)}[loc]
+        out_a, out_b = np.zeros(shape), np.zeros(shape)
+        spread2(*self._idx[loc], np.ascontiguousarray(a), np.ascontiguousarray(b), out_a, out_b)
+        return out_a / g.cell_volume, out_b / g.cell_volume
+
     def exchange(self, u: np.ndarray, v: np.ndarray, vel: np.ndarray):
         """Per-face drag fields ``(beta_u, src_u, beta_v, src_v)`` for the gas step, from the gas
         velocity ``u`` (nx+1, ny), ``v`` (nx, ny+1) [m/s] and the particle velocities (N, 3)."""
@@ -144,10 +153,8 @@ class Coupler:
         self.beta_p = beta_p
         vx, vy = vel[:, self.ax], vel[:, self.ay]
         if self.implicit:
-            beta_u = self.spread_per_volume(XFACE, beta_p)
-            beta_v = self.spread_per_volume(YFACE, beta_p)
-            src_u = self.spread_per_volume(XFACE, beta_p * vx)
-            src_v = self.spread_per_volume(YFACE, beta_p * vy)
+            beta_u, src_u = self.spread2_per_volume(XFACE, beta_p, beta_p * vx)
+            beta_v, src_v = self.spread2_per_volume(YFACE, beta_p, beta_p * vy)
         else:
             beta_u = np.zeros((self.grid.nx + 1, self.grid.ny))
             beta_v = np.zeros((self.grid.nx, self.grid.ny + 1))
@@ -166,6 +173,7 @@ class Coupler:
             ug, vg = self.gather(XFACE, u), self.gather(YFACE, v)
         else:
             ug, vg = self.ug_old, self.vg_old
+        self.ug_p, self.vg_p = ug, vg  # the gas velocity the particles felt
         n = self.vel.shape[0]
         drag = np.zeros((n, 3))
         total = np.zeros((n, 3))

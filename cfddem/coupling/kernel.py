@@ -81,10 +81,10 @@ def _index(s, h, n, staggered, periodic):
 
 
 @njit(cache=True)
-def locate(pos, ax, ay, r_k, offsets, dx, dy, nx, ny, loc, periodic_x, idx_i, idx_j):
-    """Fill ``idx_i, idx_j`` (N, M) with the control volume of every sub-point at location
-    ``loc`` (CELL, XFACE or YFACE). ``pos`` is (N, 3); ``ax, ay`` are the DEM axes that map onto
-    the grid's x and y."""
+def locate(pos, ax, ay, r_k, offsets, dx, dy, nx, ny, periodic_x, ic, jc, iu, jv):
+    """Fill the control-volume indices (N, M) of every sub-point: ``ic, jc`` of the cell,
+    ``iu`` of the x face (its row is ``jc``) and ``jv`` of the y face (its column is ``ic``).
+    ``pos`` is (N, 3); ``ax, ay`` are the DEM axes that map onto the grid's x and y."""
     lx = nx * dx
     ly = ny * dy
     n = pos.shape[0]
@@ -93,8 +93,10 @@ def locate(pos, ax, ay, r_k, offsets, dx, dy, nx, ny, loc, periodic_x, idx_i, id
         for k in range(m):
             x = _fold(pos[p, ax] + r_k[p] * offsets[k, 0], lx, periodic_x)
             y = _fold(pos[p, ay] + r_k[p] * offsets[k, 1], ly, False)
-            idx_i[p, k] = _index(x, dx, nx, loc == XFACE, periodic_x)
-            idx_j[p, k] = _index(y, dy, ny, loc == YFACE, False)
+            ic[p, k] = _index(x, dx, nx, False, periodic_x)
+            jc[p, k] = _index(y, dy, ny, False, False)
+            iu[p, k] = _index(x, dx, nx, True, periodic_x)
+            jv[p, k] = _index(y, dy, ny, True, False)
 
 
 @njit(cache=True)
@@ -106,6 +108,19 @@ def spread(idx_i, idx_j, amount, out):
         a = amount[p] * w
         for k in range(m):
             out[idx_i[p, k], idx_j[p, k]] += a
+
+
+@njit(cache=True)
+def spread2(idx_i, idx_j, a, b, out_a, out_b):
+    """``spread`` of two per-particle quantities onto the same locations in one pass."""
+    n, m = idx_i.shape
+    w = 1.0 / m
+    for p in range(n):
+        wa = a[p] * w
+        wb = b[p] * w
+        for k in range(m):
+            out_a[idx_i[p, k], idx_j[p, k]] += wa
+            out_b[idx_i[p, k], idx_j[p, k]] += wb
 
 
 @njit(cache=True)

@@ -74,28 +74,29 @@ def test_clipping_warns_and_floors():
     assert eps.min() == 0.3 and c.n_clipped == 1
 
 
-@pytest.mark.parametrize("loc", [kernel.CELL, kernel.XFACE, kernel.YFACE])
-def test_kernels_match_py_func(loc):
+def test_kernels_match_py_func():
     grid = Grid(5, 7, 0.01, 0.014, depth=2e-3)
     pos, rad = random_bed(30, grid, 4e-4, seed=3)
     offs = kernel.sphere_subpoints(2, 5)
-    args = (pos, 0, 1, np.maximum(rad, 1e-3), offs, grid.dx, grid.dy, grid.nx, grid.ny, loc,
-            False)
-    a = [np.empty((30, 10), dtype=np.int64) for _ in range(2)]
-    b = [np.empty((30, 10), dtype=np.int64) for _ in range(2)]
+    args = (pos, 0, 1, np.maximum(rad, 1e-3), offs, grid.dx, grid.dy, grid.nx, grid.ny, False)
+    a = [np.empty((30, 10), dtype=np.int32) for _ in range(4)]
+    b = [np.empty((30, 10), dtype=np.int32) for _ in range(4)]
     kernel.locate(*args, *a)
     kernel.locate.py_func(*args, *b)
-    assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
-    shape = (grid.nx + (loc == kernel.XFACE), grid.ny + (loc == kernel.YFACE))
-    f1, f2 = np.zeros(shape), np.zeros(shape)
+    assert all(np.array_equal(p, q) for p, q in zip(a, b, strict=True))
+    ic, jc, iu, jv = a
+    assert iu.min() >= 1 and iu.max() <= grid.nx - 1 and jv.min() >= 1 and jv.max() <= grid.ny - 1
     amount = np.linspace(1, 2, 30)
-    kernel.spread(*a, amount, f1)
-    kernel.spread.py_func(*a, amount, f2)
-    assert np.allclose(f1, f2, rtol=1e-14)
-    g1, g2 = np.empty(30), np.empty(30)
-    kernel.gather(*a, f1, g1)
-    kernel.gather.py_func(*a, f1, g2)
-    assert np.allclose(g1, g2, rtol=1e-14)
+    for (ii, jj), shape in (((ic, jc), (5, 7)), ((iu, jc), (6, 7)), ((ic, jv), (5, 8))):
+        f1, f2, f3 = np.zeros(shape), np.zeros(shape), np.zeros(shape)
+        kernel.spread(ii, jj, amount, f1)
+        kernel.spread.py_func(ii, jj, amount, f2)
+        kernel.spread2(ii, jj, amount, 2 * amount, f2, f3)
+        assert np.allclose(2 * f1, f2, rtol=1e-14) and np.allclose(2 * f1, f3, rtol=1e-14)
+        g1, g2 = np.empty(30), np.empty(30)
+        kernel.gather(ii, jj, f1, g1)
+        kernel.gather.py_func(ii, jj, f1, g2)
+        assert np.allclose(g1, g2, rtol=1e-14)
 
 
 def test_subpoints_equal_volume_shells():

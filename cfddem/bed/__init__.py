@@ -1,0 +1,1 @@
+"""The gas-fluidized bed scene (case.toml scene = "bed")."""

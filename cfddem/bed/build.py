@@ -1,0 +1,181 @@
+"""Turn a resolved ``bed`` configuration into the physical set-up: materials, the active physics
+(with the reason for each choice), the gas solver, the DEM system and the coupler.
+
+Axes: the gas grid is (x, y) with gravity along -y; the DEM is 3D with x across, y through the
+depth (front and back walls at y = 0 and y = depth) and z up. ``COUPLING_AXES`` maps DEM axes
+onto (grid x, grid y, depth).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..config import ConfigError
+from ..io.schedule import Schedule
+from ..physics.constants import G
+from ..physics.materials import fluid, material
+from ..physics.pair_geometry import PairGeometry
+from ..physics.regime import select_regime
+from ..physics.single_sphere import (
+    min_fluidization_ergun,
+    min_fluidization_wen_yu,
+    terminal_velocity,
+)
+
+COUPLING_AXES = (0, 2, 1)
+STOKES_LUBRICATION_LIMIT = 1000.0  # Zhang et al. (2005), Fig. 12: negligible above St ~ 1000
+EPS_MF_NOMINAL = 0.4  # voidage used only for the u_mf estimate printed by ``describe``
+
+
+@dataclass
+class Physics:
+    """Material constants and the active models, each with the reason it is on or off."""
+
+    rho_f: float
+    mu: float
+    l0: float
+    rho_p: float
+    young: float
+    poisson: float
+    hamaker: float
+    h_min: float
+    d: float
+    n: int
+    near_law: str
+    vdw: bool
+    u_t: float
+    u_mf_wen_yu: float
+    u_mf_ergun: float
+    reasons: list[str] = field(default_factory=list)
+
+
+def particle_count(cfg: dict, rho_p: float) -> int:
+    """Number of particles from ``particles.count`` or ``particles.bed_mass``."""
+    p = cfg["particles"]
+    if (p["count"] is None) == (p["bed_mass"] is None):
+        raise ConfigError("particles: give exactly one of particles.count or particles.bed_mass")
+    if p["count"] is not None:
+        return int(p["count"])
+    d, sd = p["diameter"], p["diameter_sd"]
+    mean_d3 = d ** 3 + 3.0 * d * sd ** 2  # E[d^3] of a normal distribution (truncation aside)
+    return max(1, round(p["bed_mass"] / (rho_p * math.pi / 6.0 * mean_d3)))
+
+
+def physics(cfg: dict) -> Physics:
+    """Material constants and the active physics of a resolved configuration."""
+    gas_cfg, p = cfg["gas"], cfg["particles"]
+    gas = fluid(gas_cfg["fluid"], rho_f=gas_cfg["rho"], mu=gas_cfg["mu"], l0=gas_cfg["l0"])
+    mat = material(p["material"], rho_p=p["rho_p"], youngs_modulus=p["young"],
+                   poisson_ratio=p["poisson"])
+    d = p["diameter"]
+    r = 0.5 * d
+    n = particle_count(cfg, mat.rho_p)
+    u_t = terminal_velocity(d, mat.rho_p, gas.rho_f, gas.mu)
+    u_mf_wy = min_fluidization_wen_yu(d, mat.rho_p, gas.rho_f, gas.mu)
+    u_mf_er = min_fluidization_ergun(d, mat.rho_p, gas.rho_f, gas.mu, EPS_MF_NOMINAL)
+    h_min = mat.roughness_over_r * r
+    reasons = [
+        f"particles: {n} x {p['material']} d = {d:g} m (sd {p['diameter_sd']:g} m), "
+        f"rho_p = {mat.rho_p:g} kg/m3, E = {mat.youngs_modulus:.3g} Pa"
+        + (" (softened from the preset)" if p["young"] is not None else ""),
+        (f"gas: {gas_cfg['fluid']} rho = {gas.rho_f:g} kg/m3, mu = {gas.mu:.3g} Pa s; "
+        f"u_t = {u_t:.3g} m/s (Schiller-Naumann), u_mf = {u_mf_wy:.3g} m/s (Wen & Yu), "
+        f"{u_mf_er:.3g} m/s (Ergun at eps {EPS_MF_NOMINAL:g})"),
+    ]
+    law = cfg["contact"]["near_contact"]
+    vdw = False
+    if law == "auto":
+        m = mat.rho_p * math.pi * d ** 3 / 6.0
+        st = m * u_t / (6.0 * math.pi * gas.mu * r * r)  # eq. (20) at v0 = u_t
+        if st > STOKES_LUBRICATION_LIMIT:
+            law = "none"
+            reasons.append(f"near contact: off: Stokes number at u_t St = {st:.3g} > "
+                           f"{STOKES_LUBRICATION_LIMIT:g}, lubrication negligible (Fig. 12)")
+        else:
+            reg = select_regime(PairGeometry(r, r, mat.rho_p, mat.rho_p), gas.mu, gas.l0,
+                                mat.hamaker, h_min, r, u_t)
+            law = reg.law
+            vdw = reg.vdw and cfg["contact"]["van_der_waals"]
+            reasons.append(f"near contact: on: St at u_t = {st:.3g} <= "
+                           f"{STOKES_LUBRICATION_LIMIT:g} (Fig. 12); regime: "
+                           + "; ".join(reg.reasons))
+    elif law == "none":
+        reasons.append("near contact: off (contact.near_contact = 'none')")
+    else:
+        vdw = cfg["contact"]["van_der_waals"] and mat.hamaker > 0.0
+        reasons.append(f"near contact: law {law!r} (set in the case), van der Waals "
+                       + ("on" if vdw else "off"))
+    c = cfg["coupling"]
+    reasons.append(f"drag: {c['drag']}, {c['scheme'].replace('_', '-')} in the gas momentum "
+                   f"equation; void fraction: {c['void_fraction']}"
+                   + (f" (kernel width {c['kernel_width']:g} m)" if c["kernel_width"] else "")
+                   + f", floor eps_min = {c['eps_min']:g}")
+    reasons.append("pressure-gradient force (model A) with buoyancy through the gas "
+                   "hydrostatic pressure: on")
+    reasons.append("mode: " + ("pseudo-3D (DEM 3D between front/back walls, depth "
+                               f"{cfg['domain']['depth']:g} m)"
+                               if cfg["domain"]["mode"] == "pseudo3d"
+                               else "2D (DEM in the plane, one particle layer)"))
+    return Physics(gas.rho_f, gas.mu, gas.l0, mat.rho_p, mat.youngs_modulus, mat.poisson_ratio,
+                   mat.hamaker if vdw else 0.0, h_min, d, n, law, vdw, u_t, u_mf_wy, u_mf_er,
+                   reasons)
+
+
+def depth(cfg: dict) -> float:
+    """Thickness of the gas cells [m]: domain.depth, or one largest diameter in 2d mode."""
+    p = cfg["particles"]
+    if cfg["domain"]["mode"] == "2d":
+        return p["diameter"] + 2.0 * p["diameter_sd"]
+    return cfg["domain"]["depth"]
+
+
+def inlet_profile(cfg: dict):
+    """Superficial inlet velocity U(t) [m/s] as a function of time."""
+    inl = cfg["inlet"]
+    prof = inl["profile"]
+    if prof:
+        try:
+            pts = np.array(prof, dtype=float)
+        except (TypeError, ValueError):
+            raise ConfigError("inlet.profile: expected a list of [time, velocity] pairs") from None
+        if pts.ndim != 2 or pts.shape[1] != 2 or np.any(np.diff(pts[:, 0]) <= 0) \
+                or np.any(pts[:, 1] < 0):
+            raise ConfigError("inlet.profile: expected [time s, velocity m/s] pairs with "
+                              "increasing times and velocities >= 0")
+        return lambda t: float(np.interp(t, pts[:, 0], pts[:, 1]))
+    u, ramp = inl["velocity"], inl["ramp_time"]
+    return lambda t: u * min(1.0, t / ramp) if ramp > 0 else u
+
+
+def schedules(cfg: dict) -> dict[str, Schedule]:
+    """The output schedules (validated: a bad table is a ConfigError naming the key)."""
+    o = cfg["output"]
+    return {"vtk": Schedule.from_table("output.vtk_every", o["vtk_every"]),
+            "monitors": Schedule.from_table("output.monitors_every", o["monitors_every"])}
+
+
+def check(cfg: dict) -> Physics:
+    """Every cross-key check that needs no heavy work; returns the physics."""
+    ph = physics(cfg)
+    schedules(cfg)
+    inlet_profile(cfg)
+    dom = cfg["domain"]
+    dmax = ph.d + 2.0 * cfg["particles"]["diameter_sd"]
+    if dom["mode"] == "pseudo3d" and dom["depth"] < dmax:
+        raise ConfigError(f"domain.depth = {dom['depth']:g} m is thinner than the largest "
+                          f"particle ({dmax:g} m)")
+    if cfg["particles"]["rolling_friction"] > 0 and cfg["contact"]["rolling"] == "none":
+        raise ConfigError("particles.rolling_friction > 0 needs contact.rolling = 'cdt'")
+    cell = min(dom["width"] / dom["nx"], dom["height"] / dom["ny"])
+    if cfg["coupling"]["void_fraction"] == "centroid" and cell < 3.0 * dmax:
+        ph.reasons.append(f"warning: cells ({cell:g} m) are below 3 particle diameters: the "
+                          "centroid void fraction will be noisy; 'divided' is smoother")
+    return ph
+
+
+def gravity_dem() -> tuple[float, float, float]:
+    """DEM gravity vector (z up)."""
+    return (0.0, 0.0, -G)

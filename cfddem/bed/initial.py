@@ -1,0 +1,124 @@
+"""The initial bed: particles inserted on a loose jittered lattice and settled under gravity by
+the DEM (no gas), saved to a ``.npz`` file and reused while the keys that shape it are
+unchanged (their hash is stored in the file)."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..config import ConfigError
+from ..dem import DEMSystem, ParticleState
+from .build import depth as cell_depth
+
+# keys whose values shape the settled bed
+BED_KEYS = ("domain", "particles", "bed", "contact")
+
+
+def bed_hash(cfg: dict) -> str:
+    """Hash of every configuration value the settled bed depends on."""
+    sub = {k: cfg[k] for k in BED_KEYS}
+    return hashlib.sha256(json.dumps(sub, sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+
+def diameters(cfg: dict, n: int) -> np.ndarray:
+    """Particle diameters [m]: monodisperse, or normal truncated at +-2 sd."""
+    p = cfg["particles"]
+    d, sd = p["diameter"], p["diameter_sd"]
+    if sd == 0.0:
+        return np.full(n, d)
+    rng = np.random.default_rng(p["seed"] + 7)
+    out = rng.normal(d, sd, n)
+    bad = np.abs(out - d) > 2 * sd
+    while np.any(bad):
+        out[bad] = rng.normal(d, sd, int(bad.sum()))
+        bad = np.abs(out - d) > 2 * sd
+    return out
+
+
+def insertion_lattice(cfg: dict, n: int, width: float, depth: float, height: float,
+                      d_max: float, planar: bool) -> np.ndarray:
+    """Positions (n, 3) on a simple lattice of solid fraction ``bed.insert_fill`` (cells of edge
+    a = d_max (pi / (6 fill))^(1/3), or the disc fraction in the plane), each particle jittered
+    inside its own cell (and inside the walls), so no two overlap and none touches a wall."""
+    fill = cfg["bed"]["insert_fill"]
+    if planar:
+        a = d_max * (math.pi / (4.0 * fill)) ** 0.5
+    else:
+        a = d_max * (math.pi / (6.0 * fill)) ** (1.0 / 3.0)
+
+    def axis(length):
+        """Lattice nodes along one wall-bounded axis and the jitter half-width there."""
+        m = max(1, int(length / a))
+        if m == 1:
+            return np.array([0.5 * length]), 0.45 * max(length - d_max, 0.0)
+        return (np.arange(m) + 0.5) * (length / m), 0.45 * (length / m - d_max)
+
+    xs, jx = axis(width)
+    ys, jy = (np.array([0.5 * depth]), 0.0) if planar else axis(depth)
+    per_layer = xs.size * ys.size
+    layers = math.ceil(n / per_layer)
+    top = layers * a
+    if top > height:
+        raise ConfigError(f"particles: {n} particles at bed.insert_fill = {fill:g} need a "
+                          f"column of {top:.3g} m > domain.height = {height:g} m; raise "
+                          "domain.height or bed.insert_fill")
+    rng = np.random.default_rng(cfg["particles"]["seed"])
+    k = np.arange(n)
+    i, j, layer = k % xs.size, (k // xs.size) % ys.size, k // per_layer
+    jz = 0.45 * (a - d_max)
+    return np.column_stack([xs[i] + rng.uniform(-jx, jx, n), ys[j] + rng.uniform(-jy, jy, n),
+                            (layer + 0.5) * a + rng.uniform(-jz, jz, n)])
+
+
+def settle(make_dem, cfg: dict, state: ParticleState, settle_time: float) -> DEMSystem:
+    """Run the DEM (gravity only) for ``settle_time`` and zero the velocities."""
+    dem = make_dem(state)
+    steps = max(1, math.ceil(settle_time / dem.dt))
+    dem.advance(steps)
+    dem.state.v[:] = 0.0
+    dem.state.w[:] = 0.0
+    return dem
+
+
+def initial_bed(case_dir: Path, cfg: dict, n: int, rho_p: float, make_dem,
+                log=print) -> ParticleState:
+    """The settled bed: loaded from ``bed.file`` if its hash matches, else inserted, settled,
+    and (with ``bed.cache``) saved. ``make_dem(state)`` builds the DEMSystem for settling."""
+    dom = cfg["domain"]
+    planar = dom["mode"] == "2d"
+    dia = diameters(cfg, n)
+    if cfg["bed"]["method"] == "place":
+        pos = insertion_lattice(cfg, n, dom["width"], cell_depth(cfg), dom["height"],
+                                float(dia.max()), planar)
+        if cfg["bed"]["place_height"] is not None:
+            pos[:, 2] += cfg["bed"]["place_height"] - pos[:, 2].max()
+        if pos[:, 2].max() + 0.5 * dia.max() > dom["height"]:
+            raise ConfigError(f"bed.place_height = {cfg['bed']['place_height']:g} m puts "
+                              f"particles above domain.height = {dom['height']:g} m")
+        log(f"initial bed: {n} particle(s) placed at rest (bed.method = 'place')")
+        return ParticleState.spheres(pos, 0.5 * dia, rho_p)
+    path = Path(case_dir) / cfg["bed"]["file"]
+    key = bed_hash(cfg)
+    if cfg["bed"]["cache"] and path.is_file():
+        data = np.load(path)
+        if str(data["hash"]) == key:
+            log(f"initial bed: reusing {path} (settled earlier, same particle/domain/contact "
+                "keys)")
+            return ParticleState.spheres(data["x"], data["radius"], rho_p)
+        log(f"initial bed: {path} was made with other keys; settling a new bed")
+    pos = insertion_lattice(cfg, n, dom["width"], cell_depth(cfg), dom["height"],
+                            float(dia.max()), planar)
+    state = ParticleState.spheres(pos, 0.5 * dia, rho_p)
+    log(f"initial bed: inserting {n} particles and settling for {cfg['bed']['settle_time']:g} s")
+    dem = settle(make_dem, cfg, state, cfg["bed"]["settle_time"])
+    st = dem.state
+    x, radius = st.in_id_order("x"), st.in_id_order("radius")
+    if cfg["bed"]["cache"]:
+        np.savez(path, x=x, radius=radius, hash=np.array(key))
+        log(f"initial bed: saved to {path}")
+    return ParticleState.spheres(x, radius, rho_p)

@@ -1,0 +1,38 @@
+"""Bed monitors: pressure drop across the bed, bed height, largest overlap."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..physics.constants import G
+
+
+def pressure_drop(gas, rho_f: float) -> float:
+    """Frictional pressure drop [Pa]: mean pressure of the bottom cell row minus the outlet
+    pressure (0), minus the gas hydrostatic head rho_f g (ly - dy/2). The kernel hands the drag
+    of particles below the first cell centre to the first interior face, so the bottom row sees
+    the whole bed; for a fluidized bed this equals the buoyant bed weight per area."""
+    g = gas.grid
+    return float(np.mean(gas.p[:, 0])) - rho_f * G * (g.ly - 0.5 * g.dy)
+
+
+def bed_height(state) -> float:
+    """Height below which 99% of the particle tops lie [m] (z up)."""
+    return float(np.percentile(state.x[:, 2] + state.radius, 99.0))
+
+
+def max_overlap(dem) -> float:
+    """Largest geometric overlap over particle pairs and walls, relative to the smaller radius."""
+    st, nl = dem.state, dem.nlist
+    x, r = st.x, st.radius
+    worst = 0.0
+    if nl.nbr.size:
+        owner = np.repeat(np.arange(st.n), np.diff(nl.start))
+        j = nl.nbr
+        dist = np.linalg.norm(x[owner] - x[j], axis=1)
+        ov = (r[owner] + r[j] - dist) / np.minimum(r[owner], r[j])
+        worst = max(worst, float(ov.max()))
+    if dem.walls.count:
+        ov = (r[:, None] - dem.walls.signed_distance(x)) / r[:, None]
+        worst = max(worst, float(ov.max()))
+    return max(worst, 0.0)

@@ -1,0 +1,207 @@
+"""The ``bed`` scene: a gas-fluidized bed by two-way coupled CFD-DEM (pseudo-3D or 2D).
+
+``SCHEMA`` is in :mod:`cfddem.bed.schema`; ``describe`` prints the active physics and why;
+``run`` settles (or reuses) the initial bed, runs the coupled loop of :mod:`cfddem.simulation`
+and writes the output folder: ``config.resolved.json``, ``monitors.csv``, ``summary.json``,
+``particles.pvd`` + ``gas.pvd`` (VTK series; coordinates x across, y up, z through the depth)
+and ``bed.png``.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ..cfd.boundary import Boundaries, NoSlipWall, PressureOutlet, VelocityInlet
+from ..cfd.grid import Grid
+from ..cfd.options import Fluid, SolverOptions
+from ..cfd.solver import GasSolver
+from ..coupling.coupler import Coupler
+from ..coupling.substeps import dem_substeps
+from ..dem import ContactModel, DEMSystem, NearContact, SolidMaterial, Walls
+from ..io.records import MonitorLog, write_json
+from ..io.snapshot import bed_snapshot
+from ..io.vtk import VtkSeries, grid_mesh, particle_mesh
+from ..physics.constants import G
+from ..simulation import Simulation, SimulationStopped
+from . import build
+from .initial import initial_bed
+from .monitors import bed_height, max_overlap, pressure_drop
+from .schema import SCHEMA
+
+__all__ = ["SCHEMA", "describe", "run"]
+
+MONITOR_COLUMNS = ["time", "inlet_velocity", "dp_bed", "bed_height", "kinetic_energy",
+                   "max_overlap", "gas_iterations", "residual_u", "residual_v", "continuity",
+                   "eps_min", "clipped_cells"]
+
+
+def describe(config: dict) -> list[str]:
+    """The active physics of a resolved configuration, each line saying why it is on or off."""
+    ph = build.check(config)
+    c = config["coupling"]
+    lines = list(ph.reasons)
+    lines.append(f"grid: {config['domain']['nx']} x {config['domain']['ny']} cells of "
+                 f"{config['domain']['width'] / config['domain']['nx']:.3g} x "
+                 f"{config['domain']['height'] / config['domain']['ny']:.3g} m, depth "
+                 f"{build.depth(config):.3g} m")
+    lines.append(f"time: CFD step {config['run']['dt_cfd']:g} s to {config['run']['end_time']:g} s;"
+                 " DEM sub-steps " + (str(c["dem_substeps"]) if c["dem_substeps"] else
+                                      "from the DEM contact-time limit (run prints it)"))
+    return lines
+
+
+def _contact_model(cfg: dict, ph: build.Physics) -> ContactModel:
+    p, k = cfg["particles"], cfg["contact"]
+    near = None
+    if ph.near_law != "none":
+        near = NearContact(law=ph.near_law, mu=ph.mu, h_min=ph.h_min, l0=ph.l0,
+                           hamaker=ph.hamaker, scheme=k["near_contact_scheme"])
+    return ContactModel([SolidMaterial(ph.young, ph.poisson)], p["restitution"], p["friction"],
+                        p["rolling_friction"], normal=k["normal"], tangential=k["tangential"],
+                        rolling=k["rolling"], near_contact=near)
+
+
+def _dem_factory(cfg: dict, ph: build.Physics):
+    dom = cfg["domain"]
+    thick = build.depth(cfg)
+    lo = np.zeros(3)
+    hi = np.array([dom["width"], thick, dom["height"]])
+    planar = dom["mode"] == "2d"
+    walls = Walls.box(lo, hi, axes=(0, 2) if planar else (0, 1, 2))
+    model = _contact_model(cfg, ph)
+
+    def make(state):
+        return DEMSystem(state, model, walls, lo, hi, gravity=build.gravity_dem(),
+                         dt=cfg["contact"]["dt_dem"], v_char=cfg["contact"]["impact_velocity"],
+                         mode="2d" if planar else "slab", max_overlap=cfg["contact"]["max_overlap"],
+                         skin=cfg["contact"]["skin"])
+
+    return make
+
+
+def _gas(cfg: dict, ph: build.Physics, grid: Grid, inlet: dict) -> GasSolver:
+    bcs = Boundaries(west=NoSlipWall(), east=NoSlipWall(),
+                     south=VelocityInlet(velocity=lambda t, s: inlet["v"]),
+                     north=PressureOutlet(0.0))
+    opts = SolverOptions(max_iter=cfg["run"]["gas_max_iter"], tol=cfg["run"]["gas_tol"])
+    return GasSolver(grid, Fluid(rho=ph.rho_f, mu=ph.mu, gravity=(0.0, -G)), bcs, opts)
+
+
+def _grid_frame(a: np.ndarray) -> np.ndarray:
+    """DEM (x, depth y, up z) -> output frame (x, up y, depth z)."""
+    return np.ascontiguousarray(a[:, [0, 2, 1]])
+
+
+def _gas_mesh(sim, grid):
+    gas = sim.gas
+    uc, vc = gas.cell_velocity()
+    vel = np.stack([uc, vc, np.zeros_like(uc)], axis=-1)
+    return grid_mesh(grid.xf, grid.yf, grid.depth,
+                     {"eps": gas.eps, "pressure": gas.p, "velocity": vel})
+
+
+def _particle_mesh(sim):
+    st = sim.dem.state
+    fluid = sim.fluid_force if sim.fluid_force is not None else np.zeros_like(st.v)
+    mesh = particle_mesh(_grid_frame(st.x), st.pid, st.radius, _grid_frame(st.v),
+                         _grid_frame(st.f))
+    mesh.point_data["fluid_force"] = _grid_frame(fluid)
+    c = sim.coupler
+    gas_v = np.zeros_like(st.v)
+    if getattr(c, "ug_p", None) is not None and c.ug_p.shape[0] == st.n:
+        gas_v[:, 0], gas_v[:, 1] = c.ug_p, c.vg_p  # already in the output frame (x, up)
+    mesh.point_data["gas_velocity"] = gas_v
+    return mesh
+
+
+def run(case_dir, config: dict, out_dir) -> dict:
+    """Run the case; returns the summary (also written to ``summary.json``)."""
+    cfg = config
+    ph = build.check(cfg)
+    scheds = build.schedules(cfg)
+    u_of_t = build.inlet_profile(cfg)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    write_json(out / "config.resolved.json", cfg)
+    t_start = time.perf_counter()
+
+    def log(msg):
+        print(msg, file=sys.stderr)
+
+    for line in describe(cfg):
+        log("  " + line)
+    make_dem = _dem_factory(cfg, ph)
+    t0 = time.perf_counter()
+    state = initial_bed(Path(case_dir), cfg, ph.n, ph.rho_p, make_dem, log=log)
+    settle_s = time.perf_counter() - t0
+    dem = make_dem(state)
+    dt = cfg["run"]["dt_cfd"]
+    n_sub, dt_dem = dem_substeps(dt, dem.dt, cfg["coupling"]["dem_substeps"])
+    dem.dt = dt_dem
+    log(f"  DEM: dt {dt_dem:.3g} s ({n_sub} per CFD step; limit {dem.dt_auto:.3g} s by "
+        f"{dem.dt_reason})")
+    dom = cfg["domain"]
+    grid = Grid(dom["nx"], dom["ny"], dom["width"], dom["height"], depth=build.depth(cfg))
+    c = cfg["coupling"]
+    coupler = Coupler(grid, ph.rho_f, ph.mu, drag_law=c["drag"], method=c["void_fraction"],
+                      kernel_width=c["kernel_width"], n_shells=c["n_shells"],
+                      n_directions=c["n_directions"], eps_min=c["eps_min"],
+                      implicit=c["scheme"] == "semi_implicit", axes=build.COUPLING_AXES)
+    inlet = {"v": np.zeros(grid.nx), "U": 0.0}
+
+    def set_inlet(t, eps):
+        inlet["U"] = u_of_t(t)
+        inlet["v"] = inlet["U"] / eps[:, 0]  # superficial -> interstitial at the distributor
+
+    gas = _gas(cfg, ph, grid, inlet)
+    gas.eps = coupler.locate(dem.state.x, dem.state.radius)
+    sim = Simulation(gas, dem, coupler, dt, n_sub, cfg["run"]["end_time"], set_inlet=set_inlet)
+    w_area = grid.lx * grid.depth
+    weight = float(np.sum(dem.state.mass) * G * (1.0 - ph.rho_f / ph.rho_p)) / w_area
+    monitors = MonitorLog(out / "monitors.csv", MONITOR_COLUMNS)
+
+    def write_monitors(s):
+        info = s.last_info
+        monitors.write({
+            "time": s.t, "inlet_velocity": inlet["U"],
+            "dp_bed": pressure_drop(s.gas, ph.rho_f), "bed_height": bed_height(s.dem.state),
+            "kinetic_energy": s.dem.state.kinetic_energy(), "max_overlap": max_overlap(s.dem),
+            "gas_iterations": info.iterations if info else 0,
+            "residual_u": info.residual_u if info else 0.0,
+            "residual_v": info.residual_v if info else 0.0,
+            "continuity": info.continuity if info else 0.0,
+            "eps_min": float(np.min(s.gas.eps)), "clipped_cells": s.coupler.n_clipped})
+
+    sim.add_writer("monitors", scheds["monitors"], write_monitors)
+    if cfg["output"]["vtk"]:
+        parts, gas_series = VtkSeries(out, "particles"), VtkSeries(out, "gas")
+        sim.add_writer("vtk", scheds["vtk"], lambda s: (parts.write(s.t, _particle_mesh(s)),
+                                                        gas_series.write(s.t, _gas_mesh(s, grid))))
+    status, message = "completed", ""
+    try:
+        figures = sim.run(progress=cfg["run"]["progress"])
+    except SimulationStopped as exc:
+        status, message = "unstable", str(exc)
+        figures = sim.figures(time.perf_counter() - t_start)
+    summary = {"title": cfg["case"]["title"], "status": status, "message": message,
+               "settle_or_load_s": settle_s, **figures,
+               "bed_weight_per_area": weight, "final_dp_bed": pressure_drop(gas, ph.rho_f),
+               "final_bed_height": bed_height(dem.state),
+               "u_t": ph.u_t, "u_mf_wen_yu": ph.u_mf_wen_yu, "u_mf_ergun_eps0.4": ph.u_mf_ergun,
+               "physics": ph.reasons, "outputs": sorted(p.name for p in out.glob("*.pvd"))}
+    if cfg["output"]["snapshot"]:
+        st = dem.state
+        summary["snapshot"] = str(bed_snapshot(out / "bed.png", _grid_frame(st.x), st.radius,
+                                               grid_mesh=_gas_mesh(sim, grid),
+                                               color_by=st.v[:, 2]).name)
+    write_json(out / "summary.json", summary)
+    if status != "completed":
+        log(f"STOPPED: {message}")
+        raise SimulationStopped(f"{message} (outputs up to the stop are in {out})")
+    log(f"done: {sim.t:.4g} s simulated in {figures['wall_s']:.1f} s wall; "
+        f"{figures['sim_seconds_per_wall_hour']:.3g} simulated s per wall hour; output in {out}")
+    return summary

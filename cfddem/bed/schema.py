@@ -1,0 +1,145 @@
+"""The ``bed`` scene's case.toml schema: every key with default, unit, bounds and doc."""
+
+from __future__ import annotations
+
+from ..config.keys import Key
+from ..coupling.coupler import VOID_FRACTION_METHODS
+from ..physics.contact import NORMAL_IDS, ROLLING_IDS, TANGENTIAL_IDS
+from ..physics.drag import DRAG_LAWS
+from ..physics.materials import FLUIDS, MATERIALS
+from ..physics.near_contact import LAW_IDS
+
+NEAR_CONTACT_CHOICES = ("auto",) + tuple(LAW_IDS)
+
+SCHEMA = {
+    "case": {
+        "scene": Key("bed", "", "scene kind", type=str, choices=("bed",)),
+        "title": Key("", "", "free-text title written into the outputs", type=str),
+    },
+    "domain": {
+        "width": Key(0.04, "m", "bed width (grid x)", lo=0.0, lo_open=True),
+        "height": Key(0.12, "m", "column height (grid y, gravity along -y)", lo=0.0,
+                      lo_open=True),
+        "depth": Key(0.004, "m", "thickness between the front and back walls (pseudo-3D); "
+                     "ignored in 2d mode (one particle layer)", lo=0.0, lo_open=True),
+        "nx": Key(16, "-", "gas cells across", type=int, lo=3, hi=2000),
+        "ny": Key(48, "-", "gas cells up", type=int, lo=3, hi=4000),
+        "mode": Key("pseudo3d", "", "pseudo3d: DEM 3D between front/back walls, CFD 2D with "
+                    "depth; 2d: DEM in the plane (depth = one particle diameter)", type=str,
+                    choices=("pseudo3d", "2d")),
+    },
+    "gas": {
+        "fluid": Key("air_300K", "", "gas preset (physics.materials)", type=str,
+                     choices=tuple(FLUIDS)),
+        "rho": Key(None, "kg/m^3", "override the preset density", lo=0.0, lo_open=True,
+                   nullable=True),
+        "mu": Key(None, "Pa s", "override the preset viscosity", lo=0.0, lo_open=True,
+                  nullable=True),
+        "l0": Key(None, "m", "override the preset mean free path (slip laws)", lo=0.0,
+                  nullable=True),
+    },
+    "particles": {
+        "material": Key("glass_beads", "", "particle preset (physics.materials, Table 1)",
+                        type=str, choices=tuple(MATERIALS)),
+        "rho_p": Key(None, "kg/m^3", "override the preset density", lo=0.0, lo_open=True,
+                     nullable=True),
+        "young": Key(None, "Pa", "override Young's modulus (a softer solid shortens the DEM "
+                     "run; it changes contact times, not the fluid forces)", lo=0.0,
+                     lo_open=True, nullable=True),
+        "poisson": Key(None, "-", "override Poisson's ratio", lo=0.0, hi=0.5, hi_open=True,
+                       nullable=True),
+        "diameter": Key(5e-4, "m", "mean particle diameter", lo=0.0, lo_open=True),
+        "diameter_sd": Key(0.0, "m", "standard deviation of a normal size distribution, "
+                           "truncated at +-2 sd (0: monodisperse)", lo=0.0),
+        "count": Key(None, "-", "number of particles (give count or bed_mass)", type=int,
+                     lo=1, hi=10_000_000, nullable=True),
+        "bed_mass": Key(None, "kg", "total particle mass (give count or bed_mass)", lo=0.0,
+                        lo_open=True, nullable=True),
+        "restitution": Key(0.9, "-", "normal coefficient of restitution (particle and wall)",
+                           lo=0.0, lo_open=True, hi=1.0),
+        "friction": Key(0.3, "-", "Coulomb friction coefficient", lo=0.0),
+        "rolling_friction": Key(0.0, "-", "rolling friction coefficient (needs "
+                                "contact.rolling = 'cdt')", lo=0.0),
+        "seed": Key(1, "-", "random seed of sizes and insertion", type=int, lo=0),
+    },
+    "bed": {
+        "method": Key("settle", "", "settle: insert on a loose lattice and settle under gravity "
+                      "(DEM, no gas); place: the lattice itself, at rest, its top layer at "
+                      "bed.place_height (e.g. one sphere to drop)", type=str,
+                      choices=("settle", "place")),
+        "place_height": Key(None, "m", "centre height of the top lattice layer for "
+                            "method = 'place' (default: the lattice from the floor)", lo=0.0,
+                            lo_open=True, nullable=True),
+        "settle_time": Key(0.3, "s", "DEM settling time of the inserted particles (no gas)",
+                           lo=0.0, lo_open=True),
+        "insert_fill": Key(0.35, "-", "solid fraction of the loose insertion lattice", lo=0.01,
+                           hi=0.5),
+        "cache": Key(True, "", "save the settled bed and reuse it while the particle, "
+                     "domain and contact keys are unchanged", type=bool),
+        "file": Key("initial_bed.npz", "", "settled-bed file, relative to the case directory",
+                    type=str),
+    },
+    "contact": {
+        "normal": Key("hertz", "", "normal contact law", type=str, choices=tuple(NORMAL_IDS)),
+        "tangential": Key("history", "", "tangential law", type=str,
+                          choices=tuple(TANGENTIAL_IDS)),
+        "rolling": Key("none", "", "rolling resistance", type=str, choices=tuple(ROLLING_IDS)),
+        "near_contact": Key("auto", "", "lubrication law (physics.near_contact); 'auto' turns "
+                            "it on only when the particle Stokes number at u_t is below 1000 "
+                            "(Fig. 12 of Zhang et al. 2005)", type=str,
+                            choices=NEAR_CONTACT_CHOICES),
+        "near_contact_scheme": Key("path", "", "time integration of the lubrication force",
+                                   type=str, choices=("path", "exponential", "explicit")),
+        "van_der_waals": Key(True, "", "van der Waals with the material's Hamaker constant "
+                             "when near contact is on", type=bool),
+        "max_overlap": Key(0.05, "-", "largest allowed overlap / radius before the run stops",
+                           lo=0.0, lo_open=True, hi=0.5),
+        "dt_dem": Key(None, "s", "DEM time step (default: contact-time limit / 20)", lo=0.0,
+                      lo_open=True, nullable=True),
+        "skin": Key(None, "m", "Verlet-list skin (default: the DEM's 0.4 x largest radius; "
+                    "a wide skin suits a few fast particles in a large box)", lo=0.0,
+                    lo_open=True, nullable=True),
+        "impact_velocity": Key(1.0, "m/s", "impact speed used for the Hertz contact-time "
+                               "limit of the DEM step", lo=0.0, lo_open=True),
+    },
+    "coupling": {
+        "drag": Key("gidaspow", "", "drag closure", type=str, choices=tuple(DRAG_LAWS)),
+        "void_fraction": Key("divided", "", "void-fraction and exchange kernel", type=str,
+                             choices=VOID_FRACTION_METHODS),
+        "kernel_width": Key(0.0, "m", "smoothing diameter of the kernel (0: the particle "
+                            "itself)", lo=0.0),
+        "n_shells": Key(2, "-", "radial shells of the divided sphere", type=int, lo=1, hi=16),
+        "n_directions": Key(8, "-", "directions per shell of the divided sphere", type=int,
+                            lo=1, hi=256),
+        "eps_min": Key(0.3, "-", "void-fraction floor (clipped cells are warned about)",
+                       lo=0.05, hi=0.6),
+        "scheme": Key("semi_implicit", "", "drag in the gas momentum equation", type=str,
+                      choices=("semi_implicit", "explicit")),
+        "dem_substeps": Key(None, "-", "DEM steps per CFD step (default: from the two "
+                            "time-step limits)", type=int, lo=1, hi=100000, nullable=True),
+    },
+    "inlet": {
+        "velocity": Key(0.0, "m/s", "superficial gas velocity through the distributor",
+                        lo=0.0),
+        "ramp_time": Key(0.0, "s", "linear ramp from 0 to velocity", lo=0.0),
+        "profile": Key([], "[s, m/s]", "piecewise-linear [time, superficial velocity] pairs; "
+                       "replaces velocity and ramp_time when given", type=list),
+    },
+    "run": {
+        "end_time": Key(0.5, "s", "simulated time", lo=0.0, lo_open=True),
+        "dt_cfd": Key(2e-4, "s", "gas (coupling) time step", lo=0.0, lo_open=True, hi=0.01),
+        "progress": Key(True, "", "progress bar (simulated time, steps/s, ETA)", type=bool),
+        "gas_max_iter": Key(30, "-", "SIMPLE iterations per gas step", type=int, lo=1,
+                            hi=1000),
+        "gas_tol": Key(1e-5, "-", "SIMPLE convergence tolerance", lo=0.0, lo_open=True),
+    },
+    "output": {
+        "vtk": Key(True, "", "write the VTK series (particles, gas) with .pvd files",
+                   type=bool),
+        "vtk_every": Key({"time": 0.01}, "", "VTK schedule: {time = s} or {steps = n}",
+                         type=dict),
+        "monitors_every": Key({"steps": 5}, "", "monitors.csv schedule", type=dict),
+        "snapshot": Key(True, "", "PNG snapshot of the final bed (pyvista, off-screen)",
+                        type=bool),
+    },
+}

@@ -1,0 +1,173 @@
+"""The clock and the two-way coupling loop; output writers and callbacks run on schedules.
+
+One CFD step of ``dt`` (t^n -> t^n+1), with ``n_sub`` DEM steps inside:
+
+1. void fraction eps^n from the particle positions x^n (``Coupler.locate``);
+2. per-face drag fields from beta_p(eps^n, |u^n - v^n|) (``Coupler.exchange``);
+3. gas step with eps_new = eps^n, eps_old = eps^(n-1) and the drag semi-implicit (or explicit);
+4. fluid force on every particle from the new gas velocity and pressure gradient, gathered with
+   the same kernel (``Coupler.particle_forces``): the in-plane drag on the particles is then
+   exactly minus the drag force on the gas of step 3;
+5. ``n_sub`` DEM steps with that force held constant.
+
+The gas therefore sees the particle configuration one CFD step late (first order in dt, as in
+most CFD-DEM codes); the momentum exchanged in a step is balanced to round-off.
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from tqdm import tqdm
+
+from .io.schedule import Schedule
+
+
+class SimulationStopped(RuntimeError):
+    """The run stopped early (instability); the message says when, where and what to change."""
+
+
+@dataclass
+class Timers:
+    """Wall seconds per part; the first ``warmup`` CFD steps (JIT compilation) are kept apart."""
+
+    dem: float = 0.0
+    cfd: float = 0.0
+    coupling: float = 0.0
+    output: float = 0.0
+    warmup: float = 0.0
+    steps_timed: int = 0
+
+
+@dataclass
+class Simulation:
+    """A coupled CFD-DEM run.
+
+    Parameters
+    ----------
+    gas : cfddem.cfd.solver.GasSolver
+    dem : cfddem.dem.DEMSystem
+        Its ``dt`` is the DEM sub-step; ``n_sub * dem.dt == dt``.
+    coupler : cfddem.coupling.coupler.Coupler
+    dt : float
+        CFD (coupling) time step [s].
+    n_sub : int
+        DEM steps per CFD step.
+    end_time : float
+        Simulated time to reach [s].
+    set_inlet : callable or None
+        ``set_inlet(t, eps)`` is called before every gas step with the new time and the cell
+        void fraction (so a superficial inlet velocity can be turned into the interstitial one).
+    """
+
+    gas: object
+    dem: object
+    coupler: object
+    dt: float
+    n_sub: int
+    end_time: float
+    set_inlet: Callable | None = None
+    warmup_steps: int = 2
+    t: float = 0.0
+    step: int = 0
+    timers: Timers = field(default_factory=Timers)
+    writers: list = field(default_factory=list)
+    last_info: object = None
+    fluid_force: np.ndarray | None = None
+    gas_iterations: int = 0
+
+    def add_writer(self, name: str, schedule: Schedule, fn: Callable) -> None:
+        """Call ``fn(sim)`` whenever ``schedule`` is due, and once more at the end."""
+        self.writers.append([name, schedule, fn, -1])
+
+    def _write(self, final: bool = False) -> None:
+        t0 = _time.perf_counter()
+        for w in self.writers:
+            _name, sched, fn, last = w
+            if last != self.step and (sched.due(self.step, self.t, self.dt) or final):
+                fn(self)
+                w[3] = self.step
+        self.timers.output += _time.perf_counter() - t0
+
+    def advance(self) -> None:
+        """One CFD step with its DEM sub-steps (module docstring)."""
+        st, c, gas = self.dem.state, self.coupler, self.gas
+        t0 = _time.perf_counter()
+        eps = c.locate(st.x, st.radius)
+        fields = c.exchange(gas.u, gas.v, st.v)
+        eps_old = gas.eps if self.step > 0 else eps
+        t1 = _time.perf_counter()
+        if self.set_inlet is not None:
+            self.set_inlet(self.t + self.dt, eps)
+        self.last_info = gas.step(self.dt, eps, eps_old, fields[0], fields[2], fields[1],
+                                  fields[3])
+        self.gas_iterations += self.last_info.iterations
+        t2 = _time.perf_counter()
+        total, _drag = c.particle_forces(gas.u, gas.v, *gas.pressure_gradient())
+        self.fluid_force = total
+        t3 = _time.perf_counter()
+        pid_before = st.pid
+        self.dem.advance(self.n_sub, total)
+        t4 = _time.perf_counter()
+        pid_after = self.dem.state.pid
+        if pid_after is not pid_before and not np.array_equal(pid_after, pid_before):
+            # the DEM re-sorted its rows: carry the per-particle coupling records along
+            row_of = np.empty_like(pid_before)
+            row_of[pid_before] = np.arange(pid_before.size)
+            perm = row_of[pid_after]
+            self.fluid_force = total[perm]
+            c.ug_p, c.vg_p = c.ug_p[perm], c.vg_p[perm]
+        self.step += 1
+        self.t = self.step * self.dt
+        tm = self.timers
+        if self.step <= self.warmup_steps:
+            tm.warmup += t4 - t0
+        else:
+            tm.coupling += (t1 - t0) + (t3 - t2)
+            tm.cfd += t2 - t1
+            tm.dem += t4 - t3
+            tm.steps_timed += 1
+
+    def run(self, progress: bool = True) -> dict:
+        """Run to ``end_time``; returns the run figures. Raises :class:`SimulationStopped`."""
+        n_steps = max(1, math.ceil(self.end_time / self.dt - 1e-9))
+        self._write()
+        wall0 = _time.perf_counter()
+        bar = tqdm(total=n_steps * self.dt, unit="s(sim)", disable=not progress,
+                   bar_format="{l_bar}{bar}| t = {n:.4g}/{total:.4g} s [{elapsed}<{remaining}"
+                              "{postfix}]")
+        try:
+            while self.step < n_steps:
+                self.advance()
+                self._write()
+                bar.update(self.dt)
+                if self.step % 10 == 0:
+                    el = _time.perf_counter() - wall0
+                    bar.set_postfix_str(f"{self.step / el:.1f} steps/s", refresh=False)
+        except (RuntimeError, FloatingPointError) as exc:  # DivergenceError, DEMFailure, ...
+            bar.close()
+            self._write(final=True)
+            raise SimulationStopped(f"unstable at t = {self.t:.6g} s (CFD step {self.step}): "
+                                    f"{exc}") from exc
+        bar.close()
+        self._write(final=True)
+        return self.figures(_time.perf_counter() - wall0)
+
+    def figures(self, wall: float) -> dict:
+        """Run figures and timings (warm-up steps excluded from the rates)."""
+        tm = self.timers
+        timed = tm.dem + tm.cfd + tm.coupling
+        sim_timed = tm.steps_timed * self.dt
+        return {
+            "steps": self.step, "time": self.t, "dt_cfd": self.dt, "dem_substeps": self.n_sub,
+            "dt_dem": self.dem.dt, "n_particles": self.dem.state.n, "wall_s": wall,
+            "warmup_s": tm.warmup, "output_s": tm.output,
+            "dem_s": tm.dem, "cfd_s": tm.cfd, "coupling_s": tm.coupling,
+            "coupling_over_dem": tm.coupling / tm.dem if tm.dem > 0 else math.nan,
+            "sim_seconds_per_wall_hour": 3600.0 * sim_timed / timed if timed > 0 else math.nan,
+            "gas_iterations_per_step": self.gas_iterations / max(self.step, 1),
+        }

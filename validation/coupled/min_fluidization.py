@@ -1,0 +1,127 @@
+"""Minimum fluidization: pressure drop against superficial velocity, up and down ramps.
+
+``python validation/coupled/min_fluidization.py --json`` runs ``cases/min_fluidization`` and
+prints one JSON line (u_mf, u_mf_ergun, u_mf_wen_yu, plateau_dp, bed_weight_per_area, SI, with
+pass/fail); it also writes min_fluidization.json and min_fluidization.png.
+
+Definitions (stated, not tuned):
+- bed weight per area W = sum (m_p - rho_f V_p) g / (width depth) (buoyant weight);
+- plateau_dp = mean frictional pressure drop over the hold at the top velocity;
+- packed voidage eps_packed = mean cell void fraction of the settled bed over the cell rows whose
+  top lies below 80 % of the bed height (the surface row is excluded);
+- u_mf from the curve: the down ramp (defluidization, the usual choice) in its packed part
+  (dp < 0.7 plateau) is fitted with dp = a U + b U^2 (Ergun's form) and intersected with the
+  plateau;
+- references: Ergun's u_mf at eps_packed and Wen & Yu's (cfddem.physics.single_sphere).
+Pass: |plateau/W - 1| < 3 % and |u_mf/u_mf_ergun - 1| < 15 %.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import importlib
+import json
+import sys
+import tempfile
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from cfddem.config.loader import load_case
+from cfddem.physics.single_sphere import min_fluidization_ergun, min_fluidization_wen_yu
+from cfddem.scenes import SCENES
+
+HERE = Path(__file__).parent
+CASE = HERE.parents[1] / "cases" / "min_fluidization"
+TOL_PLATEAU, TOL_UMF = 0.03, 0.15
+
+
+def packed_voidage(out: Path, cfg: dict, bed_height: float) -> float:
+    """Mean cell void fraction of the first gas frame over rows whose top is below 0.8 H."""
+    import pyvista as pv
+
+    reader = pv.get_reader(str(out / "gas.pvd"))
+    reader.set_active_time_value(reader.time_values[0])
+    eps = reader.read()[0].cell_data["eps"]
+    nx, ny = cfg["domain"]["nx"], cfg["domain"]["ny"]
+    dy = cfg["domain"]["height"] / ny
+    rows = int(0.8 * bed_height / dy)  # rows 0..rows-1 have their top below 0.8 H
+    return float(np.mean(eps.reshape(nx, ny)[:, :rows]))
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--json", action="store_true", help="print one JSON line")
+    ap.add_argument("--set", dest="overrides", action="append", default=[],
+                    help="case override, e.g. domain.nx=4 (for the speed/accuracy study)")
+    args = ap.parse_args(argv)
+    scene = importlib.import_module(SCENES["bed"])
+    _, cfg = load_case(CASE, ["run.progress=false", "output.snapshot=false"] + args.overrides,
+                       scene.SCHEMA)
+    out = Path(tempfile.mkdtemp(prefix="min_fluidization_"))
+    summary = scene.run(CASE, cfg, out)
+    with open(out / "monitors.csv") as f:
+        rows = list(csv.DictReader(f))
+    t = np.array([float(r["time"]) for r in rows])
+    u = np.array([float(r["inlet_velocity"]) for r in rows])
+    dp = np.array([float(r["dp_bed"]) for r in rows])
+    prof = np.array(cfg["inlet"]["profile"], dtype=float)
+    u_top = prof[:, 1].max()
+    hold = prof[prof[:, 1] == u_top, 0]
+    in_hold = (t >= hold.min() + 0.02) & (t <= hold.max())
+    plateau = float(np.mean(dp[in_hold]))
+    weight = summary["bed_weight_per_area"]
+    down = t > hold.max()
+    up = t < hold.min()
+    packed = down & (dp < 0.7 * plateau) & (u > 0)
+    a, b = np.linalg.lstsq(np.column_stack([u[packed], u[packed] ** 2]), dp[packed],
+                           rcond=None)[0]
+    roots = np.roots([b, a, -plateau])
+    roots = roots[np.isreal(roots) & (roots.real > 0)].real
+    u_mf = float(roots.min())
+    h0 = float(rows[0]["bed_height"])
+    eps_packed = packed_voidage(out, cfg, h0)
+    ph = scene.build.physics(cfg)
+    d = cfg["particles"]["diameter"]
+    u_er = min_fluidization_ergun(d, ph.rho_p, ph.rho_f, ph.mu, eps_packed)
+    u_wy = min_fluidization_wen_yu(d, ph.rho_p, ph.rho_f, ph.mu)
+    err_plateau = plateau / weight - 1
+    err_umf = u_mf / u_er - 1
+    ok = abs(err_plateau) < TOL_PLATEAU and abs(err_umf) < TOL_UMF
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    ax.plot(u[up], dp[up], "-", color="tab:blue", lw=1, label="increasing velocity")
+    ax.plot(u[down], dp[down], "-", color="tab:orange", lw=1, label="decreasing velocity")
+    uu = np.linspace(0, u_mf, 50)
+    ax.plot(uu, a * uu + b * uu ** 2, "k--", lw=0.8, label="fit of the packed part (down)")
+    ax.axhline(weight, color="k", lw=0.8, label=f"bed weight / area {weight:.0f} Pa")
+    ax.axvline(u_mf, color="tab:green", lw=1, label=f"u_mf (curve) {u_mf:.3f} m/s")
+    ax.axvline(u_er, color="tab:red", lw=1, ls=":",
+               label=f"Ergun, eps {eps_packed:.3f}: {u_er:.3f} m/s")
+    ax.axvline(u_wy, color="tab:purple", lw=1, ls="-.", label=f"Wen & Yu {u_wy:.3f} m/s")
+    ax.set_xlabel("superficial gas velocity U [m/s]")
+    ax.set_ylabel("frictional pressure drop [Pa]")
+    ax.set_title(f"{summary['n_particles']} glass beads d = {d * 1e3:g} mm, pseudo-2D",
+                 fontsize=9)
+    ax.legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    fig.savefig(HERE / "min_fluidization.png", dpi=120)
+    res = {"u_mf": u_mf, "u_mf_ergun": u_er, "u_mf_wen_yu": u_wy, "plateau_dp": plateau,
+           "bed_weight_per_area": weight, "eps_packed": eps_packed,
+           "rel_error_plateau": err_plateau, "rel_error_u_mf_vs_ergun": err_umf,
+           "tolerance_plateau": TOL_PLATEAU, "tolerance_u_mf": TOL_UMF, "pass": bool(ok),
+           "wall_s": summary["wall_s"], "dem_substeps": summary["dem_substeps"],
+           "grid": [cfg["domain"]["nx"], cfg["domain"]["ny"]], "overrides": args.overrides,
+           "command": "python validation/coupled/min_fluidization.py --json"}
+    if not args.overrides:
+        (HERE / "min_fluidization.json").write_text(json.dumps(res, indent=1) + "\n")
+    print(json.dumps(res) if args.json else json.dumps(res, indent=1))
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
