@@ -15,13 +15,15 @@ from ..config import ConfigError
 from ..dem import DEMSystem, ParticleState
 from .build import depth as cell_depth
 
-# keys whose values shape the settled bed
+# keys whose values shape the settled bed (the gas grid does not: settling has no gas)
 BED_KEYS = ("domain", "particles", "bed", "contact")
+GAS_ONLY = {"domain": ("nx", "ny")}
 
 
 def bed_hash(cfg: dict) -> str:
     """Hash of every configuration value the settled bed depends on."""
-    sub = {k: cfg[k] for k in BED_KEYS}
+    sub = {k: {kk: v for kk, v in cfg[k].items() if kk not in GAS_ONLY.get(k, ())}
+           for k in BED_KEYS}
     return hashlib.sha256(json.dumps(sub, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
