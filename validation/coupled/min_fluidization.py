@@ -109,7 +109,8 @@ def main(argv=None) -> int:
                  fontsize=9)
     ax.legend(fontsize=7, loc="lower right")
     fig.tight_layout()
-    fig.savefig(HERE / "min_fluidization.png", dpi=120)
+    if not args.overrides:  # the study runs of speed_accuracy.py keep the case's figure
+        fig.savefig(HERE / "min_fluidization.png", dpi=120)
     res = {"u_mf": u_mf, "u_mf_ergun": u_er, "u_mf_wen_yu": u_wy, "plateau_dp": plateau,
            "bed_weight_per_area": weight, "eps_packed": eps_packed,
            "rel_error_plateau": err_plateau, "rel_error_u_mf_vs_ergun": err_umf,
