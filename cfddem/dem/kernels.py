@@ -91,15 +91,16 @@ def pair_forces(x, v, w, radius, mass, mat, nl_start, nl_j, hist, out, pp, n_mat
 @njit(cache=True, parallel=True)
 def gather_kick(x, v, w, f, t, radius, mass, inertia, mat, nl_start, rev_start, rev_slot, out,
                 wall_n, wall_d, wall_mat, whist, wout, pp, n_mat, model_ids, ncp, nct, f_ext,
-                has_ext, gx, gy, gz, tmask, rmask, dt, max_overlap, flags, fvals):
+                has_ext, gx, gy, gz, tmask, rmask, dt, kick, max_overlap, flags, fvals):
     """Sum pair slots, wall contacts, gravity and external forces into ``f``, ``t``; then the
-    closing half kick ``v += dt/2 f/m``, ``w += dt/2 t/I`` (masked by the mode's DOFs).
+    closing half kick ``v += kick dt/2 f/m``, ``w += kick dt/2 t/I`` (masked by the mode's
+    DOFs; ``kick`` = 0 evaluates forces only, e.g. at set-up).
     ``whist`` and ``wout`` have one row per (particle i, wall k): i * n_walls + k.
     A wall acts as partner j at twice the signed distance (mirror image): r_eff = r_cut = R_i,
     m_eff = m_i."""
     n = x.shape[0]
     n_walls = wall_d.shape[0]
-    half = 0.5 * dt
+    half = 0.5 * dt * kick
     table = nct[1]
     normal, tangential, rolling = model_ids[M_NORMAL], model_ids[M_TANGENTIAL], \
         model_ids[M_ROLLING]
@@ -245,7 +246,8 @@ def run_steps(n_steps, x, v, w, f, t, radius, mass, inertia, mat, nl_start, nl_j
                     model_ids, ncp, nct, dt, max_overlap, flags, fvals)
         gather_kick(x, v, w, f, t, radius, mass, inertia, mat, nl_start, rev_start, rev_slot,
                     out, wall_n, wall_d, wall_mat, whist, wout, pp, n_mat, model_ids, ncp, nct,
-                    f_ext, has_ext, gx, gy, gz, tmask, rmask, dt, max_overlap, flags, fvals)
+                    f_ext, has_ext, gx, gy, gz, tmask, rmask, dt, 1.0, max_overlap, flags,
+                    fvals)
         if flags[0] != 0:
             return k + 1, False
     return n_steps, False

@@ -124,13 +124,12 @@ class DEMSystem:
         pair_forces(st.x, st.v, st.w, st.radius, st.mass, st.mat, nl.start, nl.nbr, nl.hist,
                     self._out, m.pp, m.n_mat, m.ids, m.ncp, self.nct, dt, self.max_overlap,
                     self.flags, self.fvals)
-        kick = dt if with_kick else 0.0
         gather_kick(st.x, st.v, st.w, st.f, st.t, st.radius, st.mass, st.inertia, st.mat,
                     nl.start, nl.rev_start, nl.rev_slot, self._out, self.walls.normal,
                     self.walls.offset, m.wall_material, self.whist, self.wout, m.pp, m.n_mat,
                     m.ids, m.ncp, self.nct, self.f_ext, self._has_ext, self.gravity[0],
-                    self.gravity[1], self.gravity[2], self.tmask, self.rmask, kick,
-                    self.max_overlap, self.flags, self.fvals)
+                    self.gravity[1], self.gravity[2], self.tmask, self.rmask, dt,
+                    1.0 if with_kick else 0.0, self.max_overlap, self.flags, self.fvals)
 
     _has_ext = False
 

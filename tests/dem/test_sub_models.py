@@ -108,8 +108,8 @@ def test_kernels_equal_py_func(pair_factory, model):
         fn(st.x, v, w, f, t, st.radius, st.mass, st.inertia, st.mat, nl.start, nl.rev_start,
            nl.rev_slot, res[0][0], dem.walls.normal, dem.walls.offset, m.wall_material,
            dem.whist.copy(), dem.wout.copy(), m.pp, m.n_mat, m.ids, m.ncp, dem.nct, dem.f_ext,
-           False, 0.0, 0.0, -9.81, dem.tmask, dem.rmask, dem.dt, dem.max_overlap, dem.flags,
-           dem.fvals)
+           False, 0.0, 0.0, -9.81, dem.tmask, dem.rmask, dem.dt, 1.0, dem.max_overlap,
+           dem.flags, dem.fvals)
         f2.append((v, w, f, t))
     for a, b in zip(*f2, strict=True):
         assert np.allclose(a, b, rtol=1e-12, atol=0)
@@ -123,3 +123,14 @@ def test_incompatible_choices_are_refused():
     with pytest.raises(ValueError, match="scheme"):
         ContactModel([SolidMaterial(1e7, 0.3)], 0.8, 0.3,
                      near_contact=NearContact(law="k1", mu=1e-5, h_min=1e-6, scheme="rk4"))
+
+
+def test_near_contact_with_a_wall_inside_h0_at_set_up():
+    """The set-up force evaluation (no kick) must not divide the path impulse by a zero dt."""
+    from cfddem.dem import DEMSystem, ParticleState, Walls
+
+    st = ParticleState.spheres([[0.0, 0.0, 1.2 * R]], R, 2500.0, v=[0.0, 0.0, -0.01])
+    lo, hi = np.array([-0.01, -0.01, 0.0]), np.array([0.01, 0.01, 0.01])
+    dem = DEMSystem(st, near_model("k1"), Walls.box(lo, hi, axes=(2,)), lo, hi, sort_every=0)
+    dem.advance(10)
+    assert np.all(np.isfinite(dem.state.f))
