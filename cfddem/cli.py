@@ -18,6 +18,7 @@ import sys
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from .config import ConfigError
+from .errors import SimulationStopped
 
 COMMANDS = {
     "run": "run a case directory (case.toml): writes its output folder",
@@ -46,6 +47,9 @@ def main(argv: list[str] | None = None) -> int:
     except ConfigError as exc:
         print(f"cfddem {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except SimulationStopped as exc:
+        print(f"cfddem {args.command}: stopped: {exc}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

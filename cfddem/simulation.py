@@ -24,11 +24,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from tqdm import tqdm
 
+from .errors import SimulationStopped
 from .io.schedule import Schedule
-
-
-class SimulationStopped(RuntimeError):
-    """The run stopped early (instability); the message says when, where and what to change."""
 
 
 @dataclass
