@@ -10,6 +10,8 @@ from __future__ import annotations
 import importlib
 
 from .config import ConfigError
+from .config.keys import apply_overrides, resolve
+from .config.loader import read_case_toml
 
 SCENES = {
     "pair": "cfddem.pair.scene",
@@ -25,3 +27,12 @@ def scene_module(raw: dict):
         raise ConfigError(f"case.scene = {name!r}: unknown scene; allowed: "
                           + ", ".join(repr(s) for s in SCENES))
     return importlib.import_module(SCENES[name])
+
+
+def load_case(case, overrides):
+    """Read a case directory, apply ``--set`` overrides and validate every key against its
+    scene's schema before any work starts; returns (case_dir, scene_name, module, config)."""
+    case_dir, raw = read_case_toml(case)
+    raw = apply_overrides(raw, overrides)
+    module = scene_module(raw)
+    return case_dir, raw["case"]["scene"], module, resolve(raw, module.SCHEMA)

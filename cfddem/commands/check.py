@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-from ..config.keys import apply_overrides, resolve
-from ..config.loader import read_case_toml
-from ..scenes import scene_module
+from ..scenes import load_case
 
 
 def add_arguments(p):
@@ -14,11 +12,8 @@ def add_arguments(p):
 
 
 def main(args) -> int:
-    _, raw = read_case_toml(args.case)
-    raw = apply_overrides(raw, args.overrides)
-    scene = scene_module(raw)
-    config = resolve(raw, scene.SCHEMA)
-    print(f"{args.case}: valid ({raw['case']['scene']} scene)")
+    _, name, scene, config = load_case(args.case, args.overrides)
+    print(f"{args.case}: valid ({name} scene)")
     for line in scene.describe(config):
         print("  " + line)
     return 0

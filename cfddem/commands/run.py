@@ -4,9 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..config.keys import apply_overrides, resolve
-from ..config.loader import read_case_toml
-from ..scenes import scene_module
+from ..scenes import load_case
 
 
 def add_arguments(p):
@@ -17,10 +15,7 @@ def add_arguments(p):
 
 
 def main(args) -> int:
-    case_dir, raw = read_case_toml(args.case)
-    raw = apply_overrides(raw, args.overrides)
-    scene = scene_module(raw)
-    config = resolve(raw, scene.SCHEMA)  # every key checked before any work starts
+    case_dir, _, scene, config = load_case(args.case, args.overrides)
     out_dir = Path(args.out) if args.out else case_dir / "output"
     scene.run(case_dir, config, out_dir)
     return 0
