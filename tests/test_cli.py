@@ -10,8 +10,8 @@ def test_stopped_run_is_one_clear_line_with_exit_1(monkeypatch, capsys):
     monkeypatch.setattr(run_command, "main", unstable)
     assert main(["run", "cases/pair_fcc"]) == 1
     err = capsys.readouterr().err.strip().splitlines()
-    assert err == ["cfddem run: stopped: unstable at t = 0.01 s (CFD step 100): "
-                   "reduce run.dt_cfd"]
+    expected = "cfddem run: stopped: unstable at t = 0.01 s (CFD step 100): reduce run.dt_cfd"
+    assert err == [expected]
 
 
 def test_bad_case_path_is_exit_2(capsys):
