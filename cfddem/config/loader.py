@@ -1,11 +1,12 @@
-"""Read a case directory's ``case.toml``, apply overrides and validate against the schema."""
+"""Read a case directory's ``case.toml`` (validation against its scene's schema:
+:func:`cfddem.scenes.load_case`)."""
 
 from __future__ import annotations
 
 import tomllib
 from pathlib import Path
 
-from .keys import ConfigError, apply_overrides, resolve
+from .keys import ConfigError
 
 
 def read_case_toml(case: str | Path) -> tuple[Path, dict]:
@@ -22,9 +23,3 @@ def read_case_toml(case: str | Path) -> tuple[Path, dict]:
         raise ConfigError(f"{path}: not valid TOML: {exc}") from None
     return path.parent, table
 
-
-def load_case(case: str | Path, overrides: list[str] | None, schema: dict) -> tuple[Path, dict]:
-    """Load, override and validate a case; returns (case directory, resolved configuration)."""
-    case_dir, table = read_case_toml(case)
-    table = apply_overrides(table, overrides or [])
-    return case_dir, resolve(table, schema)

@@ -12,7 +12,6 @@ Timings depend on the machine load (2 cores shared): the JSON records them as me
 from __future__ import annotations
 
 import csv
-import importlib
 import json
 import shutil
 import sys
@@ -26,17 +25,15 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pyvista as pv
 
-from cfddem.config.loader import load_case
-from cfddem.scenes import SCENES
+from cfddem.scenes import load_case
 
 HERE = Path(__file__).parent
 CASE = HERE.parents[1] / "cases" / "bubbling_bed"
 
 
 def main(argv=None) -> int:
-    scene = importlib.import_module(SCENES["bed"])
     overrides = ["run.progress=false"] + list(argv or [])
-    _, cfg = load_case(CASE, overrides, scene.SCHEMA)
+    _, _, scene, cfg = load_case(CASE, overrides)
     out = Path(tempfile.mkdtemp(prefix="bubbling_bed_"))
     summary = scene.run(CASE, cfg, out)
     with open(out / "monitors.csv") as f:

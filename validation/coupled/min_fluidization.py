@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import importlib
 import json
 import sys
 import tempfile
@@ -32,9 +31,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from cfddem.config.loader import load_case
 from cfddem.physics.single_sphere import min_fluidization_ergun, min_fluidization_wen_yu
-from cfddem.scenes import SCENES
+from cfddem.scenes import load_case
 
 HERE = Path(__file__).parent
 CASE = HERE.parents[1] / "cases" / "min_fluidization"
@@ -60,9 +58,8 @@ def main(argv=None) -> int:
     ap.add_argument("--set", dest="overrides", action="append", default=[],
                     help="case override, e.g. domain.nx=4 (for the speed/accuracy study)")
     args = ap.parse_args(argv)
-    scene = importlib.import_module(SCENES["bed"])
-    _, cfg = load_case(CASE, ["run.progress=false", "output.snapshot=false"] + args.overrides,
-                       scene.SCHEMA)
+    _, _, scene, cfg = load_case(CASE, ["run.progress=false", "output.snapshot=false"]
+                                 + args.overrides)
     out = Path(tempfile.mkdtemp(prefix="min_fluidization_"))
     summary = scene.run(CASE, cfg, out)
     with open(out / "monitors.csv") as f:

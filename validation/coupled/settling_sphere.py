@@ -28,11 +28,10 @@ import numpy as np
 import pyvista as pv
 from scipy.integrate import solve_ivp
 
-from cfddem.config.loader import load_case
 from cfddem.physics.constants import G
 from cfddem.physics.drag import cd_re_24_schiller_naumann
 from cfddem.physics.single_sphere import terminal_velocity
-from cfddem.scenes import SCENES
+from cfddem.scenes import load_case
 
 HERE = Path(__file__).parent
 CASE = HERE.parents[1] / "cases" / "settling_sphere"
@@ -40,11 +39,9 @@ TOL = 0.02
 
 
 def main(argv=None) -> int:
-    import importlib
 
-    scene = importlib.import_module(SCENES["bed"])
-    _, cfg = load_case(CASE, ["run.progress=false", "output.vtk_every={time = 0.01}",
-                              "output.snapshot=false"], scene.SCHEMA)
+    _, _, scene, cfg = load_case(CASE, ["run.progress=false", "output.vtk_every={time = 0.01}",
+                                        "output.snapshot=false"])
     out = Path(tempfile.mkdtemp(prefix="settling_sphere_"))
     scene.run(CASE, cfg, out)
     reader = pv.get_reader(str(out / "particles.pvd"))
