@@ -39,8 +39,10 @@ class StepInfo:
         |net outflow + V d(eps)/dt|, relative to ``ref_flux``, -.
     ref_flux : float
         Reference volumetric flux: inflow through the inlets, or for a domain without
-        inlet the velocity scale (largest boundary or old-field speed, or the free-fall
-        speed sqrt(|g| L) of the body forces) times ``max(lx, ly) * depth``, m^3/s.
+        inflow the velocity scale (largest boundary or old-field speed, the free-fall
+        speed sqrt(a L) of the body forces, or the displacement speed
+        max(|d(eps)/dt| / eps) max(dx, dy) of the particles) times ``L * depth``,
+        ``L = max(lx, ly)``, m^3/s.
     pressure_iterations : int
         Total CG iterations of the pressure-correction solves (1 per direct solve).
     """
@@ -247,10 +249,16 @@ class GasSolver:
         v_old_t = np.ascontiguousarray(v_tr.T)
         eu, ev = face_eps(eps_new, self._per)
         # velocity scale of residuals and of the divergence check: boundary speeds, the old
-        # field, and the free-fall speed sqrt(a L) of the body forces (gravity, sources)
+        # field, the free-fall speed sqrt(a L) of the body forces (gravity, sources) and the
+        # displacement speed max(|d(eps)/dt| / eps) max(dx, dy) of the particles' motion (the
+        # gas speed through one face that carries a cell's change of gas volume; without it a
+        # gas at rest, eps changing and no other driver was measured against the 1e-30 floor
+        # and "diverged" at 1e30)
+        length = max(g.lx, g.ly)
         accel = math.hypot(*f.gravity) + max(np.max(np.abs(src_u)), np.max(np.abs(src_v))) / rho
+        dilation = float(np.max(np.abs(deps_dt) / eps_new)) * max(g.dx, g.dy)
         uscale = max(self.bcs.velocity_scale(g, t_new), float(np.max(np.abs(u_old))),
-                     float(np.max(np.abs(v_old))), math.sqrt(accel * max(g.lx, g.ly)), 1e-30)
+                     float(np.max(np.abs(v_old))), math.sqrt(accel * length), dilation, 1e-30)
         ref = self.reference_flux(eps_new, t_new, uscale)
         scheme = SCHEME_IDS[o.convection]
         simplec = o.algorithm == "simplec"
