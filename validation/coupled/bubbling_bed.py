@@ -11,6 +11,7 @@ Timings depend on the machine load (2 cores shared): the JSON records them as me
 
 from __future__ import annotations
 
+import argparse
 import csv
 import json
 import shutil
@@ -32,8 +33,11 @@ CASE = HERE.parents[1] / "cases" / "bubbling_bed"
 
 
 def main(argv=None) -> int:
-    overrides = ["run.progress=false"] + list(argv or [])
-    _, _, scene, cfg = load_case(CASE, overrides)
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--set", dest="overrides", action="append", default=[],
+                    metavar="KEY=VALUE", help="case override, e.g. run.end_time=0.1 (repeatable)")
+    args = ap.parse_args(argv)
+    _, _, scene, cfg = load_case(CASE, ["run.progress=false"] + args.overrides)
     out = Path(tempfile.mkdtemp(prefix="bubbling_bed_"))
     summary = scene.run(CASE, cfg, out)
     with open(out / "monitors.csv") as f:
@@ -96,4 +100,4 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    sys.exit(main())
