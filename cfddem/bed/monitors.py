@@ -8,12 +8,13 @@ from ..physics.constants import G
 
 
 def pressure_drop(gas, rho_f: float) -> float:
-    """Frictional pressure drop [Pa]: mean pressure of the bottom cell row minus the outlet
-    pressure (0), minus the gas hydrostatic head rho_f g (ly - dy/2). The kernel hands the drag
-    of particles below the first cell centre to the first interior face, so the bottom row sees
-    the whole bed; for a fluidized bed this equals the buoyant bed weight per area."""
-    g = gas.grid
-    return float(np.mean(gas.p[:, 0])) - rho_f * G * (g.ly - 0.5 * g.dy)
+    """Frictional pressure drop [Pa]: mean pressure on the inlet (south) faces minus the outlet
+    pressure (0), minus the gas hydrostatic head rho_f g ly. The inlet pressure is the one with
+    which the distributor carries the particle force exchanged below the first cell centres
+    (``GasSolver.boundary_pressure``); for a frozen bed this difference times the bed area is
+    the fluid force on the particles minus their buoyancy (tests/coupling/test_frozen_bed.py),
+    for a fluidized bed the buoyant bed weight per area minus what the walls carry."""
+    return float(np.mean(gas.boundary_pressure("south"))) - rho_f * G * gas.grid.ly
 
 
 def bed_height(state) -> float:

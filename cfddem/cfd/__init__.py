@@ -29,9 +29,12 @@ Arrays (numpy float64, indexed ``[i, j]``, i along x):
 - ``eps_new``/``eps_old`` ``(nx, ny)``; default ``gas.eps`` (the last step's eps_new).
 - ``beta_u`` ``(nx+1, ny)``, ``beta_v`` ``(nx, ny+1)``: kg/(m^3 s), enter the diagonal
   (semi-implicit drag ``-beta u``); ``src_u``, ``src_v`` same shapes, N/m^3, explicit
-  (e.g. ``beta u_p``). Face control volume = cell volume (half on an outlet face).
+  (e.g. ``beta u_p``). Face control volume = cell volume (half on a boundary face). On a
+  face with prescribed velocity (wall, inlet) they do not act on the gas; they enter the
+  half-cell normal-momentum balance that gives the pressure gradient there.
 - ``gas.cell_velocity() -> (uc, vc)`` each ``(nx, ny)``;
-  ``gas.pressure_gradient() -> (dpdx (nx+1, ny), dpdy (nx, ny+1))`` in Pa/m on the faces.
+  ``gas.pressure_gradient() -> (dpdx (nx+1, ny), dpdy (nx, ny+1))`` in Pa/m on the faces;
+  ``gas.boundary_pressure(side) -> array`` the pressure on a side's boundary faces, Pa.
 - ``StepInfo``: iterations, converged, residual_u, residual_v, residual_mass, continuity
   (sum |cell imbalance| / ref_flux after the step, < ``mass_tol`` = 1e-8 guaranteed),
   ref_flux (m^3/s), pressure_iterations.

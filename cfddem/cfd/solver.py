@@ -119,6 +119,7 @@ class GasSolver:
         self._zv = np.zeros((nx, ny + 1))
         self._work_u = self._work(nx + 1, ny)
         self._work_v = self._work(ny + 1, nx)
+        self._exchange = (self._zu, self._zu, self._zv, self._zv)  # last step's beta, src
 
     @staticmethod
     def _work(n1, n2):
@@ -141,27 +142,57 @@ class GasSolver:
         """Pressure gradient on the faces: ``dp/dx`` ``(nx+1, ny)``, ``dp/dy`` ``(nx, ny+1)``, Pa/m.
 
         Interior faces: central difference of the two cells. Outlet faces: difference to the
-        boundary pressure over half a cell. Periodic faces wrap. Other boundary faces copy
-        the nearest interior face.
+        boundary pressure over half a cell. Periodic faces wrap. Faces with a prescribed
+        velocity (walls, inlets): the normal momentum balance of the face's half control
+        volume with the interphase force of the last step, ``dp/dn = rho g_n + (src - beta q)
+        / eps`` (pressure, gravity and interphase force; the gas there does not accelerate, and
+        convection and viscous stress across the half cell are neglected); this is the pressure
+        with which the boundary carries the particle force exchanged in that half volume.
         """
         g = self.grid
         p = self.p
         pout = self.bcs.outlet_pressures(g)
+        rho = self.fluid.rho
+        gxa, gya = self.fluid.gravity
+        beta_u, src_u, beta_v, src_v = self._exchange
         gx = np.empty((g.nx + 1, g.ny))
         gx[1:-1] = (p[1:] - p[:-1]) / g.dx
         gy = np.empty((g.nx, g.ny + 1))
         gy[:, 1:-1] = (p[:, 1:] - p[:, :-1]) / g.dy
+
+        def fixed(rows, beta, src, q, eps, ga):
+            return rho * ga + (src[rows] - beta[rows] * q[rows]) / eps
+
         if self._per:
             gx[0] = gx[-1] = (p[0] - p[-1]) / g.dx
         else:
-            gx[0] = (p[0] - pout[0]) / (0.5 * g.dx) if self.bcs.west.code == OUTLET else gx[1]
+            gx[0] = ((p[0] - pout[0]) / (0.5 * g.dx) if self.bcs.west.code == OUTLET
+                     else fixed(0, beta_u, src_u, self.u, self.eps[0], gxa))
             gx[-1] = ((pout[1] - p[-1]) / (0.5 * g.dx) if self.bcs.east.code == OUTLET
-                      else gx[-2])
+                      else fixed(-1, beta_u, src_u, self.u, self.eps[-1], gxa))
+        bv, sv, vt = beta_v.T, src_v.T, self.v.T
         gy[:, 0] = ((p[:, 0] - pout[2]) / (0.5 * g.dy) if self.bcs.south.code == OUTLET
-                    else gy[:, 1])
+                    else fixed(0, bv, sv, vt, self.eps[:, 0], gya))
         gy[:, -1] = ((pout[3] - p[:, -1]) / (0.5 * g.dy) if self.bcs.north.code == OUTLET
-                     else gy[:, -2])
+                     else fixed(-1, bv, sv, vt, self.eps[:, -1], gya))
         return gx, gy
+
+    def boundary_pressure(self, side: str) -> np.ndarray:
+        """Pressure on the boundary faces of ``side`` (``"west"``, ``"east"``, ``"south"``,
+        ``"north"``), Pa: the adjacent cell's pressure extrapolated over half a cell with the
+        face gradient of :meth:`pressure_gradient` (the outlet pressure on an outlet)."""
+        g = self.grid
+        gx, gy = self.pressure_gradient()
+        p = self.p
+        if side == "west":
+            return p[0] - 0.5 * g.dx * gx[0]
+        if side == "east":
+            return p[-1] + 0.5 * g.dx * gx[-1]
+        if side == "south":
+            return p[:, 0] - 0.5 * g.dy * gy[:, 0]
+        if side == "north":
+            return p[:, -1] + 0.5 * g.dy * gy[:, -1]
+        raise ValueError(f"boundary_pressure: side {side!r}; allowed: west, east, south, north")
 
     def reference_flux(self, eps: np.ndarray | None = None, t: float | None = None,
                        speed: float | None = None) -> float:
@@ -342,6 +373,7 @@ class GasSolver:
                     f"{o.mass_tol:g} after the final projection (step {self.n_steps + 1}); "
                     "use pressure_solver='direct' or lower pressure_rtol")
         self._older = None if steady else (u_old, v_old, eps_old.copy(), dt)
+        self._exchange = (beta_u, src_u, beta_v, src_v)
         self.t = t_new
         self.eps = eps_new.copy()
         self.n_steps += 1

@@ -11,13 +11,21 @@ One :class:`Coupler` per run. Per CFD step ``dt`` (see ``cfddem.simulation``):
    volume of face control volume is ``src_u - beta_u u`` (and the same for v).
    Semi-implicit: ``beta_u = sum w beta_p / V``, ``src_u = sum w beta_p v_p / V``.
    Explicit: ``beta_u = 0``, ``src_u = -sum w F_drag / V`` with the gas velocity of the last step.
+   ``V`` is the face control volume (:meth:`Coupler.face_volume`: half a cell on a boundary
+   face). On a boundary face where the gas velocity is prescribed (wall, inlet) the gas solver
+   does not apply the force: the boundary carries it through the pressure on it, which
+   ``GasSolver.pressure_gradient`` returns from that half control volume's balance.
 3. After the gas step, :meth:`Coupler.particle_forces` gathers the gas velocity (the new one in the
    semi-implicit scheme, the old one in the explicit) and the pressure gradient with the same
    kernel and returns the fluid force on every particle: ``beta_p (u(x_p) - v_p) - V_p grad p``.
 
 Because gathering is the exact transpose of spreading and both use the same beta_p and particle
 velocities, the in-plane drag on the particles plus the force on the gas sums to zero to round-off
-in both schemes (tests/coupling/test_momentum_balance.py).
+in both schemes (tests/coupling/test_momentum_balance.py). Because the solid volume a face
+receives is the mean of its two cells' (``kernel``), the particles' pressure-gradient force and
+the gas term ``-eps_f grad p`` together are ``-grad p`` on every face control volume: a frozen bed
+gives (inlet pressure - outlet pressure - gas head) x area = the fluid force on the particles
+minus their buoyancy, to round-off (tests/coupling/test_frozen_bed.py).
 """
 
 from __future__ import annotations
@@ -93,11 +101,12 @@ class Coupler:
         self.radius = radius
         r_k = np.maximum(radius, 0.5 * self.kernel_width)
         if self._buf is None or self._buf[0].shape[0] != n:
-            self._buf = [np.empty((n, self.m), dtype=np.int32) for _ in range(4)]
-        ic, jc, iu, jv = self._buf
+            self._buf = ([np.empty((n, self.m), dtype=np.int32) for _ in range(2)]
+                         + [np.empty((n, 2 * self.m), dtype=np.int32) for _ in range(4)])
+        ic, jc, iu, ju, iv, jv = self._buf
         locate(pos, self.ax, self.ay, r_k, self.offsets, g.dx, g.dy, g.nx, g.ny,
-               self.periodic_x, ic, jc, iu, jv)
-        self._idx = {CELL: (ic, jc), XFACE: (iu, jc), YFACE: (ic, jv)}
+               self.periodic_x, ic, jc, iu, ju, iv, jv)
+        self._idx = {CELL: (ic, jc), XFACE: (iu, ju), YFACE: (iv, jv)}
         solid = np.zeros((g.nx, g.ny))
         spread(*self._idx[CELL], 4.0 / 3.0 * math.pi * radius ** 3, solid)
         eps = 1.0 - solid / g.cell_volume
@@ -119,21 +128,38 @@ class Coupler:
         gather(ii, jj, np.ascontiguousarray(field, dtype=np.float64), out)
         return out
 
-    def spread_per_volume(self, loc: int, amount: np.ndarray) -> np.ndarray:
-        """A per-particle quantity spread with the kernel, divided by the cell volume."""
+    def face_volume(self, loc: int) -> np.ndarray:
+        """Control volume [m3] of every node of location CELL, XFACE or YFACE (broadcastable to
+        the field's shape): the cell volume, half of it on a non-periodic boundary face."""
         g = self.grid
-        shape = {CELL: (g.nx, g.ny), XFACE: (g.nx + 1, g.ny), YFACE: (g.nx, g.ny + 1)}[loc]
-        out = np.zeros(shape)
+        v = g.cell_volume
+        if loc == CELL:
+            return np.full((g.nx, g.ny), v)
+        if loc == XFACE:
+            out = np.full((g.nx + 1, g.ny), v)
+            if not self.periodic_x:
+                out[[0, -1]] = 0.5 * v
+            return out
+        out = np.full((g.nx, g.ny + 1), v)
+        out[:, [0, -1]] = 0.5 * v
+        return out
+
+    def _shape(self, loc: int) -> tuple[int, int]:
+        g = self.grid
+        return {CELL: (g.nx, g.ny), XFACE: (g.nx + 1, g.ny), YFACE: (g.nx, g.ny + 1)}[loc]
+
+    def spread_per_volume(self, loc: int, amount: np.ndarray) -> np.ndarray:
+        """A per-particle quantity spread with the kernel, divided by the control volume."""
+        out = np.zeros(self._shape(loc))
         spread(*self._idx[loc], np.ascontiguousarray(amount, dtype=np.float64), out)
-        return out / g.cell_volume
+        return out / self.face_volume(loc)
 
     def spread2_per_volume(self, loc: int, a: np.ndarray, b: np.ndarray):
-        """Two per-particle quantities spread in one pass, each divided by the cell volume."""
-        g = self.grid
-        shape = {CELL: (g.nx, g.ny), XFACE: (g.nx + 1, g.ny), YFACE: (g.nx, g.ny + 1)}[loc]
-        out_a, out_b = np.zeros(shape), np.zeros(shape)
+        """Two per-particle quantities spread in one pass, each divided by the control volume."""
+        out_a, out_b = np.zeros(self._shape(loc)), np.zeros(self._shape(loc))
         spread2(*self._idx[loc], np.ascontiguousarray(a), np.ascontiguousarray(b), out_a, out_b)
-        return out_a / g.cell_volume, out_b / g.cell_volume
+        vol = self.face_volume(loc)
+        return out_a / vol, out_b / vol
 
     def exchange(self, u: np.ndarray, v: np.ndarray, vel: np.ndarray):
         """Per-face drag fields ``(beta_u, src_u, beta_v, src_v)`` for the gas step, from the gas

@@ -11,10 +11,14 @@ control volume it falls in; sub-points outside the domain are mirrored back in (
 (periodic x), so the weights of a particle always sum to one: spreading conserves exactly.
 
 Staggered locations (``cfddem.cfd.grid.Grid`` layout, arrays indexed ``[i, j]``):
-``CELL`` (nx, ny), ``XFACE`` (nx + 1, ny), ``YFACE`` (nx, ny + 1). A face's control volume is
-the cell-sized box centred on it; the half boxes at the boundary faces (where the gas velocity is
-prescribed) are merged into the first interior face's box, so that every particle exchanges
-momentum with a face whose gas velocity is solved for. With periodic x, x-face ``nx`` is face 0
+``CELL`` (nx, ny), ``XFACE`` (nx + 1, ny), ``YFACE`` (nx, ny + 1). A sub-point in cell (i, j)
+belongs to that cell, and half of it to each of the cell's two x faces (i, i + 1; row j) and to
+each of its two y faces (j, j + 1; column i). The solid volume spread to a face is then exactly
+the arithmetic mean of its two cells' solid volumes, which is the face void fraction of the gas
+solver (``cfddem.cfd.pressure.face_eps``): the gas term ``-eps_f grad p`` and the particles'
+``-V_p grad p`` split ``-grad p`` of every face control volume without remainder (mixture momentum
+is conserved by the discretisation). A boundary face (non-periodic) holds half a cell's share in
+its half control volume (see ``Coupler.face_volume``). With periodic x, x-face ``nx`` is face 0
 and is never used.
 """
 
@@ -68,23 +72,18 @@ def _fold(s, length, periodic):
 
 
 @njit(cache=True)
-def _index(s, h, n, staggered, periodic):
-    """Control-volume index along one axis for coordinate s (already folded into the domain)."""
-    if not staggered:
-        i = int(s / h)
-        return min(max(i, 0), n - 1)
-    if periodic:
-        i = int(s / h + 0.5)
-        return 0 if i >= n else i
-    i = int(s / h + 0.5)
-    return min(max(i, 1), n - 1)
+def _cell(s, h, n):
+    """Cell index along one axis for coordinate s (already folded into the domain)."""
+    i = int(s / h)
+    return min(max(i, 0), n - 1)
 
 
 @njit(cache=True)
-def locate(pos, ax, ay, r_k, offsets, dx, dy, nx, ny, periodic_x, ic, jc, iu, jv):
-    """Fill the control-volume indices (N, M) of every sub-point: ``ic, jc`` of the cell,
-    ``iu`` of the x face (its row is ``jc``) and ``jv`` of the y face (its column is ``ic``).
-    ``pos`` is (N, 3); ``ax, ay`` are the DEM axes that map onto the grid's x and y."""
+def locate(pos, ax, ay, r_k, offsets, dx, dy, nx, ny, periodic_x, ic, jc, iu, ju, iv, jv):
+    """Fill the control-volume indices of every sub-point: ``ic, jc`` (N, M) of its cell,
+    ``iu, ju`` (N, 2M) of its two x faces and ``iv, jv`` (N, 2M) of its two y faces (entries
+    2k and 2k + 1 of sub-point k). ``pos`` is (N, 3); ``ax, ay`` are the DEM axes that map onto
+    the grid's x and y."""
     lx = nx * dx
     ly = ny * dy
     n = pos.shape[0]
@@ -93,15 +92,24 @@ def locate(pos, ax, ay, r_k, offsets, dx, dy, nx, ny, periodic_x, ic, jc, iu, jv
         for k in range(m):
             x = _fold(pos[p, ax] + r_k[p] * offsets[k, 0], lx, periodic_x)
             y = _fold(pos[p, ay] + r_k[p] * offsets[k, 1], ly, False)
-            ic[p, k] = _index(x, dx, nx, False, periodic_x)
-            jc[p, k] = _index(y, dy, ny, False, False)
-            iu[p, k] = _index(x, dx, nx, True, periodic_x)
-            jv[p, k] = _index(y, dy, ny, True, False)
+            i = _cell(x, dx, nx)
+            j = _cell(y, dy, ny)
+            ic[p, k] = i
+            jc[p, k] = j
+            iu[p, 2 * k] = i
+            iu[p, 2 * k + 1] = 0 if (periodic_x and i + 1 == nx) else i + 1
+            ju[p, 2 * k] = j
+            ju[p, 2 * k + 1] = j
+            iv[p, 2 * k] = i
+            iv[p, 2 * k + 1] = i
+            jv[p, 2 * k] = j
+            jv[p, 2 * k + 1] = j + 1
 
 
 @njit(cache=True)
 def spread(idx_i, idx_j, amount, out):
-    """out[i, j] += amount[p] / M over every sub-point (i, j) of every particle p."""
+    """out[i, j] += amount[p] / m over the m index entries (i, j) of every particle p (its
+    sub-points, or on faces its sub-points' halves)."""
     n, m = idx_i.shape
     w = 1.0 / m
     for p in range(n):
@@ -125,7 +133,7 @@ def spread2(idx_i, idx_j, a, b, out_a, out_b):
 
 @njit(cache=True)
 def gather(idx_i, idx_j, field, out):
-    """out[p] = mean of field over particle p's sub-points (the transpose of ``spread``)."""
+    """out[p] = mean of field over particle p's index entries (the transpose of ``spread``)."""
     n, m = idx_i.shape
     w = 1.0 / m
     for p in range(n):

@@ -49,8 +49,8 @@ def test_gas_force_plus_particle_drag_is_zero(implicit, law, method):
     beta_u, src_u, beta_v, src_v = c.exchange(u, v, vel)
     u_new = u + 0.05  # any gas velocity after the step
     v_new = v - 0.02
-    gas_x = np.sum((src_u - beta_u * u_new) * grid.cell_volume)
-    gas_y = np.sum((src_v - beta_v * v_new) * grid.cell_volume)
+    gas_x = np.sum((src_u - beta_u * u_new) * c.face_volume(XFACE))
+    gas_y = np.sum((src_v - beta_v * v_new) * c.face_volume(YFACE))
     _total, drag = c.particle_forces(u_new, v_new, *face_gradients(grid, p))
     scale = np.sum(np.abs(drag[:, :2]))
     assert abs(gas_x + drag[:, 0].sum()) < 1e-13 * scale
@@ -78,11 +78,11 @@ def test_forces_have_model_a_form_at_uniform_fields():
 
 
 def test_gather_is_transpose_of_spread():
-    grid, c, pos, _vel, u, v, p = setup(True, method="divided", kernel_width=5e-3)
+    _grid, c, pos, _vel, u, v, p = setup(True, method="divided", kernel_width=5e-3)
     rng = np.random.default_rng(2)
     a = rng.normal(size=pos.shape[0])
     for loc, field in ((CELL, p), (XFACE, u), (YFACE, v)):
-        lhs = np.sum(c.spread_per_volume(loc, a) * grid.cell_volume * field)
+        lhs = np.sum(c.spread_per_volume(loc, a) * c.face_volume(loc) * field)
         rhs = np.sum(a * c.gather(loc, field))
         assert lhs == pytest.approx(rhs, rel=1e-12)
 

@@ -79,15 +79,18 @@ def test_kernels_match_py_func():
     pos, rad = random_bed(30, grid, 4e-4, seed=3)
     offs = kernel.sphere_subpoints(2, 5)
     args = (pos, 0, 1, np.maximum(rad, 1e-3), offs, grid.dx, grid.dy, grid.nx, grid.ny, False)
-    a = [np.empty((30, 10), dtype=np.int32) for _ in range(4)]
-    b = [np.empty((30, 10), dtype=np.int32) for _ in range(4)]
+    a = [np.empty((30, m), dtype=np.int32) for m in (10, 10, 20, 20, 20, 20)]
+    b = [np.empty((30, m), dtype=np.int32) for m in (10, 10, 20, 20, 20, 20)]
     kernel.locate(*args, *a)
     kernel.locate.py_func(*args, *b)
     assert all(np.array_equal(p, q) for p, q in zip(a, b, strict=True))
-    ic, jc, iu, jv = a
-    assert iu.min() >= 1 and iu.max() <= grid.nx - 1 and jv.min() >= 1 and jv.max() <= grid.ny - 1
+    ic, jc, iu, ju, iv, jv = a
+    # each sub-point's halves sit on the two faces of its cell
+    assert np.array_equal(iu[:, ::2], ic) and np.array_equal(iu[:, 1::2], ic + 1)
+    assert np.array_equal(jv[:, ::2], jc) and np.array_equal(jv[:, 1::2], jc + 1)
+    assert np.array_equal(ju[:, ::2], jc) and np.array_equal(iv[:, 1::2], ic)
     amount = np.linspace(1, 2, 30)
-    for (ii, jj), shape in (((ic, jc), (5, 7)), ((iu, jc), (6, 7)), ((ic, jv), (5, 8))):
+    for (ii, jj), shape in (((ic, jc), (5, 7)), ((iu, ju), (6, 7)), ((iv, jv), (5, 8))):
         f1, f2, f3 = np.zeros(shape), np.zeros(shape), np.zeros(shape)
         kernel.spread(ii, jj, amount, f1)
         kernel.spread.py_func(ii, jj, amount, f2)
