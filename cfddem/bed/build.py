@@ -28,6 +28,9 @@ from ..physics.single_sphere import (
 COUPLING_AXES = (0, 2, 1)
 STOKES_LUBRICATION_LIMIT = 1000.0  # Zhang et al. (2005), Fig. 12: negligible above St ~ 1000
 EPS_MF_NOMINAL = 0.4  # voidage used only for the u_mf estimate printed by ``describe``
+# one layer of spheres (diameter d) in hexagonal order in a slab d thick: disc area fraction
+# pi / (2 sqrt 3) times sphere / cylinder volume 2/3
+EPS_2D_CLOSE_PACKED = 1.0 - math.pi / (2.0 * math.sqrt(3.0)) * 2.0 / 3.0
 
 
 @dataclass
@@ -115,10 +118,16 @@ def physics(cfg: dict) -> Physics:
                    + f", floor eps_min = {c['eps_min']:g}")
     reasons.append("pressure-gradient force (model A) with buoyancy through the gas "
                    "hydrostatic pressure: on")
-    reasons.append("mode: " + ("pseudo-3D (DEM 3D between front/back walls, depth "
-                               f"{cfg['domain']['depth']:g} m)"
-                               if cfg["domain"]["mode"] == "pseudo3d"
-                               else "2D (DEM in the plane, one particle layer)"))
+    if cfg["domain"]["mode"] == "pseudo3d":
+        reasons.append(f"mode: pseudo-3D: DEM 3D between front/back walls {cfg['domain']['depth']:g}"
+                       " m apart, gas 2D with that depth (domain.mode = 'pseudo3d')")
+    else:
+        reasons.append("mode: 2D (domain.mode = '2d'): particles move in the x-up plane and "
+                       "spin about the depth axis only; no front/back walls (no wall friction "
+                       f"there); gas cells {depth(cfg):g} m deep (one largest diameter), so eps "
+                       "counts sphere volume per cell volume (a close-packed layer: eps = 1 - "
+                       f"0.907 x 2/3 = {EPS_2D_CLOSE_PACKED:.3f}); the drag closures are the 3D "
+                       "ones at that eps")
     return Physics(gas.rho_f, gas.mu, gas.l0, mat.rho_p, mat.youngs_modulus, mat.poisson_ratio,
                    mat.hamaker if vdw else 0.0, h_min, d, n, law, vdw, u_t, u_mf_wy, u_mf_er,
                    reasons)

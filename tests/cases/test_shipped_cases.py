@@ -31,6 +31,8 @@ def test_case_checks_and_describes(name):
     lines = scene.describe(cfg)
     assert any(line.startswith("near contact") for line in lines)
     assert any(line.startswith("drag") for line in lines)
+    mode = next(line for line in lines if line.startswith("mode:"))
+    assert f"domain.mode = '{cfg['domain']['mode']}'" in mode
 
 
 @pytest.mark.parametrize("name", BED_CASES)
