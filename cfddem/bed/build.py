@@ -159,6 +159,47 @@ def inlet_profile(cfg: dict):
     return lambda t: u * min(1.0, t / ramp) if ramp > 0 else u
 
 
+def jet_faces(cfg: dict) -> np.ndarray:
+    """Boolean mask over the ``nx`` inlet faces: True in the central jet (``inlet.jet_width``)."""
+    dom = cfg["domain"]
+    dx = dom["width"] / dom["nx"]
+    xc = (np.arange(dom["nx"]) + 0.5) * dx
+    half = 0.5 * cfg["inlet"]["jet_width"]
+    off = np.abs(xc - 0.5 * dom["width"])
+    mask = off < half
+    if half > 0.0 and not mask.any():
+        raise ConfigError(f"inlet.jet_width = {2 * half:g} m covers no gas cell centre (cells "
+                          f"{dx:g} m wide); it must exceed {2 * off.min():g} m")
+    return mask
+
+
+def jet_profile(cfg: dict):
+    """Superficial jet velocity U_jet(t) [m/s]: inlet.jet_velocity ramped over ramp_time."""
+    u, ramp = cfg["inlet"]["jet_velocity"], cfg["inlet"]["ramp_time"]
+    return lambda t: u * min(1.0, t / ramp) if ramp > 0 else u
+
+
+def describe_inlet(cfg: dict, ph: Physics) -> str:
+    """One line: the distributor's velocities and their ratio to u_mf."""
+    inl = cfg["inlet"]
+    if inl["profile"]:
+        u_max = max(float(v) for _t, v in inl["profile"])
+        line = (f"inlet: piecewise-linear profile up to {u_max:g} m/s superficial "
+                f"({u_max / ph.u_mf_wen_yu:.2g} x u_mf of Wen & Yu)")
+    elif inl["velocity"] == 0.0 and inl["jet_velocity"] == 0.0:
+        return "inlet: none (inlet.velocity = 0: the gas moves only with the particles)"
+    else:
+        line = (f"inlet: uniform {inl['velocity']:g} m/s superficial "
+                f"({inl['velocity'] / ph.u_mf_wen_yu:.2g} x u_mf of Wen & Yu)"
+                + (f", ramped over {inl['ramp_time']:g} s" if inl["ramp_time"] > 0 else ""))
+    mask = jet_faces(cfg)
+    if mask.any():
+        w = mask.sum() * cfg["domain"]["width"] / cfg["domain"]["nx"]
+        line += (f"; central jet {inl['jet_velocity']:g} m/s over {mask.sum()} cell(s) "
+                 f"({w:.3g} m)")
+    return line
+
+
 def schedules(cfg: dict) -> dict[str, Schedule]:
     """The output schedules (validated: a bad table is a ConfigError naming the key)."""
     o = cfg["output"]
@@ -171,6 +212,7 @@ def check(cfg: dict) -> Physics:
     ph = physics(cfg)
     schedules(cfg)
     inlet_profile(cfg)
+    jet_faces(cfg)
     dom = cfg["domain"]
     dmax = ph.d + 2.0 * cfg["particles"]["diameter_sd"]
     if dom["mode"] == "pseudo3d" and dom["depth"] < dmax:

@@ -44,6 +44,7 @@ def describe(config: dict) -> list[str]:
     ph = build.check(config)
     c = config["coupling"]
     lines = list(ph.reasons)
+    lines.append(build.describe_inlet(config, ph))
     lines.append(f"grid: {config['domain']['nx']} x {config['domain']['ny']} cells of "
                  f"{config['domain']['width'] / config['domain']['nx']:.3g} x "
                  f"{config['domain']['height'] / config['domain']['ny']:.3g} m, depth "
@@ -124,6 +125,7 @@ def run(case_dir, config: dict, out_dir) -> dict:
     ph = build.check(cfg)
     scheds = build.schedules(cfg)
     u_of_t = build.inlet_profile(cfg)
+    jet_of_t, jet = build.jet_profile(cfg), build.jet_faces(cfg)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     write_json(out / "config.resolved.json", cfg)
@@ -155,7 +157,8 @@ def run(case_dir, config: dict, out_dir) -> dict:
 
     def set_inlet(t, eps):
         inlet["U"] = u_of_t(t)
-        inlet["v"] = inlet["U"] / eps[:, 0]  # superficial -> interstitial at the distributor
+        u_sup = np.where(jet, jet_of_t(t), inlet["U"])
+        inlet["v"] = u_sup / eps[:, 0]  # superficial -> interstitial at the distributor
 
     gas = _gas(cfg, ph, grid, inlet)
     gas.eps = coupler.locate(dem.state.x, dem.state.radius)

@@ -124,6 +124,11 @@ SCHEMA = {
         "ramp_time": Key(0.0, "s", "linear ramp from 0 to velocity", lo=0.0),
         "profile": Key([], "[s, m/s]", "piecewise-linear [time, superficial velocity] pairs; "
                        "replaces velocity and ramp_time when given", type=list),
+        "jet_width": Key(0.0, "m", "width of a central jet in the distributor (0: none); it "
+                         "covers the gas cells whose centres lie inside it", lo=0.0),
+        "jet_velocity": Key(0.0, "m/s", "superficial gas velocity through the jet, ramped over "
+                            "ramp_time (the rest of the distributor keeps inlet.velocity or "
+                            "the profile)", lo=0.0),
     },
     "run": {
         "end_time": Key(0.5, "s", "simulated time", lo=0.0, lo_open=True),

@@ -65,3 +65,16 @@ def test_bad_keys_are_errors_naming_the_key():
     scene, cfg = load(CASES / "bubbling_bed", ["particles.bed_mass=0.01"])
     with pytest.raises(ConfigError, match="exactly one of particles.count"):
         scene.describe(cfg)
+
+
+def test_central_jet_covers_the_cells_inside_its_width():
+    from cfddem.bed.build import jet_faces
+
+    scene, cfg = load(CASES / "bubbling_bed", ["domain.nx=9", "domain.width=0.027",
+                                                "inlet.jet_width=0.004",
+                                                "inlet.jet_velocity=3.0"])
+    assert jet_faces(cfg).tolist() == [False] * 4 + [True] + [False] * 4  # cells 3 mm wide
+    assert any("central jet 3 m/s over 1 cell" in line for line in scene.describe(cfg))
+    _, cfg = load(CASES / "bubbling_bed", ["domain.nx=8", "inlet.jet_width=0.002"])
+    with pytest.raises(ConfigError, match="inlet.jet_width"):
+        scene.describe(cfg)
