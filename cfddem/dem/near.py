@@ -61,6 +61,8 @@ _H_HPREV, _H_STATE, _H_VIN, _H_VOUT, _H_EVENT = 3, 4, 5, 6, 7
 _M_LAW, _M_SCHEME, _M_RECORD = 4, 5, 6
 
 NEWTON_MAX_ITER = 60
+PATH_TOL = 1e-13  # Newton correction / |v_pred| at which path_velocity stops
+PATH_FAST_TOL = 1e-12  # error bound / |v_pred| below which the Simpson step is taken
 
 
 def near_params(h_min, h0_over_r, mu, l0, hamaker, z0) -> np.ndarray:
@@ -100,35 +102,74 @@ def clamped_impulse(law, ha, hb, h_lo, h_hi, r_eff, r_cut, mu, l0, table):
 
 @njit(cache=True)
 def path_velocity(law, h, v_pred, dt, m_eff, h_lo, h_hi, r_eff, r_cut, mu, l0, table):
-    """Solve m_eff (v - v_pred) = -int_h^{h + dt v} g dh for v (relative normal velocity of
-    the coming step, dh/dt sign) by Newton's method safeguarded by the bracket [0, v_pred]."""
+    """Solve phi(v) = v - v_pred + int_h^{h + dt v} g dh / m_eff = 0 for v (relative normal
+    velocity of the coming step, dh/dt sign; gaps clamped to [h_lo, h_hi]).
+
+    phi is increasing (phi' = 1 + c g(h + dt v) >= 1, c = dt/m_eff), phi(0) = -v_pred and
+    phi(v_pred) has the sign of v_pred: the root v* is unique, in [0, v_pred], and
+    v* = v_pred / (1 + c gbar(s*)) with gbar(s) the mean of g over [h, h + s], s* = dt v*.
+
+    Cheap step with an error bound (taken when the step stays inside [h_lo, h_hi]). With
+    g0, g_m, g_1 = g at h, h + s/2, h + s for s = dt v_pred, the estimate is
+    v_pred / (1 + c gS), gS = (g0 + 4 g_m + g_1)/6 (Simpson). Its error is bounded by
+    |v_pred| c (E1 + E2):
+
+    - E2 = (2/3) w, w = (g0 + g_1)/2 - g_m, bounds |gbar(s) - gS|: for g convex on the step
+      the mean lies between the midpoint and trapezoid values (Hermite-Hadamard inequality),
+      an interval of width w that contains gS. Every law of :mod:`cfddem.physics.near_contact`
+      is convex in h except at the points where ``k1`` clamps K1 (h = 0.01 and 1 times a_cut);
+      a step with w < 0 is not convex and is solved by Newton.
+    - E1 = a (1 + a) |g_1 - g0|, a = c max(g0, g_1), bounds |gbar(s*) - gbar(s)|: g is
+      monotone (all laws decrease with h), so |d gbar/ds| <= |g_1 - g0| / |s*| on [s*, s] and
+      |s - s*| <= a |s|, |s| / |s*| <= 1 + a.
+
+    Both are second order (E1 ~ (c g)^2 |dg/dh| |s|, E2 ~ |d2g/dh2| s^2 / 8). The estimate is
+    returned when c (E1 + E2) <= ``PATH_FAST_TOL``; otherwise Newton's method, safeguarded by
+    the bracket [0, v_pred], solves phi = 0 until its correction is below ``PATH_TOL``
+    |v_pred| (the bracket only rejects a Newton step that leaves it, never replaces a
+    converged one)."""
     if v_pred == 0.0:
         return 0.0
     h_end = h + dt * v_pred  # any root lies between h and h_end
     if (h <= h_lo and h_end <= h_lo) or (h >= h_hi and h_end >= h_hi):
         return v_pred
+    c = dt / m_eff
+    g0 = lub_resistance(law, min(max(h, h_lo), h_hi), r_eff, r_cut, mu, l0, table)
     lo = min(0.0, v_pred)
     hi = max(0.0, v_pred)
-    g0 = lub_resistance(law, min(max(h, h_lo), h_hi), r_eff, r_cut, mu, l0, table)
-    v = v_pred / (1.0 + dt * g0 / m_eff)  # backward-Euler guess, inside the bracket
-    tol = 1e-13 * abs(v_pred)
+    v = v_pred / (1.0 + c * g0)  # backward-Euler guess, inside the bracket
+    if h_lo <= h <= h_hi and h_lo <= h_end <= h_hi:
+        g_m = lub_resistance(law, 0.5 * (h + h_end), r_eff, r_cut, mu, l0, table)
+        g_1 = lub_resistance(law, h_end, r_eff, r_cut, mu, l0, table)
+        w = 0.5 * (g0 + g_1) - g_m
+        if w >= 0.0:
+            v = v_pred / (1.0 + c * (g0 + 4.0 * g_m + g_1) / 6.0)
+            a = c * max(g0, g_1)
+            if c * (a * (1.0 + a) * abs(g_1 - g0) + 2.0 / 3.0 * w) <= PATH_FAST_TOL:
+                return v
+    tol = PATH_TOL * abs(v_pred)
     for _ in range(NEWTON_MAX_ITER):
         hn = h + dt * v
         phi = v - v_pred + clamped_impulse(law, hn, h, h_lo, h_hi, r_eff, r_cut, mu, l0,
                                            table) / m_eff
+        if phi == 0.0:
+            return v
         if phi > 0.0:
             hi = v
         else:
             lo = v
         if h_lo <= hn <= h_hi:
-            dphi = 1.0 + dt * lub_resistance(law, hn, r_eff, r_cut, mu, l0, table) / m_eff
+            dphi = 1.0 + c * lub_resistance(law, hn, r_eff, r_cut, mu, l0, table)
         else:
             dphi = 1.0
-        vn = v - phi / dphi
+        step = phi / dphi
+        if abs(step) <= tol:
+            return min(max(v - step, lo), hi)
+        vn = v - step
         if not (lo < vn < hi):
             vn = 0.5 * (lo + hi)
-        if abs(vn - v) <= tol or hi - lo <= tol:
-            return vn
+            if hi - lo <= tol:
+                return vn
         v = vn
     return v
 
