@@ -2,6 +2,18 @@
 
 Layers (dependencies point one way): ``physics`` <- ``dem``, ``cfd``, ``coupling``
 <- ``simulation`` <- ``cli``. All quantities are SI.
+
+Numba threading layer: OpenMP first. On the 2-core reference machine a parallel region
+costs about 6 us to launch under OpenMP and about 400 us under TBB with two threads
+(``validation/bench/threading_layers.py``); the DEM launches two or three per step. Set
+``NUMBA_THREADING_LAYER`` to choose another.
 """
+
+import os
+
+import numba
+
+if "NUMBA_THREADING_LAYER" not in os.environ:
+    numba.config.THREADING_LAYER_PRIORITY = ["omp", "tbb", "workqueue"]
 
 __version__ = "0.1.0"

@@ -4,14 +4,14 @@
 radius and mass, relative velocity), then the near-contact sub-model (lubrication, slip, vdW)
 for h below its cut-off, then, for h < h_min, the solid contact (normal law with damping,
 tangential history with Coulomb limit, optional rolling resistance) with the overlap measured
-from the roughness-set minimum gap: ``delta = h_min - h``. It writes the force on i and the
-torque parts into row ``orow`` of ``out`` (:data:`OUT_WIDTH` floats) and updates the contact
-history row ``hrow`` of ``hist``.
+from the roughness-set minimum gap: ``delta = h_min - h``. The loop kernels add the result to
+the particles' force and torque sums (:func:`deposit_pair` for a pair) and keep the contact
+history (:func:`store_elongation`, :func:`close_contact`).
 
 Sign convention: the normal ``en`` points from j to i, ``v_n = (v_i - v_j) . en`` is negative
-when approaching, ``out[orow, 0:3]`` is the force on i (j receives the opposite),
-``out[orow, 3:6] = en x f_t`` (torque on i is ``-R_i en x f_t``, on j ``-R_j en x f_t``, LIGGGHTS
-convention) and ``out[orow, 6:9]`` the rolling torque on i (j receives the opposite).
+when approaching; ``f_n en + f_t`` is the force on i (j receives the opposite), the torque on
+i is ``-R_i en x f_t + M_r`` and on j ``-R_j en x f_t - M_r`` (LIGGGHTS convention; M_r: rolling
+resistance on i).
 """
 
 from __future__ import annotations
@@ -20,9 +20,20 @@ import math
 
 from numba import njit
 
-from ..physics.contact import coulomb_tangential, normal_coeffs, rolling_torque
-
-OUT_WIDTH = 9
+from ..physics.contact import (
+    P_BETA,
+    P_DAMP_LIN,
+    P_DAMP_T,
+    P_GEFF,
+    P_KN_LIN,
+    P_KT_RATIO,
+    P_MU,
+    P_MU_ROLL,
+    P_YEFF,
+    coulomb_tangential,
+    normal_coeffs,
+    rolling_torque,
+)
 
 # contact history columns (per neighbour-list slot, per particle-wall pair)
 H_SX, H_SY, H_SZ = 0, 1, 2   # tangential spring elongation [m]
@@ -34,18 +45,19 @@ H_EVENT = 7                  # set to 1 at the step the pair left the lubricatio
 N_HIST = 8
 
 
-@njit(cache=True)
-def solid_contact(normal, tangential, rolling, p0, p1, p2, p3, p4, p5, p6, p7, delta, r_eff,
-                  m_eff, enx, eny, enz, vn, vrx, vry, vrz, wrx, wry, wrz, wlx, wly, wlz,
-                  sx, sy, sz, dt):
+@njit(cache=True, error_model="numpy")
+def solid_contact(normal, tangential, rolling, pp, row, delta, r_eff, m_eff, enx, eny, enz, vn,
+                  vrx, vry, vrz, wrx, wry, wrz, wlx, wly, wlz, sx, sy, sz, dt):
     """Solid contact at overlap ``delta`` > 0 (scalars only, so it inlines into the loops).
 
-    ``p0..p7`` are the material-pair constants in P_* column order (Y*, G*, -beta, mu, mu_r,
-    k_n linear, k_t ratio, linear damping factor). Returns (f_c, f_el, ftx, fty, ftz, sx, sy,
-    sz, mrx, mry, mrz): normal contact force along en (elastic + damping) and its elastic
-    part [N], tangential force on i [N], updated spring elongation [m], rolling torque on i
-    [N m]."""
-    k_n, g_n, k_t, g_t = normal_coeffs(normal, p0, p1, p2, p5, p6, p7, delta, r_eff, m_eff)
+    ``pp[row]`` holds the material-pair constants (columns P_* of
+    :mod:`cfddem.physics.contact`). Returns (f_c, f_el, ftx, fty, ftz, sx, sy, sz, mrx, mry,
+    mrz): normal contact force along en (elastic + damping) and its elastic part [N],
+    tangential force on i [N], updated spring elongation [m], rolling torque on i [N m]."""
+    k_n, g_n, k_t, g_t = normal_coeffs(normal, pp[row, P_YEFF], pp[row, P_GEFF],
+                                       pp[row, P_BETA], pp[row, P_KN_LIN],
+                                       pp[row, P_KT_RATIO], pp[row, P_DAMP_LIN],
+                                       pp[row, P_DAMP_T], delta, r_eff, m_eff)
     f_el = k_n * delta
     f_c = f_el - g_n * vn
     # tangential relative velocity at the contact point, incl. rotation (LIGGGHTS)
@@ -59,16 +71,16 @@ def solid_contact(normal, tangential, rolling, p0, p1, p2, p3, p4, p5, p6, p7, d
     sx -= sn * enx
     sy -= sn * eny
     sz -= sn * enz
-    ftx, fty, ftz, sx, sy, sz = coulomb_tangential(tangential, p3, k_t, g_t, f_c, sx, sy, sz,
-                                                   vtx, vty, vtz)
-    mrx, mry, mrz = rolling_torque(rolling, p4, f_el, r_eff, wlx, wly, wlz)
+    ftx, fty, ftz, sx, sy, sz = coulomb_tangential(tangential, pp[row, P_MU], k_t, g_t, f_c,
+                                                   sx, sy, sz, vtx, vty, vtz)
+    mrx, mry, mrz = rolling_torque(rolling, pp[row, P_MU_ROLL], f_el, r_eff, wlx, wly, wlz)
     return f_c, f_el, ftx, fty, ftz, sx, sy, sz, mrx, mry, mrz
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def contact_interaction(dx, dy, dz, d2, rsum, r_eff, m_eff, vrx, vry, vrz, wrx, wry, wrz,
-                        wlx, wly, wlz, normal, tangential, rolling, p0, p1, p2, p3, p4, p5, p6,
-                        p7, h_min, sx, sy, sz, dt):
+                        wlx, wly, wlz, normal, tangential, rolling, pp, row, h_min, sx, sy, sz,
+                        dt):
     """Geometry and solid contact of one contact within range (scalars only).
 
     Parameters
@@ -79,8 +91,8 @@ def contact_interaction(dx, dy, dz, d2, rsum, r_eff, m_eff, vrx, vry, vrz, wrx, 
         Sum of radii (wall: R + distance), reduced radius [m], reduced mass [kg] (wall: m).
     vr*, wr*, wl* : float
         v_i - v_j [m/s]; R_i w_i + R_j w_j [m/s]; w_i - w_j [rad/s].
-    normal, tangential, rolling, p0..p7 : int, float
-        Sub-model ids and material-pair constants (see :func:`solid_contact`).
+    normal, tangential, rolling, pp, row : int, array, int
+        Sub-model ids and the material-pair constants ``pp[row]`` (see :func:`solid_contact`).
     h_min : float
         Gap at which the solid contact engages [m] (0 when dry).
     sx, sy, sz : float
@@ -104,36 +116,46 @@ def contact_interaction(dx, dy, dz, d2, rsum, r_eff, m_eff, vrx, vry, vrz, wrx, 
     if delta <= 0.0:
         return enx, eny, enz, h, vn, delta, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     fn, _f_el, ftx, fty, ftz, sx, sy, sz, mrx, mry, mrz = solid_contact(
-        normal, tangential, rolling, p0, p1, p2, p3, p4, p5, p6, p7, delta, r_eff, m_eff,
-        enx, eny, enz, vn, vrx, vry, vrz, wrx, wry, wrz, wlx, wly, wlz, sx, sy, sz, dt)
+        normal, tangential, rolling, pp, row, delta, r_eff, m_eff, enx, eny, enz, vn, vrx,
+        vry, vrz, wrx, wry, wrz, wlx, wly, wlz, sx, sy, sz, dt)
     return enx, eny, enz, h, vn, delta, fn, ftx, fty, ftz, sx, sy, sz, mrx, mry, mrz
 
 
 @njit(cache=True)
-def store_contact(hist, hrow, out, orow, enx, eny, enz, fn, ftx, fty, ftz, sx, sy, sz, mrx,
-                  mry, mrz):
-    """Write one contact's elongation into ``hist[hrow]`` and force/torque parts into
-    ``out[orow]`` (layout in the module docstring)."""
-    hist[hrow, H_SX] = sx
-    hist[hrow, H_SY] = sy
-    hist[hrow, H_SZ] = sz
-    out[orow, 0] = fn * enx + ftx
-    out[orow, 1] = fn * eny + fty
-    out[orow, 2] = fn * enz + ftz
-    out[orow, 3] = eny * ftz - enz * fty
-    out[orow, 4] = enz * ftx - enx * ftz
-    out[orow, 5] = enx * fty - eny * ftx
-    out[orow, 6] = mrx
-    out[orow, 7] = mry
-    out[orow, 8] = mrz
+def deposit_pair(f, t, i, j, ri, rj, enx, eny, enz, fn, ftx, fty, ftz, mrx, mry, mrz):
+    """Add one pair contact's force and torques to particles i and j (convention above)."""
+    fx = fn * enx + ftx
+    fy = fn * eny + fty
+    fz = fn * enz + ftz
+    cx = eny * ftz - enz * fty
+    cy = enz * ftx - enx * ftz
+    cz = enx * fty - eny * ftx
+    f[i, 0] += fx
+    f[i, 1] += fy
+    f[i, 2] += fz
+    f[j, 0] -= fx
+    f[j, 1] -= fy
+    f[j, 2] -= fz
+    t[i, 0] += -ri * cx + mrx
+    t[i, 1] += -ri * cy + mry
+    t[i, 2] += -ri * cz + mrz
+    t[j, 0] += -rj * cx - mrx
+    t[j, 1] += -rj * cy - mry
+    t[j, 2] += -rj * cz - mrz
 
 
 @njit(cache=True)
-def close_contact(hist, hrow, out, orow):
-    """A contact out of range: clear its history state and elongation and its output row."""
+def store_elongation(hist, hrow, sx, sy, sz):
+    """Write one contact's tangential spring elongation into ``hist[hrow]``."""
+    hist[hrow, H_SX] = sx
+    hist[hrow, H_SY] = sy
+    hist[hrow, H_SZ] = sz
+
+
+@njit(cache=True)
+def close_contact(hist, hrow):
+    """A contact out of range: clear its history state and elongation."""
     hist[hrow, H_STATE] = 0.0
     hist[hrow, H_SX] = 0.0
     hist[hrow, H_SY] = 0.0
     hist[hrow, H_SZ] = 0.0
-    for k in range(OUT_WIDTH):
-        out[orow, k] = 0.0

@@ -1,10 +1,14 @@
 """Neighbour search: cell lists and a half Verlet list (pairs i < j within reach + skin).
 
 The list is CSR (``start[i] .. start[i+1]`` index ``nbr`` and the per-slot contact history).
+The history is stored column-major (``HIST_ORDER``): the force loop reads the state column of
+every listed pair each step but the other columns only for pairs in range, so one column
+is one contiguous stream.
 History belongs to the contact: at a rebuild each new slot (i, j) copies the history of the
 old slot holding the same pair, found through the permutation that cell sorting applied
 (``perm[k]`` = old row of new row k), so it survives both rebuilds and re-sorting.
-A reverse index (slots where a particle is j) lets forces be gathered without races.
+Stripes of consecutive rows (:func:`stripes`) let the force kernel add each pair to both
+particles without races (:mod:`cfddem.dem.kernels`).
 """
 
 from __future__ import annotations
@@ -13,6 +17,9 @@ import math
 
 import numpy as np
 from numba import njit, prange
+
+HIST_ORDER = "F"
+STRIPE_MULTIPLE = 4
 
 
 @njit(cache=True)
@@ -141,22 +148,25 @@ def fill_pairs(x, radius, extra, cid, order, cell_start, dims, start, nbr, hist,
 
 
 @njit(cache=True)
-def reverse_index(n, start, nbr):
-    """CSR of the slots where each particle is the partner j: (rev_start, rev_slot)."""
-    m = nbr.shape[0]
-    rev_start = np.zeros(n + 1, dtype=np.int64)
-    for s in range(m):
-        rev_start[nbr[s] + 1] += 1
-    for i in range(n):
-        rev_start[i + 1] += rev_start[i]
-    fill = rev_start[:n].copy()
-    rev_slot = np.empty(m, dtype=np.int64)
+def stripes(n, start, nbr):
+    """Cut rows 0..n-1 into stripes (CSR offsets) at least as wide as the largest j - i of a
+    listed pair (i, j), so that the pairs owned by a stripe touch only its own rows and the
+    next stripe's. The count is a multiple of STRIPE_MULTIPLE when there is room, so that each
+    parity shares out evenly over 1, 2 or 4 threads (the cut itself never depends on the
+    thread count)."""
+    reach = 1
     for i in range(n):
         for s in range(start[i], start[i + 1]):
-            j = nbr[s]
-            rev_slot[fill[j]] = s
-            fill[j] += 1
-    return rev_start, rev_slot
+            reach = max(reach, nbr[s] - i)
+    n_stripes = max(1, n // reach)
+    if n_stripes >= STRIPE_MULTIPLE:
+        n_stripes -= n_stripes % STRIPE_MULTIPLE
+    width = (n + n_stripes - 1) // n_stripes
+    out = np.empty(n_stripes + 1, dtype=np.int64)
+    for k in range(n_stripes):
+        out[k] = min(k * width, n)
+    out[n_stripes] = n
+    return out
 
 
 class NeighbourList:
@@ -190,9 +200,8 @@ class NeighbourList:
         self.n_hist = n_hist
         self.start = np.zeros(1, dtype=np.int64)
         self.nbr = np.zeros(0, dtype=np.int64)
-        self.hist = np.zeros((0, n_hist))
-        self.rev_start = np.zeros(1, dtype=np.int64)
-        self.rev_slot = np.zeros(0, dtype=np.int64)
+        self.hist = np.zeros((0, n_hist), order=HIST_ORDER)
+        self.stripe_start = np.zeros(1, dtype=np.int64)
         self.builds = 0
 
     def sort_order(self, x) -> np.ndarray:
@@ -213,11 +222,11 @@ class NeighbourList:
         np.cumsum(counts, out=start[1:])
         m = int(start[-1])
         nbr = np.empty(m, dtype=np.int64)
-        hist = np.empty((m, self.n_hist))
+        hist = np.empty((m, self.n_hist), order=HIST_ORDER)  
         fill_pairs(x, radius, self.extra, cid, order, cell_start, self.dims, start, nbr, hist,
                    perm, self.start, self.nbr, self.hist)
         self.start, self.nbr, self.hist = start, nbr, hist
-        self.rev_start, self.rev_slot = reverse_index(n, start, nbr)
+        self.stripe_start = stripes(n, start, nbr)
         self.builds += 1
 
     @property

@@ -6,9 +6,9 @@ import numba
 import numpy as np
 
 from .flags import check_flags, new_flags
-from .interaction import H_EVENT, H_STATE, H_VIN, H_VOUT, N_HIST, OUT_WIDTH
-from .kernels import gather_kick, pair_forces, run_steps
-from .neighbour import NeighbourList
+from .interaction import H_EVENT, H_STATE, H_VIN, H_VOUT, N_HIST
+from .kernels import pair_forces, run_steps, walls_kick_drift
+from .neighbour import HIST_ORDER, NeighbourList
 from .state import MODES, ParticleState
 from .timestep import auto_time_step, check_user_time_step
 from .walls import Walls
@@ -92,8 +92,7 @@ class DEMSystem:
         self.nlist = NeighbourList(self.lo, self.hi, model.reach(r_max), self.skin, r_max,
                                    N_HIST)
         n, nw = state.n, walls.count
-        self.whist = np.zeros((n * nw, N_HIST))
-        self.wout = np.zeros((n * nw, OUT_WIDTH))
+        self.whist = np.zeros((n * nw, N_HIST), order=HIST_ORDER)
         self.f_ext = np.zeros((n, 3))
         self.flags, self.fvals = new_flags()
         self.step = 0
@@ -112,24 +111,28 @@ class DEMSystem:
             st.permute(perm)
             nw = self.walls.count
             rows = (perm[:, None] * nw + np.arange(nw)).ravel()
-            self.whist = np.ascontiguousarray(self.whist[rows])
-            self.wout = np.ascontiguousarray(self.wout[rows])
+            self.whist = np.asarray(self.whist[rows], order=HIST_ORDER)
             self.f_ext = np.ascontiguousarray(self.f_ext[perm])
         self.nlist.build(st.x, st.radius, perm)
-        self._out = np.zeros((self.nlist.n_slots, OUT_WIDTH))
         self._x_ref = st.x.copy()
 
     def _forces(self, dt: float, with_kick: bool = True) -> None:
+        """Total force at the current positions into ``state.f``, ``state.t``, then the
+        closing half kick of the step (none with ``with_kick`` False, e.g. at set-up)."""
         st, nl, m = self.state, self.nlist, self.model
-        pair_forces(st.x, st.v, st.w, st.radius, st.mass, st.mat, nl.start, nl.nbr, nl.hist,
-                    self._out, m.pp, m.n_mat, m.ids, m.ncp, self.nct, dt, self.max_overlap,
-                    self.flags, self.fvals)
-        gather_kick(st.x, st.v, st.w, st.f, st.t, st.radius, st.mass, st.inertia, st.mat,
-                    nl.start, nl.rev_start, nl.rev_slot, self._out, self.walls.normal,
-                    self.walls.offset, m.wall_material, self.whist, self.wout, m.pp, m.n_mat,
-                    m.ids, m.ncp, self.nct, self.f_ext, self._has_ext, self.gravity[0],
-                    self.gravity[1], self.gravity[2], self.tmask, self.rmask, dt,
-                    1.0 if with_kick else 0.0, self.max_overlap, self.flags, self.fvals)
+        st.f[:] = st.mass[:, None] * self.gravity
+        if self._has_ext:
+            st.f += self.f_ext
+        st.t[:] = 0.0
+        pair_forces(st.x, st.v, st.w, st.f, st.t, st.radius, st.mass, st.mat, nl.start, nl.nbr,
+                    nl.stripe_start, nl.hist, m.pp, m.n_mat, m.ids, m.ncp, self.nct, dt,
+                    self.max_overlap, self.flags, self.fvals)
+        walls_kick_drift(st.x, st.v, st.w, st.f, st.t, st.radius, st.mass, st.inertia, st.mat,
+                         self.walls.normal, self.walls.offset, m.wall_material, self.whist,
+                         m.pp, m.n_mat, m.ids, m.ncp, self.nct, self.f_ext, self._has_ext,
+                         self.gravity[0], self.gravity[1], self.gravity[2], self.tmask,
+                         self.rmask, dt, True, 1.0 if with_kick else 0.0, False, self._x_ref,
+                         self.lo, self.hi, self.max_overlap, self.flags, self.fvals)
 
     _has_ext = False
 
@@ -176,9 +179,9 @@ class DEMSystem:
         while done < n_steps:
             k, rebuild = run_steps(
                 n_steps - done, st.x, st.v, st.w, st.f, st.t, st.radius, st.mass, st.inertia,
-                st.mat, nl.start, nl.nbr, nl.hist, self._out, nl.rev_start, nl.rev_slot,
-                self.walls.normal, self.walls.offset, m.wall_material, self.whist, self.wout,
-                m.pp, m.n_mat, m.ids, m.ncp, self.nct, self.f_ext, self._has_ext,
+                st.mat, nl.start, nl.nbr, nl.stripe_start, nl.hist, self.walls.normal,
+                self.walls.offset, m.wall_material, self.whist, m.pp, m.n_mat, m.ids, m.ncp,
+                self.nct, self.f_ext, self._has_ext,
                 self.gravity[0], self.gravity[1], self.gravity[2], self.tmask, self.rmask, dt,
                 self.lo, self.hi, self._x_ref, half_skin2, self.max_overlap, self.flags,
                 self.fvals)

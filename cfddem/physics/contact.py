@@ -51,7 +51,8 @@ P_KN_LIN = 5    # linear normal stiffness [N/m]
 P_KT_RATIO = 6  # linear tangential / normal stiffness [-]
 P_DAMP_LIN = 7  # linear damping factor (-ln e)/sqrt(pi^2 + ln^2 e) [-]
 P_E = 8         # prescribed normal restitution [-]
-N_PARAMS = 9
+P_DAMP_T = 9    # Hertz gamma_t / gamma_n = sqrt(S_t / S_n) = 2 sqrt(G*/Y*) [-]
+N_PARAMS = 10
 
 
 def beta_from_restitution(e: float) -> float:
@@ -84,16 +85,20 @@ def pair_params(y1, nu1, y2, nu2, e, mu, mu_roll=0.0, kn_linear=0.0, kt_ratio=2.
     row[P_KT_RATIO] = kt_ratio
     row[P_DAMP_LIN] = -beta_from_restitution(e)
     row[P_E] = e
+    row[P_DAMP_T] = 2.0 * math.sqrt(g_eff / y_eff)
     return row
 
 
 @njit(cache=True)
-def normal_coeffs(normal, y_eff, g_eff, beta, kn_lin, kt_ratio, damp_lin, delta, r_eff, m_eff):
+def normal_coeffs(normal, y_eff, g_eff, beta, kn_lin, kt_ratio, damp_lin, damp_t, delta, r_eff,
+                  m_eff):
     """Return (k_n, gamma_n, k_t, gamma_t) of the normal law ``normal`` at overlap ``delta``.
 
-    ``y_eff, g_eff, beta`` (= -beta >= 0), ``kn_lin, kt_ratio, damp_lin`` are the P_* columns.
-    Hertz: LIGGGHTS ``normal_model_hertz.h`` formulas (module docstring); k_n here is the
-    secant stiffness, F_n,elastic = k_n delta = 4/3 Y* sqrt(R*) delta^(3/2).
+    ``y_eff, g_eff, beta`` (= -beta >= 0), ``kn_lin, kt_ratio, damp_lin, damp_t`` are the P_*
+    columns. Hertz: LIGGGHTS ``normal_model_hertz.h`` formulas (module docstring); k_n here is
+    the secant stiffness, F_n,elastic = k_n delta = 4/3 Y* sqrt(R*) delta^(3/2);
+    gamma_t = gamma_n sqrt(S_t/S_n) = gamma_n ``damp_t`` (the same formula, one square root
+    fewer).
     Linear: constant k_n, gamma_n = 2 sqrt(m* k_n) (-ln e)/sqrt(pi^2 + ln^2 e), k_t = ratio k_n,
     gamma_t = 0.
     Units: N/m and N s/m.
@@ -104,13 +109,12 @@ def normal_coeffs(normal, y_eff, g_eff, beta, kn_lin, kt_ratio, damp_lin, delta,
         s_t = 8.0 * g_eff * sq
         k_n = 4.0 / 3.0 * y_eff * sq
         g_n = 2.0 * SQRT_5_6 * beta * math.sqrt(s_n * m_eff)
-        g_t = 2.0 * SQRT_5_6 * beta * math.sqrt(s_t * m_eff)
-        return k_n, g_n, s_t, g_t
+        return k_n, g_n, s_t, g_n * damp_t
     g_n = 2.0 * math.sqrt(m_eff * kn_lin) * damp_lin
     return kn_lin, g_n, kt_ratio * kn_lin, 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def coulomb_tangential(tangential, mu, k_t, g_t, f_n, sx, sy, sz, vtx, vty, vtz):
     """Tangential force with spring history and the Coulomb limit |f_t| <= mu |f_n|.
 
@@ -133,13 +137,14 @@ def coulomb_tangential(tangential, mu, k_t, g_t, f_n, sx, sy, sz, vtx, vty, vtz)
         ftz *= ratio
         if k_t > 0.0:
             # elongation consistent with the capped force (the dashpot part removed)
-            sx = -(ftx + g_t * vtx) / k_t
-            sy = -(fty + g_t * vty) / k_t
-            sz = -(ftz + g_t * vtz) / k_t
+            c = -1.0 / k_t
+            sx = (ftx + g_t * vtx) * c
+            sy = (fty + g_t * vty) * c
+            sz = (ftz + g_t * vtz) * c
     return ftx, fty, ftz, sx, sy, sz
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rolling_torque(rolling, mu_roll, f_n_elastic, r_eff, wx, wy, wz):
     """Rolling-resistance torque on i (CDT model, Ai et al. 2011) for relative spin w_i - w_j.
 

@@ -27,7 +27,7 @@ def test_effective_moduli_liggghts_definitions():
 def test_normal_coeffs_match_formulas_and_py_func(normal):
     row = c.pair_params(1e7, 0.3, 1e7, 0.3, 0.8, 0.3, kn_linear=1e3)
     args = (normal, row[c.P_YEFF], row[c.P_GEFF], row[c.P_BETA], row[c.P_KN_LIN],
-            row[c.P_KT_RATIO], row[c.P_DAMP_LIN], 2e-6, 2.5e-4, 6.5e-7)
+            row[c.P_KT_RATIO], row[c.P_DAMP_LIN], row[c.P_DAMP_T], 2e-6, 2.5e-4, 6.5e-7)
     got = c.normal_coeffs(*args)
     assert got == pytest.approx(c.normal_coeffs.py_func(*args), rel=1e-14)
     k_n, g_n, k_t, g_t = got
@@ -37,6 +37,9 @@ def test_normal_coeffs_match_formulas_and_py_func(normal):
         assert k_n * 2e-6 == pytest.approx(4 / 3 * y * math.sqrt(2.5e-4) * 2e-6 ** 1.5)
         s_n = 2 * y * math.sqrt(2.5e-4 * 2e-6)
         assert g_n == pytest.approx(2 * math.sqrt(5 / 6) * row[c.P_BETA] * math.sqrt(s_n * 6.5e-7))
+        s_t = 8 * row[c.P_GEFF] * math.sqrt(2.5e-4 * 2e-6)
+        assert k_t == pytest.approx(s_t)
+        assert g_t == pytest.approx(2 * math.sqrt(5 / 6) * row[c.P_BETA] * math.sqrt(s_t * 6.5e-7))
     else:
         assert k_n == 1e3
 

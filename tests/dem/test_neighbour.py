@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from cfddem.dem.neighbour import NeighbourList, count_pairs, fill_pairs, reverse_index
+from cfddem.dem.neighbour import NeighbourList, count_pairs, fill_pairs, stripes
 
 
 def brute_pairs(x, radius, extra):
@@ -15,20 +15,26 @@ def brute_pairs(x, radius, extra):
     return out
 
 
-def test_half_list_equals_brute_force_and_reverse_index():
+def test_half_list_equals_brute_force_and_stripes_separate_pairs():
     rng = np.random.default_rng(3)
     n = 300
     x = rng.uniform(0.0, 0.01, size=(n, 3))
     radius = rng.uniform(2e-4, 5e-4, size=n)
     nl = NeighbourList(np.zeros(3), np.full(3, 0.01), reach=1e-4, skin=2e-4, r_max=5e-4,
                        n_hist=8)
+    order = nl.sort_order(x)  # cell order, as the DEM keeps it: short row distances j - i
+    x, radius = x[order], radius[order]
     nl.build(x, radius)
     got = {(i, int(j)) for i in range(n) for j in nl.nbr[nl.start[i]:nl.start[i + 1]]}
     assert got == brute_pairs(x, radius, 3e-4)
-    for j in range(n):
-        slots = nl.rev_slot[nl.rev_start[j]:nl.rev_start[j + 1]]
-        assert np.all(nl.nbr[slots] == j)
-    assert nl.rev_slot.size == nl.nbr.size
+    # every pair lies in its owner's stripe or the next one: stripes of one parity are
+    # independent (race-free force kernel)
+    edges = nl.stripe_start
+    assert edges[0] == 0 and edges[-1] == n and np.all(np.diff(edges) > 0)
+    stripe = np.searchsorted(edges, np.arange(n), side="right") - 1
+    assert len(edges) > 3  # the test must exercise several stripes
+    for i, j in got:
+        assert stripe[j] - stripe[i] in (0, 1)
 
 
 def test_history_follows_the_pair_through_rebuild_and_permutation():
@@ -79,5 +85,4 @@ def test_neighbour_kernels_equal_py_func():
     fill_pairs.py_func(x, radius, nl.extra, cid, order, cell_start, nl.dims, start, nbr2,
                        hist2, ident, nl.start, nl.nbr, nl.hist)
     assert np.array_equal(nbr, nbr2) and np.array_equal(hist, hist2)
-    r1, r2 = reverse_index(n, start, nbr), reverse_index.py_func(n, start, nbr)
-    assert all(np.array_equal(a, b) for a, b in zip(r1, r2, strict=True))
+    assert np.array_equal(stripes(n, start, nbr), stripes.py_func(n, start, nbr))

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from cfddem.dem import ContactModel, NearContact, SolidMaterial
-from cfddem.dem.kernels import gather_kick, pair_forces
+from cfddem.dem.kernels import pair_forces, walls_kick_drift
 from cfddem.dem.near import SCHEME_IDS
 from cfddem.physics.contact import NORMAL_IDS, ROLLING_IDS, TANGENTIAL_IDS
 from cfddem.physics.near_contact import LAW_IDS
@@ -94,24 +94,29 @@ def test_kernels_equal_py_func(pair_factory, model):
                        v1=(0.02, 0, 0.01), v2=(-0.02, 0, 0), w1=(1, 2, 3))
     st, nl, m = dem.state, dem.nlist, dem.model
     res = []
-    for fn in (pair_forces, pair_forces.py_func):
-        out = np.zeros_like(dem._out)
-        hist = nl.hist.copy()
-        fn(st.x, st.v, st.w, st.radius, st.mass, st.mat, nl.start, nl.nbr, hist, out, m.pp,
-           m.n_mat, m.ids, m.ncp, dem.nct, dem.dt, dem.max_overlap, dem.flags, dem.fvals)
-        res.append((out, hist))
-    assert np.allclose(res[0][0], res[1][0], rtol=1e-12, atol=0)
-    assert np.allclose(res[0][1], res[1][1], rtol=1e-12, atol=0)
-    f2 = []
-    for fn in (gather_kick, gather_kick.py_func):
-        v, w, f, t = st.v.copy(), st.w.copy(), np.zeros_like(st.f), np.zeros_like(st.t)
-        fn(st.x, v, w, f, t, st.radius, st.mass, st.inertia, st.mat, nl.start, nl.rev_start,
-           nl.rev_slot, res[0][0], dem.walls.normal, dem.walls.offset, m.wall_material,
-           dem.whist.copy(), dem.wout.copy(), m.pp, m.n_mat, m.ids, m.ncp, dem.nct, dem.f_ext,
-           False, 0.0, 0.0, -9.81, dem.tmask, dem.rmask, dem.dt, 1.0, dem.max_overlap,
-           dem.flags, dem.fvals)
-        f2.append((v, w, f, t))
-    for a, b in zip(*f2, strict=True):
+    for pair_fn, step_fn in ((pair_forces, walls_kick_drift),
+                             (pair_forces.py_func, walls_kick_drift.py_func)):
+        x, v, w, hist = st.x.copy(), st.v.copy(), st.w.copy(), nl.hist.copy()
+        f = st.mass[:, None] * np.array([0.0, 0.0, -9.81])
+        t = np.zeros_like(st.t)
+        pair_fn(x, v, w, f, t, st.radius, st.mass, st.mat, nl.start, nl.nbr, nl.stripe_start,
+                hist, m.pp, m.n_mat, m.ids, m.ncp, dem.nct, dem.dt, dem.max_overlap,
+                dem.flags, dem.fvals)
+        whist = dem.whist.copy()
+        out = []
+        for closing, drift in ((True, False), (False, True)):  # closing kick; next drift
+            d2 = step_fn(x, v, w, f, t, st.radius, st.mass, st.inertia, st.mat,
+                         dem.walls.normal, dem.walls.offset, m.wall_material, whist, m.pp,
+                         m.n_mat, m.ids, m.ncp, dem.nct, dem.f_ext, False, 0.0, 0.0, -9.81,
+                         dem.tmask, dem.rmask, dem.dt, closing, 1.0, drift, st.x, dem.lo,
+                         dem.hi, dem.max_overlap, dem.flags, dem.fvals)
+            out += [f.copy(), t.copy(), v.copy(), w.copy(), d2]
+        res.append((x, hist, *out))
+    body = st.mass[:, None] * np.array([0.0, 0.0, -9.81])
+    if m.near is None or m.near.law != "none":  # in range: a force (law none: no force)
+        assert np.all(res[0][2][:, 0] != body[:, 0])
+    assert np.array_equal(res[0][7], body)  # the drift resets f to the body force
+    for a, b in zip(*res, strict=True):
         assert np.allclose(a, b, rtol=1e-12, atol=0)
 
 

@@ -1,0 +1,38 @@
+"""The force kernel sums every force in an order fixed by the neighbour list, not by the
+thread count (cfddem.dem.kernels): one and two threads give bitwise identical runs."""
+
+import numba
+import numpy as np
+import pytest
+
+from cfddem.dem import ContactModel, DEMSystem, ParticleState, SolidMaterial, Walls
+
+
+def falling_lattice(threads):
+    """2,197 spheres (above DEMSystem.PARALLEL_MIN_PARTICLES) collapsing in a box."""
+    n, a, r = 13, 1.1e-3, 5e-4
+    k, j, i = np.meshgrid(np.arange(n), np.arange(n), np.arange(n), indexing="ij")
+    x = (np.column_stack([i.ravel(), j.ravel(), k.ravel()]) + 0.5) * a
+    rng = np.random.default_rng(7)
+    v = np.column_stack([rng.uniform(-0.1, 0.1, (x.shape[0], 2)), np.zeros(x.shape[0])])
+    st = ParticleState.spheres(x, r, 2500.0, v=v)
+    lo, hi = np.zeros(3), np.array([n * a, n * a, n * a + 0.01])
+    model = ContactModel([SolidMaterial(1e7, 0.3)], restitution=0.9, friction=0.3)
+    return DEMSystem(st, model, Walls.box(lo, hi), lo, hi, dt=3e-6, v_char=0.1,
+                     skin=2e-4, threads=threads)
+
+
+@pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs two threads")
+def test_one_and_two_threads_give_bitwise_identical_runs():
+    runs = []
+    for threads in (1, 2):
+        dem = falling_lattice(threads)
+        assert dem.state.n >= DEMSystem.PARALLEL_MIN_PARTICLES
+        dem.advance(600)
+        order = np.argsort(dem.state.pid)
+        runs.append((dem.state.x[order], dem.state.v[order], dem.state.w[order],
+                     dem.nlist.builds, len(dem.nlist.stripe_start) - 1))
+    (x1, v1, w1, b1, s1), (x2, v2, w2, b2, s2) = runs
+    assert b1 == b2 > 1 and s1 == s2 >= 4  # rebuilt, and several stripes to share out
+    assert np.array_equal(x1, x2) and np.array_equal(v1, v2) and np.array_equal(w1, w2)
+    assert np.max(np.abs(v1[:, 2])) > 0.02  # the lattice has been falling: forces acted
