@@ -14,6 +14,7 @@ size for Stokes flow).
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 import sys
@@ -39,7 +40,7 @@ TOL = 0.02
 
 
 def main(argv=None) -> int:
-
+    argparse.ArgumentParser(description=__doc__.split("\n\n")[0]).parse_args(argv)
     _, _, scene, cfg = load_case(CASE, ["run.progress=false", "output.vtk_every={time = 0.01}",
                                         "output.snapshot=false"])
     out = Path(tempfile.mkdtemp(prefix="settling_sphere_"))
