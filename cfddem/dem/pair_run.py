@@ -6,10 +6,25 @@ the contact chain acts (lubrication and, if on, van der Waals for h < h0; the el
 at h_min, Hertz with the damping that gives e_c). The DEM's own passage record gives the
 normal velocity on entry and on exit at h0, so ``e_DEM = -v_out / v_in``.
 
-The run ends when the pair has left h0 (escaped), or is captured: inside h0, out of contact
-and slower than ``CAPTURE_SPEED`` x v0 (without van der Waals on approach or separation;
-with it only when separating, since an attracted pair always reaches contact). A capture is
-reported as e_DEM = 0; the criterion bounds the error of that e by CAPTURE_SPEED x e_c.
+The run ends when the pair has left h0 (escaped), or is captured, by one of two criteria that
+are checked between chunks of steps:
+
+- Without van der Waals: inside h0, out of contact and slower than ``CAPTURE_SPEED`` x v0.
+  Lubrication only decelerates, so such a pair leaves h0 (if ever) slower than that: the
+  criterion bounds the error of the reported e = 0 by ``CAPTURE_SPEED``.
+- With van der Waals (which pulls a slow pair in rather than letting it stop): the pair is
+  bound. Its mechanical energy E = m_eff v_n^2 / 2 + U_el(delta) - W(h), with U_el =
+  (8/15) Y* sqrt(r_eff) delta^(5/2) the Hertz energy of the overlap delta = h_min - h and
+  W(h) = int_h^h0 F_vdw dh the work needed to separate to h0, is non-increasing (lubrication
+  and contact damping only remove energy; the path scheme never increases |v_n|), and
+  leaving h0 needs E >= m_eff v_out^2 / 2 >= 0. The criterion is E < -``CAPTURE_ENERGY`` x
+  W(h_min). What it leaves to chance is the energy error of velocity Verlet on the
+  conservative forces (vdW, Hertz): bounded (no drift, the scheme is symplectic), measured
+  at most 4.8e-4 of W(h_min) + m_eff v0^2 / 2 per collision for Cases 2 and 3 at St 1-30,
+  against the margin 1e-2 W(h_min) (a bound pair brings less than W(h_min) into any later
+  collision); ``tests/dem/test_pair_dem.py`` checks that error. A bound pair's e = 0 is
+  then exact. With van der Waals every approach reaches contact (St_c* = 0), so a pair
+  found bound before touching is reported as ``bound`` (e = 0), after touching ``captured``.
 """
 
 from __future__ import annotations
@@ -20,6 +35,8 @@ import time
 import numpy as np
 
 from ..physics.constants import Z0
+from ..physics.contact import P_YEFF
+from ..physics.near_contact import vdw_energy, vdw_force
 from .interaction import H_STATE
 from .model import ContactModel, NearContact, SolidMaterial
 from .state import ParticleState
@@ -27,6 +44,7 @@ from .system import DEMSystem
 from .walls import Walls
 
 CAPTURE_SPEED = 1e-3
+CAPTURE_ENERGY = 1e-2  # bound pair: E < -CAPTURE_ENERGY W(h_min) (module docstring)
 CHUNK_STEPS = 100000
 MAX_CROSSINGS = 4000.0  # give up after this many free-flight times h0 / v0
 BOX_HEIGHT = 0.05  # m: room along z for a chunk of free flight after the exit at h0
@@ -83,7 +101,7 @@ def _normal_velocity(dem: DEMSystem) -> tuple[float, float]:
 def simulate_pair(built: dict, scheme: str = "path", dt: float | None = None) -> dict:
     """Run the DEM pair scene; returns e_DEM, outcome, time step (and why), scheme, steps."""
     dem = pair_dem_system(built, scheme, dt)
-    v0, h0 = built["v0"], built["h0"]
+    v0, h0, h_min = built["v0"], built["h0"], built["h_min"]
     vdw = built["model"].hamaker > 0.0
     t_max = MAX_CROSSINGS * h0 / v0
     outcome, e_dem, touched = "timeout", float("nan"), False
@@ -102,9 +120,14 @@ def simulate_pair(built: dict, scheme: str = "path", dt: float | None = None) ->
             break
         vn, state = _normal_velocity(dem)
         touched = touched or state == 2.0
-        slow = abs(vn) < CAPTURE_SPEED * v0 and state != 0.0
-        out_of_contact = dem.state.n and _gap(dem) > built["h_min"]
-        if slow and out_of_contact and (not vdw or (touched and vn >= 0.0)):
+        if state == 0.0:
+            continue
+        gap = _gap(dem)
+        if vdw:
+            if mechanical_energy(dem, built, vn, gap) < -CAPTURE_ENERGY * vdw_work(built, h_min):
+                outcome, e_dem = ("captured" if touched else "bound"), 0.0
+                break
+        elif abs(vn) < CAPTURE_SPEED * v0 and gap > h_min:
             outcome, e_dem = ("captured" if touched else "no_contact"), 0.0
             break
     return {"e_dem": e_dem, "outcome": outcome, "touched": touched, "dt": dem.dt,
@@ -117,3 +140,21 @@ def _gap(dem: DEMSystem) -> float:
     if dem.walls.count:
         return float(st.x[0, 2] - st.radius[0])
     return float(np.linalg.norm(st.x[0] - st.x[1]) - st.radius[0] - st.radius[1])
+
+
+def vdw_work(built: dict, h: float) -> float:
+    """W(h) = int_h^h0 F_vdw dh [J]: the work to separate the pair from gap h to h0 against
+    eq. (17) (force constant at its z0 value below z0, as in ``vdw_force``)."""
+    geo, mdl, h0 = built["geometry"], built["model"], built["h0"]
+    a, z0 = mdl.hamaker, mdl.z0
+    return vdw_energy(h, geo.r_eff, a, z0) - vdw_energy(h0, geo.r_eff, a, z0) \
+        + vdw_force(z0, geo.r_eff, a, z0) * max(z0 - h, 0.0)
+
+
+def mechanical_energy(dem: DEMSystem, built: dict, vn: float, gap: float) -> float:
+    """E = m_eff v_n^2 / 2 + Hertz energy of the overlap - W(gap) [J] (module docstring)."""
+    geo = built["geometry"]
+    delta = max(built["h_min"] - gap, 0.0)
+    y_eff = dem.model.pp[0, P_YEFF]
+    u_el = 8.0 / 15.0 * y_eff * math.sqrt(geo.r_eff) * delta ** 2.5
+    return 0.5 * geo.m_eff * vn * vn + u_el - vdw_work(built, gap)
