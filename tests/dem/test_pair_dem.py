@@ -1,5 +1,6 @@
-"""Isolated pair: e_DEM at the default time step against the exact integration, and where the
-explicit near-contact scheme fails while the path-impulse scheme does not."""
+"""Isolated pair: e_DEM at the default time step against the exact integration, the bound-pair
+capture criterion and its energy margin, and where the explicit near-contact scheme fails
+while the path-impulse scheme does not."""
 
 import dataclasses
 
@@ -7,9 +8,10 @@ import pytest
 
 from cfddem.config.keys import resolve
 from cfddem.dem import DEMFailure
-from cfddem.dem.pair_run import simulate_pair
+from cfddem.dem.pair_run import CAPTURE_ENERGY, pair_dem_system, simulate_pair, vdw_work
 from cfddem.pair import scene
 from cfddem.physics.constants import Z0
+from cfddem.physics.pair_theory import PairModel
 
 CASES = {
     "case1_fcc": {"particle": {"material": "fcc"}},
@@ -35,6 +37,33 @@ def test_pair_restitution_matches_exact(case, st):
     assert dem["outcome"] == "escaped" and dem["touched"]
     assert dem["dt"] == dem["dt_auto"]
     assert abs(dem["e_dem"] - e_exact) <= 0.005
+
+
+def test_van_der_waals_capture_is_found():
+    """Case 2 at St 3: the pair touches and is held by van der Waals (e = 0 exactly); the
+    bound-pair criterion ends the run (before it, the pair sat in contact until t_max)."""
+    cfg = config_for(CASES["case2_gb"], 3.0)
+    assert scene.evaluate(cfg)["exact"]["e"] == 0.0
+    dem = simulate_pair(scene.build(cfg))
+    assert dem["outcome"] == "captured" and dem["touched"] and dem["e_dem"] == 0.0
+    assert dem["dt"] == dem["dt_auto"]
+
+
+def test_verlet_energy_error_of_a_vdw_collision_is_inside_the_capture_margin():
+    """Without lubrication and contact damping the vdW + Hertz collision conserves energy:
+    the exit speed equals v0. The DEM's energy error over the collision, at the automatic
+    dt, must be well inside the capture margin CAPTURE_ENERGY x W(h_min) (cfddem.dem.pair_run)."""
+    built = scene.build(config_for(CASES["case3_gb_vdw"], 30.0))
+    m = built["model"]
+    built["model"] = PairModel(built["geometry"], m.mu, m.l0, "none", m.hamaker)
+    dem = pair_dem_system(built)
+    while not dem.event_table().shape[0]:
+        dem.advance(20000)
+    v_out = dem.event_table()[0, 5]
+    m_eff, v0 = built["geometry"].m_eff, built["v0"]
+    d_energy = 0.5 * m_eff * (v_out ** 2 - v0 ** 2)
+    scale = vdw_work(built, built["h_min"]) + 0.5 * m_eff * v0 ** 2
+    assert abs(d_energy) <= 0.1 * CAPTURE_ENERGY * scale
 
 
 def soft_beads_in_water(st):
