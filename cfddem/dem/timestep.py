@@ -7,8 +7,24 @@ Limits (the smallest wins; each is returned with its name so the choice can be e
   (linear: pi sqrt(m*/k_n) / ``STEPS_PER_CONTACT``);
 - ``vdw``: van der Waals well: 2 pi sqrt(m*/k_vdw) / ``STEPS_PER_CONTACT`` with the curvature
   k_vdw = dF/dh = A r_eff / (3 h^3) at h = max(h_min, z0);
-- ``lubrication``: only for the ``explicit`` scheme, whose stability needs g dt / m* < 2:
-  ``EXPLICIT_FRACTION`` x 2 m* / g(h_min).
+- ``damping``: ``DAMPING_FRACTION`` x m*/gamma_n, the velocity-relaxation time of the normal
+  dashpot (only when e < 1). Linear: m*/gamma_n = 1/(2 zeta omega_0), omega_0 = sqrt(k_n/m*),
+  zeta = (-ln e)/sqrt(pi^2 + ln^2 e) (the damping ratio that gives restitution e, e.g.
+  Schwager & Poeschel 2007, Granular Matter 9, 465). Hertz (LIGGGHTS damping):
+  gamma_n/m* = 2 sqrt(5/6) |beta| sqrt(S_n/m*) at the largest overlap of an impact at v_char,
+  S_n = 2 Y* sqrt(R* delta_max), delta_max = (15 m* v_char^2 / (16 Y* sqrt(R*)))^(2/5)
+  (Johnson 1985, Contact Mechanics, Sec. 11.4).
+
+Why the damping needs its own limit: velocity Verlet evaluates the dashpot force -gamma_n v_n
+with the half-kicked velocity (dt/2 behind the force time) and the dashpot force switches
+on and off discontinuously at delta = 0 within a step. Both make the error of the
+restitution first order in gamma_n dt / m*, whereas the elastic force (continuous at
+delta = 0) gives second-order errors in omega dt; the contact-time limit alone ignores it.
+For a strongly damped contact gamma_n/m* = 2 zeta omega_0 exceeds omega_0 (e = 0.1: zeta =
+0.59, 2 zeta omega_0 = 1.18 omega_0, and pi/50 / omega_0 gave a 3.4 % error of e). Measured
+over random contact phases for the linear law (e = 0.1-0.7): |e_DEM/e - 1| <= 1.44 gamma_n
+dt/m*, so ``DAMPING_FRACTION`` = 0.01 keeps it below 1.5 % (cf. Kruggel-Emden et al. 2008,
+Comput. Chem. Eng. 32, 2263, on the dt dependence of the restitution of DEM integrators).
 """
 
 from __future__ import annotations
@@ -18,12 +34,40 @@ import warnings
 
 import numpy as np
 
-from ..physics.contact import P_KN_LIN, P_YEFF, hertz_contact_time, rayleigh_time
+from ..physics.contact import (
+    P_BETA,
+    P_DAMP_LIN,
+    P_KN_LIN,
+    P_YEFF,
+    SQRT_5_6,
+    hertz_contact_time,
+    rayleigh_time,
+)
 from ..physics.near_contact import LAW_IDS, lub_resistance
 
 RAYLEIGH_FRACTION = 0.2
 STEPS_PER_CONTACT = 50.0
 EXPLICIT_FRACTION = 0.2
+DAMPING_FRACTION = 0.01
+
+
+def hertz_damping_time(y_eff: float, beta: float, r_eff: float, m_eff: float,
+                       v_char: float) -> float:
+    """m*/gamma_n [s] of the LIGGGHTS Hertz dashpot at the largest overlap of an impact at
+    ``v_char`` (module docstring); ``beta`` = -beta >= 0 (the P_BETA column); inf if 0."""
+    if beta <= 0.0:
+        return math.inf
+    delta = (15.0 * m_eff * v_char ** 2 / (16.0 * y_eff * math.sqrt(r_eff))) ** 0.4
+    s_n = 2.0 * y_eff * math.sqrt(r_eff * delta)
+    return 1.0 / (2.0 * SQRT_5_6 * beta * math.sqrt(s_n / m_eff))
+
+
+def linear_damping_time(kn: float, damp: float, m_eff: float) -> float:
+    """m*/gamma_n = 1/(2 zeta omega_0) [s] of the linear dashpot (``damp`` = zeta, the
+    P_DAMP_LIN column); inf if 0."""
+    if damp <= 0.0:
+        return math.inf
+    return 1.0 / (2.0 * damp * math.sqrt(kn / m_eff))
 
 
 def time_step_limits(model, radius, mass, v_char: float, law_table=None) -> dict[str, float]:
@@ -37,17 +81,23 @@ def time_step_limits(model, radius, mass, v_char: float, law_table=None) -> dict
     limits = {}
     for a, mat in enumerate(model.materials):
         p = model.pp[a * model.n_mat + a]
+        pw = model.pp[a * model.n_mat + model.wall_material]  # sphere-wall: R* = R, m* = m
         if model.names["normal"] == "hertz":
             limits["rayleigh"] = min(limits.get("rayleigh", math.inf), RAYLEIGH_FRACTION
                                      * rayleigh_time(r, rho, mat.young, mat.poisson))
             # the sphere-wall contact (r_eff = R, m_eff = m) is the shorter one
             t_h = min(hertz_contact_time(p[P_YEFF], r_eff, m_eff, v_char),
-                      hertz_contact_time(model.pp[a * model.n_mat + model.wall_material][P_YEFF],
-                                         r, m, v_char))
+                      hertz_contact_time(pw[P_YEFF], r, m, v_char))
             limits["hertz"] = min(limits.get("hertz", math.inf), t_h / STEPS_PER_CONTACT)
+            t_d = min(hertz_damping_time(p[P_YEFF], p[P_BETA], r_eff, m_eff, v_char),
+                      hertz_damping_time(pw[P_YEFF], pw[P_BETA], r, m, v_char))
         else:
             t_l = math.pi * math.sqrt(m_eff / p[P_KN_LIN])
             limits["linear"] = min(limits.get("linear", math.inf), t_l / STEPS_PER_CONTACT)
+            t_d = min(linear_damping_time(p[P_KN_LIN], p[P_DAMP_LIN], m_eff),
+                      linear_damping_time(pw[P_KN_LIN], pw[P_DAMP_LIN], m))
+        if math.isfinite(t_d):
+            limits["damping"] = min(limits.get("damping", math.inf), DAMPING_FRACTION * t_d)
     nc = model.near
     if nc is not None:
         h_s = max(nc.h_min, nc.z0)

@@ -28,11 +28,12 @@ def head_on(two_spheres, model, v0=0.2, dt=None):
     return vrel / v0, t_out - t_in, dem
 
 
-@pytest.mark.parametrize("e", [0.3, 0.6, 0.9])
+@pytest.mark.parametrize("e", [0.1, 0.3, 0.6, 0.9])
 def test_linear_spring_dashpot_restitution_is_prescribed(pair_factory, e):
-    """At the automatic dt (50 steps per contact) e is within 2% of the prescribed value
-    (measured: 1.5% at e = 0.3) and converges to it: at dt/16 within 0.1% (velocity Verlet
-    damps with the velocity at t + dt/2, a first-order error)."""
+    """At the automatic dt (50 steps per contact, and gamma_n dt/m* <= 0.01 for the dashpot)
+    e is within 2% of the prescribed value (measured: 1.1% at e = 0.3, 0.9% at e = 0.1) and
+    converges to it: at dt/16 within 0.1% (velocity Verlet damps with the velocity at
+    t + dt/2, a first-order error)."""
     model = ContactModel([SolidMaterial(Y, NU)], restitution=e, friction=0.0, normal="linear",
                          kn_linear=500.0, tangential="none")
     e_sim, _, dem = head_on(pair_factory, model)
