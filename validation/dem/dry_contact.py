@@ -1,13 +1,14 @@
 """Dry-contact checks against analytic results: measured restitution vs prescribed e (Hertz with
 the LIGGGHTS damping mapping, linear spring-dashpot), Hertz contact time, sliding sphere to
-5/7 rolling, momentum conservation.
+5/7 rolling.
 
 usage: python validation/dem/dry_contact.py [--out DIR]
 
-Tolerances: linear e within 2% at the automatic dt; Hertz contact time within 3%; rolling
-speed 5/7 v0 within 0.5%; momentum to 1e-13 relative. The Hertz e is reported against the
-prescribed value without a pass criterion: LIGGGHTS' beta(e) mapping comes from the linear
-oscillator, so its Hertz e differs from the prescribed one (the number is the finding).
+Tolerances: linear e within 2% at the automatic dt (which resolves the dashpot time m*/gamma_n,
+cfddem.dem.timestep); Hertz contact time within 3%; rolling speed 5/7 v0 within 0.5%. The
+Hertz e is reported against the prescribed value without a pass criterion: LIGGGHTS' beta(e)
+mapping comes from the linear oscillator, so the Hertz e need not equal the prescribed one
+(the number is the finding). Momentum conservation is checked in tests/dem.
 Writes dry_contact.json and dry_contact.png.
 """
 
