@@ -14,6 +14,14 @@ Definitions (stated, not tuned):
   plateau;
 - references: Ergun's u_mf at eps_packed and Wen & Yu's (cfddem.physics.single_sphere).
 Pass: |plateau/W - 1| < 3 % and |u_mf/u_mf_ergun - 1| < 15 %.
+
+Where the plateau's deficit goes (JSON ``support``, from the particle frames of the hold, every
+output.vtk_every): the fluid support ``F = (sum F_fluid,y - rho_f g V_solid) / A`` (drag plus
+pressure-gradient force minus buoyancy), the rate of change of the particles' vertical momentum
+``dP/dt / A`` (first to last frame) and, by the particles' momentum balance, what the floor and
+walls carry: ``W - F + dP/dt / A``. ``dp - F`` at the same frames is the gas-side remainder.
+The plateau's standard error is that of its 0.1 s block means (the bed slugs with a period of
+about 0.15 s, so this is a rough figure).
 """
 
 from __future__ import annotations
@@ -52,6 +60,30 @@ def packed_voidage(out: Path, cfg: dict, bed_height: float) -> float:
     return float(np.mean(eps.reshape(nx, ny)[:, :rows]))
 
 
+def support_balance(out: Path, t0: float, t1: float, t_mon, dp_mon, rho_p: float,
+                    rho_f: float, area: float, weight: float) -> dict:
+    """Vertical force balance of the particles over [t0, t1] from the particle frames [Pa]."""
+    import pyvista as pv
+
+    from cfddem.physics.constants import G
+
+    reader = pv.get_reader(str(out / "particles.pvd"))
+    times = [t for t in reader.time_values if t0 <= t <= t1]
+    fluid, mom, dp = [], [], []
+    for t in times:
+        reader.set_active_time_value(t)
+        pts = reader.read()[0]
+        vol = 4.0 / 3.0 * np.pi * np.asarray(pts.point_data["radius"]) ** 3
+        fluid.append((np.sum(pts.point_data["fluid_force"][:, 1]) - rho_f * G * vol.sum()) / area)
+        mom.append(np.sum(rho_p * vol * pts.point_data["velocity"][:, 1]) / area)
+        dp.append(dp_mon[int(np.argmin(np.abs(t_mon - t)))])
+    f = float(np.mean(fluid))
+    rate = (mom[-1] - mom[0]) / (times[-1] - times[0])
+    return {"frames": len(times), "fluid_support": f, "momentum_rate": float(rate),
+            "floor_and_walls": float(weight - f + rate),
+            "dp_minus_fluid_support": float(np.mean(dp) - f)}
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true", help="print one JSON line")
@@ -72,6 +104,10 @@ def main(argv=None) -> int:
     hold = prof[prof[:, 1] == u_top, 0]
     in_hold = (t >= hold.min() + 0.02) & (t <= hold.max())
     plateau = float(np.mean(dp[in_hold]))
+    t_h = t[in_hold]
+    blocks = [np.mean(dp[in_hold][(t_h >= b) & (t_h < b + 0.1)])
+              for b in np.arange(t_h.min(), t_h.max() - 0.1 + 1e-9, 0.1)]
+    plateau_se = float(np.std(blocks, ddof=1) / np.sqrt(len(blocks)))
     weight = summary["bed_weight_per_area"]
     down = t > hold.max()
     up = t < hold.min()
@@ -87,6 +123,8 @@ def main(argv=None) -> int:
     d = cfg["particles"]["diameter"]
     u_er = min_fluidization_ergun(d, ph.rho_p, ph.rho_f, ph.mu, eps_packed)
     u_wy = min_fluidization_wen_yu(d, ph.rho_p, ph.rho_f, ph.mu)
+    support = support_balance(out, hold.min() + 0.02, hold.max(), t, dp, ph.rho_p, ph.rho_f,
+                              cfg["domain"]["width"] * scene.build.depth(cfg), weight)
     err_plateau = plateau / weight - 1
     err_umf = u_mf / u_er - 1
     ok = abs(err_plateau) < TOL_PLATEAU and abs(err_umf) < TOL_UMF
@@ -109,6 +147,7 @@ def main(argv=None) -> int:
     if not args.overrides:  # the study runs of speed_accuracy.py keep the case's figure
         fig.savefig(HERE / "min_fluidization.png", dpi=120)
     res = {"u_mf": u_mf, "u_mf_ergun": u_er, "u_mf_wen_yu": u_wy, "plateau_dp": plateau,
+           "plateau_dp_standard_error": plateau_se, "support": support,
            "bed_weight_per_area": weight, "eps_packed": eps_packed,
            "rel_error_plateau": err_plateau, "rel_error_u_mf_vs_ergun": err_umf,
            "tolerance_plateau": TOL_PLATEAU, "tolerance_u_mf": TOL_UMF, "pass": bool(ok),
