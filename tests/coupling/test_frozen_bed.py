@@ -59,13 +59,15 @@ def test_face_solid_fraction_is_one_minus_gas_face_eps(method, periodic):
             vp.sum(), rel=1e-13)
 
 
-@pytest.mark.parametrize(("u_s", "bottom", "rel"), [(0.05, 0.0, 1e-4), (0.4, 0.0, 1e-4),
-                                                   (0.4, 0.25, 1e-9)])
-def test_frozen_bed_pressure_drop_equals_particle_fluid_force(u_s, bottom, rel):
-    """``rel``: a bed away from the inlet and outlet leaves uniform flow there and the balance
-    is exact; a bed on the inlet leaves the viscous normal stress mu d(eps v)/dy on the inlet
-    face out of the half-cell balance (of relative order 1e-5 here; the merged half cell of
-    the earlier kernel gave -5 %)."""
+@pytest.mark.parametrize(("u_s", "bottom", "mu_gas", "rel"), [
+    (0.05, 0.0, 1.8e-9, 1e-6), (0.4, 0.0, 1.8e-9, 1e-6), (0.4, 0.0, 1.8e-5, 1e-4),
+    (0.4, 0.25, 1.8e-5, 1e-9)])
+def test_frozen_bed_pressure_drop_equals_particle_fluid_force(u_s, bottom, mu_gas, rel):
+    """The drag uses mu = 1.8e-5 Pa s; the gas momentum equation ``mu_gas``. A bed away from
+    the inlet and outlet leaves uniform flow there and the balance is exact; a bed on the inlet
+    leaves the viscous normal stress on the inlet face out of the half-cell balance (relative
+    1e-5 at mu_gas = mu; with a near-inviscid gas the balance is exact again). The kernel that
+    merged the bottom half cell into the first interior face gave -5 % here."""
     grid = Grid(6, 12, 0.012, 0.024, depth=3e-3)
     pos, r = bed(grid, 500, 5, 0.5 + bottom, bottom)
     rho, mu = 1e-6, 1.8e-5  # vanishing gas density: no gas inertia, same drag (Stokes regime)
@@ -73,7 +75,7 @@ def test_frozen_bed_pressure_drop_equals_particle_fluid_force(u_s, bottom, rel):
     eps = c.locate(pos, r)
     bcs = Boundaries(FreeSlipWall(), FreeSlipWall(), VelocityInlet(u_s / eps[:, 0]),
                      PressureOutlet(0.0))
-    gas = GasSolver(grid, Fluid(rho, mu, (0.0, -G)), bcs,
+    gas = GasSolver(grid, Fluid(rho, mu_gas, (0.0, -G)), bcs,
                     SolverOptions(tol=1e-12, max_iter=400), eps=eps)
     vel = np.zeros_like(pos)
     for _ in range(3):  # beta_p depends on the slip
