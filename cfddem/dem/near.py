@@ -21,7 +21,9 @@ Time integration of the lubrication force (``SCHEME_IDS``):
   implicitly for the relative normal velocity v' of that step,
   ``m_eff (v' - v_pred) = -int_h^{h + dt v'} g dh`` (gaps clamped to [h_min, h0]),
   v_pred = v_n + dt F_other / m_eff (this contact's solid-contact and vdW forces). The root is
-  unique (monotone function, bracketed between 0 and v_pred) and found by safeguarded Newton.
+  unique (monotone function, bracketed between 0 and v_pred); when g dt/m_eff is small a
+  Simpson step whose error bound is below ``PATH_FAST_TOL`` |v_pred| gives it, otherwise
+  safeguarded Newton (``path_velocity``).
   For an isolated pair the discrete velocity-gap relation then equals the exact one,
   v(h) = v0 - (1/m_eff) int g dh, whatever the time step, so the lubrication loss (and e)
   does not depend on dt; it cannot reverse v_n.
