@@ -35,4 +35,5 @@ def test_one_and_two_threads_give_bitwise_identical_runs():
     (x1, v1, w1, b1, s1), (x2, v2, w2, b2, s2) = runs
     assert b1 == b2 > 1 and s1 == s2 >= 4  # rebuilt, and several stripes to share out
     assert np.array_equal(x1, x2) and np.array_equal(v1, v2) and np.array_equal(w1, w2)
-    assert np.max(np.abs(v1[:, 2])) > 0.02  # the lattice has been falling: forces acted
+    free_fall = 0.5 * 9.81 * 600 * 3e-6  # half the speed gained in free fall over the run
+    assert np.max(np.abs(v1[:, 2])) > free_fall  # the lattice has been falling
