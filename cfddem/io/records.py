@@ -30,6 +30,15 @@ class MonitorLog:
                                     for c in self.columns])
 
 
+def read_monitors(path: str | Path) -> dict[str, np.ndarray]:
+    """The columns of a ``MonitorLog`` file, each as a float array (rows in time order)."""
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        return {}
+    return {c: np.array([float(r[c]) for r in rows]) for c in rows[0]}
+
+
 def _plain(obj):
     if isinstance(obj, dict):
         return {str(k): _plain(v) for k, v in obj.items()}

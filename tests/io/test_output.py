@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from cfddem.config import ConfigError
-from cfddem.io.records import MonitorLog, write_json
+from cfddem.io.records import MonitorLog, read_monitors, write_json
 from cfddem.io.schedule import Schedule
 from cfddem.io.snapshot import bed_snapshot
 from cfddem.io.vtk import VtkSeries, grid_mesh, particle_mesh
@@ -77,6 +77,8 @@ def test_monitors_and_json(tmp_path):
     with open(tmp_path / "monitors.csv") as f:
         rows = list(csv.DictReader(f))
     assert [float(r["dp"]) for r in rows] == [1.5, 2.5]
+    cols = read_monitors(tmp_path / "monitors.csv")
+    assert list(cols) == ["time", "dp"] and cols["dp"].tolist() == [1.5, 2.5]
     write_json(tmp_path / "s.json", {"a": np.float64(1.0), "b": np.arange(3), "c": {"d": (1, 2)}})
     assert json.loads((tmp_path / "s.json").read_text()) == {"a": 1.0, "b": [0, 1, 2],
                                                            "c": {"d": [1, 2]}}

@@ -13,7 +13,6 @@ Timings depend on the machine load (2 cores shared): the JSON records them as me
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import shutil
 import sys
@@ -27,6 +26,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pyvista as pv
 
+from cfddem.io.records import read_monitors
 from cfddem.scenes import load_case
 
 HERE = Path(__file__).parent
@@ -51,11 +51,8 @@ def main(argv=None) -> int:
         _, _, scene, cfg = load_case(CASE, ["run.progress=false"] + args.overrides)
         out = Path(tempfile.mkdtemp(prefix="bubbling_bed_"))
         summary = scene.run(CASE, cfg, out)
-    with open(out / "monitors.csv") as f:
-        rows = list(csv.DictReader(f))
-    t = np.array([float(r["time"]) for r in rows])
-    dp = np.array([float(r["dp_bed"]) for r in rows])
-    hb = np.array([float(r["bed_height"]) for r in rows])
+    mon = read_monitors(out / "monitors.csv")
+    t, dp, hb = mon["time"], mon["dp_bed"], mon["bed_height"]
     w = summary["bed_weight_per_area"]
     late = t > t_start
     dp_mean, dp_std = float(np.mean(dp[late])), float(np.std(dp[late]))

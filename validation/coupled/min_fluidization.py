@@ -27,7 +27,6 @@ about 0.15 s, so this is a rough figure).
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import sys
 import tempfile
@@ -39,6 +38,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from cfddem.io.records import read_monitors
 from cfddem.physics.single_sphere import min_fluidization_ergun, min_fluidization_wen_yu
 from cfddem.scenes import load_case
 
@@ -94,11 +94,8 @@ def main(argv=None) -> int:
                                  + args.overrides)
     out = Path(tempfile.mkdtemp(prefix="min_fluidization_"))
     summary = scene.run(CASE, cfg, out)
-    with open(out / "monitors.csv") as f:
-        rows = list(csv.DictReader(f))
-    t = np.array([float(r["time"]) for r in rows])
-    u = np.array([float(r["inlet_velocity"]) for r in rows])
-    dp = np.array([float(r["dp_bed"]) for r in rows])
+    mon = read_monitors(out / "monitors.csv")
+    t, u, dp = mon["time"], mon["inlet_velocity"], mon["dp_bed"]
     prof = np.array(cfg["inlet"]["profile"], dtype=float)
     u_top = prof[:, 1].max()
     hold = prof[prof[:, 1] == u_top, 0]
@@ -117,7 +114,7 @@ def main(argv=None) -> int:
     roots = np.roots([b, a, -plateau])
     roots = roots[np.isreal(roots) & (roots.real > 0)].real
     u_mf = float(roots.min())
-    h0 = float(rows[0]["bed_height"])
+    h0 = float(mon["bed_height"][0])
     eps_packed = packed_voidage(out, cfg, h0)
     ph = scene.build.physics(cfg)
     d = cfg["particles"]["diameter"]
