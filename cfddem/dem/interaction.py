@@ -34,24 +34,21 @@ from ..physics.contact import (
     normal_coeffs,
     rolling_torque,
 )
-
-# contact history columns (per neighbour-list slot, per particle-wall pair)
-H_SX, H_SY, H_SZ = 0, 1, 2   # tangential spring elongation [m]
-H_HPREV = 3                  # gap at the previous evaluation [m] (near-contact schemes)
-H_STATE = 4                  # 0 out of range, 1 inside h0, 2 reached h_min (solid contact)
-H_VIN = 5                    # normal velocity on entry at h0 [m/s] (< 0: approaching)
-H_VOUT = 6                   # normal velocity on exit at h0 [m/s]
-H_EVENT = 7                  # set to 1 at the step the pair left the lubrication range
-N_HIST = 8
-
+from ..physics.near_contact import vdw_force
+from .layout import H_STATE, H_SX, H_SY, H_SZ
 
 @njit(cache=True, error_model="numpy")
 def solid_contact(normal, tangential, rolling, pp, row, delta, r_eff, m_eff, enx, eny, enz, vn,
-                  vrx, vry, vrz, wrx, wry, wrz, wlx, wly, wlz, sx, sy, sz, dt):
+                  vrx, vry, vrz, wrx, wry, wrz, wlx, wly, wlz, sx, sy, sz, dt, f_adh):
     """Solid contact at overlap ``delta`` > 0 (scalars only, so it inlines into the loops).
 
     ``pp[row]`` holds the material-pair constants (columns P_* of
-    :mod:`cfddem.physics.contact`). Returns (f_c, f_el, ftx, fty, ftz, sx, sy, sz, mrx, mry,
+    :mod:`cfddem.physics.contact`). ``f_adh`` >= 0 is the adhesive (van der Waals) force
+    pulling the contact together [N]; it raises the Coulomb limit to mu |f_c + f_adh|: the
+    critical normal force of an adhesive contact is the net normal force plus twice the
+    pull-off force (Thornton & Yin 1991; Marshall 2009, J. Comput. Phys. 228, 1541, eq. 31;
+    LAMMPS ``pair granular`` ``Fncrit = |F_ne + 2 F_pulloff|``), and the net normal force here
+    is f_c - f_adh. Returns (f_c, f_el, ftx, fty, ftz, sx, sy, sz, mrx, mry,
     mrz): normal contact force along en (elastic + damping) and its elastic part [N],
     tangential force on i [N], updated spring elongation [m], rolling torque on i [N m]."""
     k_n, g_n, k_t, g_t = normal_coeffs(normal, pp[row, P_YEFF], pp[row, P_GEFF],
@@ -71,16 +68,16 @@ def solid_contact(normal, tangential, rolling, pp, row, delta, r_eff, m_eff, enx
     sx -= sn * enx
     sy -= sn * eny
     sz -= sn * enz
-    ftx, fty, ftz, sx, sy, sz = coulomb_tangential(tangential, pp[row, P_MU], k_t, g_t, f_c,
-                                                   sx, sy, sz, vtx, vty, vtz)
+    ftx, fty, ftz, sx, sy, sz = coulomb_tangential(tangential, pp[row, P_MU], k_t, g_t,
+                                                   f_c + f_adh, sx, sy, sz, vtx, vty, vtz)
     mrx, mry, mrz = rolling_torque(rolling, pp[row, P_MU_ROLL], f_el, r_eff, wlx, wly, wlz)
     return f_c, f_el, ftx, fty, ftz, sx, sy, sz, mrx, mry, mrz
 
 
 @njit(cache=True, error_model="numpy")
 def contact_interaction(dx, dy, dz, d2, rsum, r_eff, m_eff, vrx, vry, vrz, wrx, wry, wrz,
-                        wlx, wly, wlz, normal, tangential, rolling, pp, row, h_min, sx, sy, sz,
-                        dt):
+                        wlx, wly, wlz, normal, tangential, rolling, pp, row, h_min, hamaker, z0,
+                        sx, sy, sz, dt):
     """Geometry and solid contact of one contact within range (scalars only).
 
     Parameters
@@ -95,6 +92,9 @@ def contact_interaction(dx, dy, dz, d2, rsum, r_eff, m_eff, vrx, vry, vrz, wrx, 
         Sub-model ids and the material-pair constants ``pp[row]`` (see :func:`solid_contact`).
     h_min : float
         Gap at which the solid contact engages [m] (0 when dry).
+    hamaker, z0 : float
+        Hamaker constant [J] (0: no adhesion) and vdW floor [m]: the attraction at the gap
+        enters the Coulomb limit of the solid contact (:func:`solid_contact`).
     sx, sy, sz : float
         Tangential spring elongation from the history [m].
 
@@ -115,9 +115,10 @@ def contact_interaction(dx, dy, dz, d2, rsum, r_eff, m_eff, vrx, vry, vrz, wrx, 
     delta = h_min - h
     if delta <= 0.0:
         return enx, eny, enz, h, vn, delta, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    f_adh = vdw_force(h, r_eff, hamaker, z0) if hamaker > 0.0 else 0.0
     fn, _f_el, ftx, fty, ftz, sx, sy, sz, mrx, mry, mrz = solid_contact(
         normal, tangential, rolling, pp, row, delta, r_eff, m_eff, enx, eny, enz, vn, vrx,
-        vry, vrz, wrx, wry, wrz, wlx, wly, wlz, sx, sy, sz, dt)
+        vry, vrz, wrx, wry, wrz, wlx, wly, wlz, sx, sy, sz, dt, f_adh)
     return enx, eny, enz, h, vn, delta, fn, ftx, fty, ftz, sx, sy, sz, mrx, mry, mrz
 
 
@@ -154,8 +155,6 @@ def store_elongation(hist, hrow, sx, sy, sz):
 
 @njit(cache=True)
 def close_contact(hist, hrow):
-    """A contact out of range: clear its history state and elongation."""
-    hist[hrow, H_STATE] = 0.0
-    hist[hrow, H_SX] = 0.0
-    hist[hrow, H_SY] = 0.0
-    hist[hrow, H_SZ] = 0.0
+    """A contact out of range: clear its whole history row (state, elongation, passage)."""
+    for k in range(hist.shape[1]):
+        hist[hrow, k] = 0.0

@@ -22,31 +22,40 @@ import math
 from numba import njit, prange
 
 from .flags import FLAG_LEFT_DOMAIN, FLAG_NAN, FLAG_OVERLAP, raise_flag
-from .interaction import (
+from .interaction import close_contact, contact_interaction, deposit_pair, store_elongation
+from .layout import (
     H_STATE,
     H_SX,
     H_SY,
     H_SZ,
-    close_contact,
-    contact_interaction,
-    deposit_pair,
-    store_elongation,
+    M_NEAR,
+    M_NEAR_WALLS,
+    M_NORMAL,
+    M_RECORD,
+    M_ROLLING,
+    M_TANGENTIAL,
+    NC_HAMAKER,
+    NC_HMIN,
+    NC_Z0,
+    RP_NEAR,
+    RP_NEAR_PREV,
+    RP_PHI,
 )
-from .near import NC_HMIN, near_contact_normal, near_reach, record_exit
-
-# model_ids columns
-M_NORMAL, M_TANGENTIAL, M_ROLLING, M_NEAR, M_LAW, M_SCHEME, M_RECORD = range(7)
-N_MODEL_IDS = 7
+from .near import near_contact_normal, near_reach, passage_exit, passage_step
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def owner_pairs(i, x, v, w, f, t, radius, mass, mat, nl_start, nl_j, hist, pp, n_mat,
-                model_ids, ncp, table, dt, max_overlap, flags, fvals):
-    """All half-list pairs (i, j > i) of particle i: forces into ``f``, ``t``; history."""
+                model_ids, ncp, table, dt, max_overlap, flags, fvals, time, rec_p, ebuf,
+                ecount):
+    """All half-list pairs (i, j > i) of particle i: forces into ``f``, ``t``; history; with
+    the passage record on, the passage events at ``time`` and the in-range counts."""
     normal, tangential, rolling = model_ids[M_NORMAL], model_ids[M_TANGENTIAL], \
         model_ids[M_ROLLING]
     near = model_ids[M_NEAR]
+    record = model_ids[M_RECORD]
     h_min = ncp[NC_HMIN] if near != 0 else 0.0
+    hamaker = ncp[NC_HAMAKER] if near != 0 else 0.0
     ri = radius[i]
     for s in range(nl_start[i], nl_start[i + 1]):
         j = nl_j[s]
@@ -59,23 +68,39 @@ def owner_pairs(i, x, v, w, f, t, radius, mass, mat, nl_start, nl_j, hist, pp, n
         lim = ri + rj + (near_reach(near, ncp, 0.0, r_cut) if near != 0 else 0.0)
         if d2 >= lim * lim:
             if hist[s, H_STATE] != 0.0:
-                if near != 0:
-                    record_exit(model_ids, hist, s, dx, dy, dz, v[i, 0] - v[j, 0],
-                                v[i, 1] - v[j, 1], v[i, 2] - v[j, 2], d2)
+                if record != 0:
+                    inv = 1.0 / math.sqrt(d2)
+                    vn = ((v[i, 0] - v[j, 0]) * dx + (v[i, 1] - v[j, 1]) * dy
+                          + (v[i, 2] - v[j, 2]) * dz) * inv
+                    passage_exit(hist, s, i, j, time, vn, ebuf, ecount)
                 close_contact(hist, s)
             continue
         r_eff = ri * rj / (ri + rj)
         m_eff = mass[i] * mass[j] / (mass[i] + mass[j])
+        vrx = v[i, 0] - v[j, 0]
+        vry = v[i, 1] - v[j, 1]
+        vrz = v[i, 2] - v[j, 2]
         enx, eny, enz, h, vn, delta, fn, ftx, fty, ftz, sx, sy, sz, mrx, mry, mrz = \
             contact_interaction(
-                dx, dy, dz, d2, ri + rj, r_eff, m_eff, v[i, 0] - v[j, 0], v[i, 1] - v[j, 1],
-                v[i, 2] - v[j, 2], ri * w[i, 0] + rj * w[j, 0], ri * w[i, 1] + rj * w[j, 1],
+                dx, dy, dz, d2, ri + rj, r_eff, m_eff, vrx, vry, vrz,
+                ri * w[i, 0] + rj * w[j, 0], ri * w[i, 1] + rj * w[j, 1],
                 ri * w[i, 2] + rj * w[j, 2], w[i, 0] - w[j, 0], w[i, 1] - w[j, 1],
                 w[i, 2] - w[j, 2], normal, tangential, rolling, pp, mat[i] * n_mat + mat[j],
-                h_min, hist[s, H_SX], hist[s, H_SY], hist[s, H_SZ], dt)
+                h_min, hamaker, ncp[NC_Z0], hist[s, H_SX], hist[s, H_SY], hist[s, H_SZ], dt)
         if delta > max_overlap * r_cut:
             raise_flag(flags, fvals, FLAG_OVERLAP, i, j, delta / r_cut)
         if near != 0:
+            if record != 0:
+                vt2 = max(vrx * vrx + vry * vry + vrz * vrz - vn * vn, 0.0)
+                # third bodies in range in the last evaluation (the pair itself counted in
+                # both members' counts unless it is entering now)
+                own = 2.0 if hist[s, H_STATE] != 0.0 else 0.0
+                third = rec_p[i, RP_NEAR_PREV] + rec_p[j, RP_NEAR_PREV] - own
+                passage_step(ncp, hist, s, h, vn, math.sqrt(vt2), time,
+                             0.5 * (rec_p[i, RP_PHI] + rec_p[j, RP_PHI]), third, ebuf,
+                             ecount, i, j)
+                rec_p[i, RP_NEAR] += 1.0
+                rec_p[j, RP_NEAR] += 1.0
             fn += near_contact_normal(model_ids, ncp, table, h, vn, r_eff, r_cut, m_eff, dt,
                                       fn, hist, s)
         else:
@@ -86,7 +111,8 @@ def owner_pairs(i, x, v, w, f, t, radius, mass, mat, nl_start, nl_j, hist, pp, n
 
 @njit(cache=True, parallel=True, error_model="numpy")
 def pair_forces(x, v, w, f, t, radius, mass, mat, nl_start, nl_j, stripe_start, hist, pp,
-                n_mat, model_ids, ncp, nct, dt, max_overlap, flags, fvals):
+                n_mat, model_ids, ncp, nct, dt, max_overlap, flags, fvals, time, rec_p, ebuf,
+                ecount):
     """Add every half-list pair's force and torque to ``f``, ``t`` of both particles and
     update ``hist``: even stripes in parallel, then odd stripes (module docstring)."""
     n_stripes = stripe_start.shape[0] - 1
@@ -96,19 +122,24 @@ def pair_forces(x, v, w, f, t, radius, mass, mat, nl_start, nl_j, stripe_start, 
             k = 2 * q + parity
             for i in range(stripe_start[k], stripe_start[k + 1]):
                 owner_pairs(i, x, v, w, f, t, radius, mass, mat, nl_start, nl_j, hist, pp,
-                            n_mat, model_ids, ncp, table, dt, max_overlap, flags, fvals)
+                            n_mat, model_ids, ncp, table, dt, max_overlap, flags, fvals, time,
+                            rec_p, ebuf, ecount)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def wall_contacts(i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist, pp, n_mat,
-                  model_ids, ncp, table, dt, max_overlap, flags, fvals):
+                  model_ids, ncp, table, dt, max_overlap, flags, fvals, time, rec_p, ebuf,
+                  ecount):
     """Sum of the wall forces and torques on particle i: (fx, fy, fz, tx, ty, tz).
     ``whist`` has one row per (particle i, wall k): i * n_walls + k. A wall acts as partner
-    j at twice the signed distance (mirror image): r_eff = r_cut = R_i, m_eff = m_i."""
+    j at twice the signed distance (mirror image): r_eff = r_cut = R_i, m_eff = m_i. The
+    near-contact sub-model acts on walls unless ``model_ids[M_NEAR_WALLS]`` is 0."""
     normal, tangential, rolling = model_ids[M_NORMAL], model_ids[M_TANGENTIAL], \
         model_ids[M_ROLLING]
-    near = model_ids[M_NEAR]
+    near = model_ids[M_NEAR] * model_ids[M_NEAR_WALLS]
+    record = model_ids[M_RECORD] * near
     h_min = ncp[NC_HMIN] if near != 0 else 0.0
+    hamaker = ncp[NC_HAMAKER] if near != 0 else 0.0
     n_walls = wall_d.shape[0]
     ri = radius[i]
     mi = mass[i]
@@ -120,9 +151,10 @@ def wall_contacts(i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist
         row = i * n_walls + k
         if dist - ri >= reach:
             if whist[row, H_STATE] != 0.0:
-                if near != 0:
-                    record_exit(model_ids, whist, row, wall_n[k, 0], wall_n[k, 1],
-                                wall_n[k, 2], v[i, 0], v[i, 1], v[i, 2], 1.0)
+                if record != 0:
+                    vn = v[i, 0] * wall_n[k, 0] + v[i, 1] * wall_n[k, 1] \
+                        + v[i, 2] * wall_n[k, 2]
+                    passage_exit(whist, row, i, -2 - k, time, vn, ebuf, ecount)
                 close_contact(whist, row)
             continue
         enx, eny, enz, h, vn, delta, fn, ftx, fty, ftz, sx, sy, sz, mrx, mry, mrz = \
@@ -131,11 +163,17 @@ def wall_contacts(i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist
                 2.0 * dist * wall_n[k, 2], 4.0 * dist * dist, ri + dist, ri, mi,
                 v[i, 0], v[i, 1], v[i, 2], ri * w[i, 0], ri * w[i, 1], ri * w[i, 2],
                 w[i, 0], w[i, 1], w[i, 2], normal, tangential, rolling, pp,
-                mat[i] * n_mat + wall_mat, h_min, whist[row, H_SX], whist[row, H_SY],
-                whist[row, H_SZ], dt)
+                mat[i] * n_mat + wall_mat, h_min, hamaker, ncp[NC_Z0], whist[row, H_SX],
+                whist[row, H_SY], whist[row, H_SZ], dt)
         if delta > max_overlap * ri:
             raise_flag(flags, fvals, FLAG_OVERLAP, i, -2 - k, delta / ri)
         if near != 0:
+            if record != 0:
+                vt2 = max(v[i, 0] ** 2 + v[i, 1] ** 2 + v[i, 2] ** 2 - vn * vn, 0.0)
+                own = 1.0 if whist[row, H_STATE] != 0.0 else 0.0
+                passage_step(ncp, whist, row, h, vn, math.sqrt(vt2), time, rec_p[i, RP_PHI],
+                             rec_p[i, RP_NEAR_PREV] - own, ebuf, ecount, i, -2 - k)
+                rec_p[i, RP_NEAR] += 1.0
             fn += near_contact_normal(model_ids, ncp, table, h, vn, ri, ri, mi, dt, fn,
                                       whist, row)
         else:
@@ -153,24 +191,30 @@ def wall_contacts(i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist
 @njit(cache=True, parallel=True, error_model="numpy")
 def walls_kick_drift(x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d, wall_mat, whist,
                      pp, n_mat, model_ids, ncp, nct, f_ext, has_ext, gx, gy, gz, tmask, rmask,
-                     dt, closing, kick, drift, x_ref, lo, hi, max_overlap, flags, fvals):
+                     dt, closing, kick, drift, x_ref, lo, hi, max_overlap, flags, fvals, time,
+                     rec_p, ebuf, ecount):
     """Per particle: with ``closing``, add the wall forces to ``f``, ``t`` (which then hold
     the step's total force) and apply the closing half kick ``kick`` x dt/2 (``kick`` = 0
     evaluates forces only, e.g. at set-up); with ``drift``, apply the next opening half kick
     and the drift ``x += dt v`` and reset ``f``, ``t`` to the body forces (gravity +
     ``f_ext``). Kicks are masked by the mode's degrees of freedom.
 
+    With the passage record on, the drift also moves this evaluation's in-range counts
+    (``RP_NEAR``) to ``RP_NEAR_PREV`` for the next one.
+
     Returns the largest squared displacement since the last neighbour build (``x_ref``; 0
     without drift); flags NaN forces and centres that left the box [lo, hi]."""
     n = x.shape[0]
     table = nct[1]
+    record = model_ids[M_RECORD]
     d2max = 0.0
     for i in prange(n):
         mi = mass[i]
         if closing:
             fx, fy, fz, tx, ty, tz = wall_contacts(
                 i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist, pp, n_mat,
-                model_ids, ncp, table, dt, max_overlap, flags, fvals)
+                model_ids, ncp, table, dt, max_overlap, flags, fvals, time, rec_p, ebuf,
+                ecount)
             fx += f[i, 0]
             fy += f[i, 1]
             fz += f[i, 2]
@@ -228,6 +272,9 @@ def walls_kick_drift(x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d, 
             t[i, 0] = 0.0
             t[i, 1] = 0.0
             t[i, 2] = 0.0
+            if record != 0:
+                rec_p[i, RP_NEAR_PREV] = rec_p[i, RP_NEAR]
+                rec_p[i, RP_NEAR] = 0.0
     return d2max
 
 
@@ -235,27 +282,31 @@ def walls_kick_drift(x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d, 
 def run_steps(n_steps, x, v, w, f, t, radius, mass, inertia, mat, nl_start, nl_j,
               stripe_start, hist, wall_n, wall_d, wall_mat, whist, pp, n_mat, model_ids, ncp,
               nct, f_ext, has_ext, gx, gy, gz, tmask, rmask, dt, lo, hi, x_ref, half_skin2,
-              max_overlap, flags, fvals):
+              max_overlap, flags, fvals, time, rec_p, ebuf, ecount):
     """Up to ``n_steps`` velocity-Verlet steps without returning to Python, from
-    synchronised x, v and the total force ``f``, ``t`` at x.
+    synchronised x, v and the total force ``f``, ``t`` at x, at time ``time``.
 
-    Returns (steps done, rebuild needed). It stops early after a drift that moved a particle
-    more than half the skin (``f``, ``t`` then hold the body forces only: the caller rebuilds
-    the list and completes that step with ``pair_forces`` and a closing ``walls_kick_drift``)
-    or when a kernel set a failure flag."""
+    Returns (steps done, return needed). It stops early after a drift that moved a particle
+    more than half the skin or that left a passage-event buffer more than half full (``f``,
+    ``t`` then hold the body forces only: the caller collects the events, rebuilds the list
+    and completes that step with ``pair_forces`` and a closing ``walls_kick_drift``), or
+    when a kernel set a failure flag."""
+    half_cap = ebuf.shape[1] // 2
     d2 = walls_kick_drift(x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d, wall_mat,
                           whist, pp, n_mat, model_ids, ncp, nct, f_ext, has_ext, gx, gy, gz,
                           tmask, rmask, dt, False, 1.0, True, x_ref, lo, hi, max_overlap,
-                          flags, fvals)
+                          flags, fvals, time, rec_p, ebuf, ecount)
     for k in range(n_steps):
         if flags[0] != 0:
             return k + 1, False
-        if d2 > half_skin2:
+        if d2 > half_skin2 or ecount.max() > half_cap:
             return k + 1, True
+        t_k = time + (k + 1) * dt
         pair_forces(x, v, w, f, t, radius, mass, mat, nl_start, nl_j, stripe_start, hist, pp,
-                    n_mat, model_ids, ncp, nct, dt, max_overlap, flags, fvals)
+                    n_mat, model_ids, ncp, nct, dt, max_overlap, flags, fvals, t_k, rec_p,
+                    ebuf, ecount)
         d2 = walls_kick_drift(x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d,
                               wall_mat, whist, pp, n_mat, model_ids, ncp, nct, f_ext, has_ext,
                               gx, gy, gz, tmask, rmask, dt, True, 1.0, k < n_steps - 1, x_ref,
-                              lo, hi, max_overlap, flags, fvals)
+                              lo, hi, max_overlap, flags, fvals, t_k, rec_p, ebuf, ecount)
     return n_steps, False

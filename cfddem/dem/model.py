@@ -21,14 +21,17 @@ import numpy as np
 from ..physics.constants import Z0
 from ..physics.contact import NORMAL_IDS, ROLLING_IDS, TANGENTIAL_IDS, pair_params
 from ..physics.near_contact import LAW_IDS, LAW_K1, LAW_NONE, TABULATED, law_table
-from .kernels import (
+from .layout import (
     M_LAW,
     M_NEAR,
+    M_NEAR_WALLS,
     M_NORMAL,
     M_RECORD,
     M_ROLLING,
     M_SCHEME,
     M_TANGENTIAL,
+    N_HIST,
+    N_HIST_RECORD,
     N_MODEL_IDS,
 )
 from .near import SCHEME_IDS, near_params
@@ -67,7 +70,17 @@ class NearContact:
         Time integration of the lubrication force: ``path`` (default), ``exponential``,
         ``explicit`` (see :mod:`cfddem.dem.near`).
     record : bool
-        Record each pair's passage through the lubrication area (entry/exit velocity, touch).
+        Record each pair's passage through the near-contact range as an event (entry and
+        exit velocities, smallest gap, touch, outcome, solids fraction, third bodies; see
+        :mod:`cfddem.dem.near`) and keep bond times for the agglomerate graph.
+    capture_time : float
+        With ``record``: a passage still inside the range this long after entry is recorded
+        as captured [s] (inf: never).
+    bond_gap : float
+        With ``record``: gap below which a pair's bond time is kept [m] (0: none); at most
+        the near-contact reach.
+    walls : bool
+        The sub-model acts between spheres and walls too (False: walls are dry).
     """
 
     law: str
@@ -79,6 +92,9 @@ class NearContact:
     h0_over_r: float = 1.0
     scheme: str = "path"
     record: bool = False
+    capture_time: float = math.inf
+    bond_gap: float = 0.0
+    walls: bool = True
 
 
 class ContactModel:
@@ -157,11 +173,15 @@ class ContactModel:
                 raise ValueError(f"near_contact.law = {nc.law!r} needs mu > 0")
             if nc.h_min < 0.0 or nc.h0_over_r <= 0.0:
                 raise ValueError("near_contact: h_min >= 0 and h0_over_r > 0 required")
+            if not nc.capture_time > 0.0 or nc.bond_gap < 0.0:
+                raise ValueError("near_contact: capture_time > 0 and bond_gap >= 0 required")
             self.ids[M_NEAR] = 1
             self.ids[M_LAW] = LAW_IDS[nc.law]
             self.ids[M_SCHEME] = SCHEME_IDS[nc.scheme]
             self.ids[M_RECORD] = int(bool(nc.record))
-            self.ncp = near_params(nc.h_min, nc.h0_over_r, nc.mu, nc.l0, nc.hamaker, nc.z0)
+            self.ids[M_NEAR_WALLS] = int(bool(nc.walls))
+            self.ncp = near_params(nc.h_min, nc.h0_over_r, nc.mu, nc.l0, nc.hamaker, nc.z0,
+                                   nc.capture_time, nc.bond_gap)
 
     def law_tables(self, radius: np.ndarray) -> np.ndarray:
         """(2, L) tables of the lubrication law: row 0 particle pairs, row 1 particle-wall.
@@ -182,6 +202,16 @@ class ContactModel:
         out[0, :pair.size] = pair
         out[1, :wall.size] = wall
         return out
+
+    @property
+    def record(self) -> bool:
+        """Passage record on."""
+        return bool(self.ids[M_RECORD])
+
+    @property
+    def n_hist(self) -> int:
+        """Contact-history columns this chain needs (``cfddem.dem.layout``)."""
+        return N_HIST_RECORD if self.record else N_HIST
 
     def reach(self, r_max: float) -> float:
         """Largest interaction gap over pairs of radius <= r_max [m] (0 when dry)."""

@@ -31,10 +31,13 @@ Time integration of the lubrication force (``SCHEME_IDS``):
 Each scheme turns its result into a force over the step, so velocity Verlet applies it like
 any other force (for an isolated pair the two half kicks sum to dt F).
 
-Event record (``record`` on): per contact the history keeps the normal velocity on entry at
-h0 (``H_VIN``), whether h_min was reached (``H_STATE`` = 2) and, on exit at h0, the exit
-velocity (``H_VOUT``) and ``H_EVENT`` = 1 (left without touching) or 2 (left after touching).
-A pair still inside h0 at the end is captured or still in passage: its state tells which.
+Passage record (``record`` on, columns in :mod:`cfddem.dem.layout`): on entry into the range
+the history keeps the time, the normal and tangential velocities, the local solids fraction
+and the number of third bodies in range of either member; during the passage the smallest gap,
+the most third bodies and whether h_min was reached (``H_STATE`` = 2). Each closed passage is
+written at once as one event row into a per-thread buffer (:func:`emit_event`), so a pair that
+passes twice between two collections keeps both passages: on exit (escaped, or released after
+a capture) and when a passage has lasted ``NC_CAPTURE`` inside the range (captured).
 """
 
 from __future__ import annotations
@@ -44,32 +47,61 @@ import math
 import numpy as np
 from numba import njit
 
+import numba
+
 from ..physics.near_contact import lub_impulse, lub_resistance, vdw_force
+from .layout import (
+    E_H_LOW,
+    E_I,
+    E_J,
+    E_OUTCOME,
+    E_PHI,
+    E_T_IN,
+    E_T_OUT,
+    E_THIRD,
+    E_TOUCHED,
+    E_V_IN,
+    E_V_OUT,
+    E_VT_IN,
+    H_BOND,
+    H_CAPTURED,
+    H_H_LOW,
+    H_PHI,
+    H_STATE,
+    H_T_IN,
+    H_THIRD,
+    H_V_IN,
+    H_VT_IN,
+    M_LAW,
+    M_SCHEME,
+    N_NC,
+    NC_BOND,
+    NC_CAPTURE,
+    NC_H0,
+    NC_HAMAKER,
+    NC_HMIN,
+    NC_L0,
+    NC_MU,
+    NC_Z0,
+    OUTCOME_CAPTURED,
+    OUTCOME_ESCAPED,
+    OUTCOME_RELEASED,
+)
 
 SCHEME_IDS = {"explicit": 0, "exponential": 1, "path": 2}
 SCHEME_EXPLICIT, SCHEME_EXPONENTIAL, SCHEME_PATH = 0, 1, 2
-
-# ncp columns
-NC_HMIN = 0      # roughness-set minimum gap h_min [m]
-NC_H0 = 1        # lubrication cut-off h0 in units of r_cut = min(R1, R2) [-]
-NC_MU = 2        # fluid viscosity [Pa s]
-NC_L0 = 3        # mean free path [m]
-NC_HAMAKER = 4   # Hamaker constant A [J]
-NC_Z0 = 5        # minimum molecular distance z0 [m]
-N_NC = 6
-
-# history columns shared with cfddem.dem.interaction (kept in sync there)
-_H_HPREV, _H_STATE, _H_VIN, _H_VOUT, _H_EVENT = 3, 4, 5, 6, 7
-_M_LAW, _M_SCHEME, _M_RECORD = 4, 5, 6
 
 NEWTON_MAX_ITER = 60
 PATH_TOL = 1e-13  # Newton correction / |v_pred| at which path_velocity stops
 PATH_FAST_TOL = 1e-12  # error bound / |v_pred| below which the Simpson step is taken
 
 
-def near_params(h_min, h0_over_r, mu, l0, hamaker, z0) -> np.ndarray:
-    """The ncp array (see the NC_* columns), SI units."""
+def near_params(h_min, h0_over_r, mu, l0, hamaker, z0, capture_time=math.inf,
+                bond_gap=0.0) -> np.ndarray:
+    """The ncp array (``cfddem.dem.layout.NC_*``), SI units."""
     ncp = np.zeros(N_NC)
+    ncp[NC_CAPTURE] = capture_time
+    ncp[NC_BOND] = bond_gap
     ncp[NC_HMIN] = h_min
     ncp[NC_H0] = h0_over_r
     ncp[NC_MU] = mu
@@ -180,26 +212,23 @@ def path_velocity(law, h, v_pred, dt, m_eff, h_lo, h_hi, r_eff, r_cut, mu, l0, t
 def near_contact_normal(ids, ncp, table, h, vn, r_eff, r_cut, m_eff, dt, f_other, hist,
                         hrow):
     """Normal near-contact force on i along en (positive = repulsive) [N] for gap h, relative
-    normal velocity vn (= dh/dt) and this contact's other normal force ``f_other``; updates the
-    passage record in row ``hrow`` of ``hist``."""
+    normal velocity vn (= dh/dt) and this contact's other normal force ``f_other``; marks the
+    contact in range (``H_STATE`` 1) or touching (2, once h < h_min)."""
     h_min = ncp[NC_HMIN]
     h0 = h0_gap(ncp, r_eff, r_cut)
-    if hist[hrow, _H_STATE] == 0.0:
-        hist[hrow, _H_STATE] = 1.0
-        hist[hrow, _H_VIN] = vn
-        hist[hrow, _H_EVENT] = 0.0
+    if hist[hrow, H_STATE] == 0.0:
+        hist[hrow, H_STATE] = 1.0
     if h < h_min:
-        hist[hrow, _H_STATE] = 2.0
-    hist[hrow, _H_HPREV] = h
+        hist[hrow, H_STATE] = 2.0
     f = 0.0
     if ncp[NC_HAMAKER] > 0.0 and h < h0:
         f -= vdw_force(h, r_eff, ncp[NC_HAMAKER], ncp[NC_Z0])
-    law = ids[_M_LAW]
+    law = ids[M_LAW]
     if law == 0:
         return f
     mu = ncp[NC_MU]
     l0 = ncp[NC_L0]
-    scheme = ids[_M_SCHEME]
+    scheme = ids[M_SCHEME]
     if scheme == SCHEME_PATH:
         v_pred = vn + dt * (f + f_other) / m_eff
         v_new = path_velocity(law, h, v_pred, dt, m_eff, h_min, h0, r_eff, r_cut, mu, l0,
@@ -214,9 +243,62 @@ def near_contact_normal(ids, ncp, table, h, vn, r_eff, r_cut, m_eff, dt, f_other
 
 
 @njit(cache=True)
-def record_exit(ids, hist, hrow, dx, dy, dz, vrx, vry, vrz, d2):
-    """Store the exit velocity and close the passage record (if recording is on)."""
-    if ids[_M_RECORD] != 0:
-        inv = 1.0 / math.sqrt(d2)
-        hist[hrow, _H_VOUT] = (vrx * dx + vry * dy + vrz * dz) * inv
-        hist[hrow, _H_EVENT] = 2.0 if hist[hrow, _H_STATE] == 2.0 else 1.0
+def emit_event(ebuf, ecount, hist, hrow, i, j, t_out, v_out, outcome):
+    """Append one passage event (``cfddem.dem.layout.E_*``) to this thread's buffer
+    ``ebuf[thread]``; the count goes on past the capacity so that the caller sees an
+    overflow (the row is then dropped)."""
+    k = numba.get_thread_id()
+    n = ecount[k]
+    if n < ebuf.shape[1]:
+        ebuf[k, n, E_I] = i
+        ebuf[k, n, E_J] = j
+        ebuf[k, n, E_T_IN] = hist[hrow, H_T_IN]
+        ebuf[k, n, E_T_OUT] = t_out
+        ebuf[k, n, E_V_IN] = hist[hrow, H_V_IN]
+        ebuf[k, n, E_VT_IN] = hist[hrow, H_VT_IN]
+        ebuf[k, n, E_V_OUT] = v_out
+        ebuf[k, n, E_H_LOW] = hist[hrow, H_H_LOW]
+        ebuf[k, n, E_TOUCHED] = 1.0 if hist[hrow, H_STATE] == 2.0 else 0.0
+        ebuf[k, n, E_OUTCOME] = outcome
+        ebuf[k, n, E_PHI] = hist[hrow, H_PHI]
+        ebuf[k, n, E_THIRD] = hist[hrow, H_THIRD]
+    ecount[k] = n + 1
+
+
+@njit(cache=True)
+def passage_step(ncp, hist, hrow, h, vn, vt, t, phi, third, ebuf, ecount, i, j):
+    """Passage record of a contact within the near-contact range at time t (called before
+    :func:`near_contact_normal`, so ``H_STATE`` = 0 means this is the entry): on entry keep
+    t, the normal and tangential velocities, the solids fraction ``phi`` and the third-body
+    count; afterwards track the smallest gap and the largest third-body count, and record
+    the passage as captured once it has lasted ``NC_CAPTURE``. Keeps the bond time
+    (``H_BOND``) while h < ``NC_BOND``."""
+    if hist[hrow, H_STATE] == 0.0:
+        hist[hrow, H_T_IN] = t
+        hist[hrow, H_V_IN] = vn
+        hist[hrow, H_VT_IN] = vt
+        hist[hrow, H_H_LOW] = h
+        hist[hrow, H_PHI] = phi
+        hist[hrow, H_THIRD] = third
+        hist[hrow, H_CAPTURED] = 0.0
+    else:
+        hist[hrow, H_H_LOW] = min(hist[hrow, H_H_LOW], h)
+        hist[hrow, H_THIRD] = max(hist[hrow, H_THIRD], third)
+        if hist[hrow, H_CAPTURED] == 0.0 and t - hist[hrow, H_T_IN] >= ncp[NC_CAPTURE]:
+            if h < ncp[NC_HMIN]:
+                hist[hrow, H_STATE] = 2.0
+            emit_event(ebuf, ecount, hist, hrow, i, j, t, vn, OUTCOME_CAPTURED)
+            hist[hrow, H_CAPTURED] = 1.0
+    if h < ncp[NC_BOND]:
+        if hist[hrow, H_BOND] == 0.0:
+            hist[hrow, H_BOND] = t
+    else:
+        hist[hrow, H_BOND] = 0.0
+
+
+@njit(cache=True)
+def passage_exit(hist, hrow, i, j, t, vn, ebuf, ecount):
+    """A recorded contact left the near-contact range at time t with normal velocity vn:
+    emit its event (escaped, or released after a capture)."""
+    outcome = OUTCOME_RELEASED if hist[hrow, H_CAPTURED] != 0.0 else OUTCOME_ESCAPED
+    emit_event(ebuf, ecount, hist, hrow, i, j, t, vn, outcome)

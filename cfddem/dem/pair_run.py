@@ -37,7 +37,7 @@ import numpy as np
 from ..physics.constants import Z0
 from ..physics.contact import P_YEFF
 from ..physics.near_contact import vdw_energy, vdw_force
-from .interaction import H_STATE
+from .layout import E_TOUCHED, E_V_IN, E_V_OUT, H_STATE
 from .model import ContactModel, NearContact, SolidMaterial
 from .state import ParticleState
 from .system import DEMSystem
@@ -115,7 +115,7 @@ def simulate_pair(built: dict, scheme: str = "path", dt: float | None = None) ->
         events = dem.event_table()
         if events.shape[0]:
             ev = events[0]
-            e_dem, touched = float(-ev[5] / ev[3]), bool(ev[4])
+            e_dem, touched = float(-ev[E_V_OUT] / ev[E_V_IN]), bool(ev[E_TOUCHED])
             outcome = "escaped"
             break
         vn, state = _normal_velocity(dem)

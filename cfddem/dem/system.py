@@ -5,9 +5,33 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from .flags import check_flags, new_flags
-from .interaction import H_EVENT, H_STATE, H_VIN, H_VOUT, N_HIST
+from .flags import DEMFailure, check_flags, new_flags
 from .kernels import pair_forces, run_steps, walls_kick_drift
+from .layout import (
+    E_H_LOW,
+    E_I,
+    E_J,
+    E_OUTCOME,
+    E_PHI,
+    E_T_IN,
+    E_T_OUT,
+    E_THIRD,
+    E_TOUCHED,
+    E_V_IN,
+    E_VT_IN,
+    H_BOND,
+    H_H_LOW,
+    H_PHI,
+    H_STATE,
+    H_T_IN,
+    H_THIRD,
+    H_V_IN,
+    H_VT_IN,
+    N_EVENT,
+    N_REC_P,
+    OUTCOME_OPEN,
+    RP_PHI,
+)
 from .neighbour import HIST_ORDER, NeighbourList
 from .state import MODES, ParticleState
 from .timestep import auto_time_step, check_user_time_step
@@ -57,6 +81,7 @@ class DEMSystem:
     """
 
     PARALLEL_MIN_PARTICLES = 2000
+    EVENT_BUFFER_MIN = 4096  # passage events per thread between two collections (record on)
 
     def __init__(self, state: ParticleState, model, walls: Walls, lo, hi,
                  gravity=(0.0, 0.0, -9.81), dt=None, v_char=1.0, mode="3d", skin=None,
@@ -89,15 +114,29 @@ class DEMSystem:
         else:
             self.dt = float(dt)
             check_user_time_step(self.dt, self.dt_auto, self.dt_reason)
+        n_hist = model.n_hist
         self.nlist = NeighbourList(self.lo, self.hi, model.reach(r_max), self.skin, r_max,
-                                   N_HIST)
+                                   n_hist)
         n, nw = state.n, walls.count
-        self.whist = np.zeros((n * nw, N_HIST), order=HIST_ORDER)
+        self.whist = np.zeros((n * nw, n_hist), order=HIST_ORDER)
         self.f_ext = np.zeros((n, 3))
         self.flags, self.fvals = new_flags()
         self.step = 0
         self.time = 0.0
+        self.rec_p = np.zeros((n, N_REC_P))
+        self.rec_p[:, RP_PHI] = np.nan
         self.events: list[np.ndarray] = []
+        if model.record:
+            nc = model.near
+            if nc.bond_gap > nc.h0_over_r * float(np.min(state.radius)):
+                raise ValueError(f"bond gap {nc.bond_gap:g} m exceeds the near-contact range "
+                                 f"h0 = {nc.h0_over_r * float(np.min(state.radius)):g} m of the "
+                                 "smallest particle")
+            cap = max(self.EVENT_BUFFER_MIN, 2 * n)
+            self.ebuf = np.zeros((numba.config.NUMBA_NUM_THREADS, cap, N_EVENT))
+        else:
+            self.ebuf = np.zeros((1, 2, N_EVENT))
+        self.ecount = np.zeros(self.ebuf.shape[0], dtype=np.int64)
         self._x_ref = state.x.copy()
         self._rebuild(sort=self.sort_every > 0)
         self._forces(self.dt, with_kick=False)
@@ -113,6 +152,7 @@ class DEMSystem:
             rows = (perm[:, None] * nw + np.arange(nw)).ravel()
             self.whist = np.asarray(self.whist[rows], order=HIST_ORDER)
             self.f_ext = np.ascontiguousarray(self.f_ext[perm])
+            self.rec_p = np.ascontiguousarray(self.rec_p[perm])
         self.nlist.build(st.x, st.radius, perm)
         self._x_ref = st.x.copy()
 
@@ -126,13 +166,15 @@ class DEMSystem:
         st.t[:] = 0.0
         pair_forces(st.x, st.v, st.w, st.f, st.t, st.radius, st.mass, st.mat, nl.start, nl.nbr,
                     nl.stripe_start, nl.hist, m.pp, m.n_mat, m.ids, m.ncp, self.nct, dt,
-                    self.max_overlap, self.flags, self.fvals)
+                    self.max_overlap, self.flags, self.fvals, self.time, self.rec_p, self.ebuf,
+                    self.ecount)
         walls_kick_drift(st.x, st.v, st.w, st.f, st.t, st.radius, st.mass, st.inertia, st.mat,
                          self.walls.normal, self.walls.offset, m.wall_material, self.whist,
                          m.pp, m.n_mat, m.ids, m.ncp, self.nct, self.f_ext, self._has_ext,
                          self.gravity[0], self.gravity[1], self.gravity[2], self.tmask,
                          self.rmask, dt, True, 1.0 if with_kick else 0.0, False, self._x_ref,
-                         self.lo, self.hi, self.max_overlap, self.flags, self.fvals)
+                         self.lo, self.hi, self.max_overlap, self.flags, self.fvals, self.time,
+                         self.rec_p, self.ebuf, self.ecount)
 
     _has_ext = False
 
@@ -149,9 +191,9 @@ class DEMSystem:
             current storage order of ``state`` rows, held constant over the call (it is
             re-sorted with the particles if they are re-sorted). None = no external force.
 
-        With ``NearContact(record=True)`` completed passages are collected at every neighbour
-        rebuild and at the end of the call (a pair passing twice between two collections
-        keeps only its last passage).
+        With ``NearContact(record=True)`` the kernels write each closed passage into event
+        buffers, collected into ``self.events`` at every neighbour rebuild and at the end of
+        the call (:meth:`pop_events`).
 
         Raises
         ------
@@ -174,7 +216,7 @@ class DEMSystem:
             self._has_ext = False
         st, nl, m, dt = self.state, self.nlist, self.model, self.dt
         half_skin2 = (0.5 * self.skin) ** 2
-        record = m.near is not None and m.near.record
+        record = m.record
         done = 0
         while done < n_steps:
             k, rebuild = run_steps(
@@ -184,7 +226,7 @@ class DEMSystem:
                 self.nct, self.f_ext, self._has_ext,
                 self.gravity[0], self.gravity[1], self.gravity[2], self.tmask, self.rmask, dt,
                 self.lo, self.hi, self._x_ref, half_skin2, self.max_overlap, self.flags,
-                self.fvals)
+                self.fvals, self.time, self.rec_p, self.ebuf, self.ecount)
             done += k
             self.step += k
             self.time += k * dt
@@ -201,36 +243,63 @@ class DEMSystem:
             self._collect_events()
 
     def _collect_events(self) -> None:
-        """Move completed lubrication passages (H_EVENT != 0) into ``self.events`` rows
-        (time, id_i, id_j (-2-k: wall k), v_in, touched, v_out)."""
+        """Move the kernels' passage events (storage rows) into ``self.events`` (permanent
+        ids), sorted by exit time, then ids, so the order does not depend on the threads."""
+        cap = self.ebuf.shape[1]
+        if int(self.ecount.max()) > cap:
+            raise DEMFailure(f"passage-event buffer overflow at step {self.step} "
+                             f"({int(self.ecount.max())} events in one thread, room for {cap});"
+                             " raise DEMSystem.EVENT_BUFFER_MIN")
+        rows = [self.ebuf[k, :c] for k, c in enumerate(self.ecount) if c]
+        self.ecount[:] = 0
+        if not rows:
+            return
+        ev = np.concatenate(rows)
         pid = self.state.pid
-        nl = self.nlist
-        slots = np.nonzero(nl.hist[:, H_EVENT])[0]
-        if slots.size:
-            owner = np.searchsorted(nl.start, slots, side="right") - 1
-            h = nl.hist[slots]
-            self.events.append(np.column_stack([
-                np.full(slots.size, self.time), pid[owner], pid[nl.nbr[slots]], h[:, H_VIN],
-                h[:, H_EVENT] == 2.0, h[:, H_VOUT]]))
-            nl.hist[slots, H_EVENT] = 0.0
-        rows = np.nonzero(self.whist[:, H_EVENT])[0]
-        if rows.size:
-            p, k = np.divmod(rows, self.walls.count)
-            h = self.whist[rows]
-            self.events.append(np.column_stack([
-                np.full(p.size, self.time), pid[p], -2 - k, h[:, H_VIN], h[:, H_EVENT] == 2.0,
-                h[:, H_VOUT]]))
-            self.whist[rows, H_EVENT] = 0.0
+        ev[:, E_I] = pid[ev[:, E_I].astype(np.int64)]
+        j = ev[:, E_J].astype(np.int64)
+        ev[:, E_J] = np.where(j >= 0, pid[np.maximum(j, 0)], j)
+        self.events.append(ev[np.lexsort((ev[:, E_J], ev[:, E_I], ev[:, E_T_OUT]))])
+
+    def pop_events(self) -> np.ndarray:
+        """The passage events collected since the last call, (n, ``N_EVENT``) in the columns
+        of :mod:`cfddem.dem.layout` (ids are permanent ids; walls -2 - k), and forget them."""
+        out = self.event_table()
+        self.events = []
+        return out
 
     def event_table(self) -> np.ndarray:
-        """All recorded passages so far, (n_events, 6); see ``_collect_events``."""
-        return np.vstack(self.events) if self.events else np.zeros((0, 6))
+        """All collected passage events so far (see :meth:`pop_events`)."""
+        return np.vstack(self.events) if self.events else np.zeros((0, N_EVENT))
 
     def open_passages(self) -> np.ndarray:
-        """Pairs currently inside the lubrication range: rows (id_i, id_j, v_in, touched)."""
+        """Passages still inside the range, as event rows with outcome ``OUTCOME_OPEN`` (exit
+        time and velocity NaN): particle pairs, then particle-wall pairs. Needs the record."""
         nl, pid = self.nlist, self.state.pid
         slots = np.nonzero(nl.hist[:, H_STATE])[0]
+        wrows = np.nonzero(self.whist[:, H_STATE])[0]
+        p, k = np.divmod(wrows, max(self.walls.count, 1))
         owner = np.searchsorted(nl.start, slots, side="right") - 1
-        h = nl.hist[slots]
-        return np.column_stack([pid[owner], pid[nl.nbr[slots]], h[:, H_VIN],
-                                h[:, H_STATE] == 2.0])
+        h = np.vstack([nl.hist[slots], self.whist[wrows]])
+        ev = np.full((h.shape[0], N_EVENT), np.nan)
+        ev[:, E_I] = pid[np.concatenate([owner, p])]
+        ev[:, E_J] = np.concatenate([pid[nl.nbr[slots]], -2 - k])
+        for e_col, h_col in ((E_T_IN, H_T_IN), (E_V_IN, H_V_IN), (E_VT_IN, H_VT_IN),
+                             (E_H_LOW, H_H_LOW), (E_PHI, H_PHI), (E_THIRD, H_THIRD)):
+            ev[:, e_col] = h[:, h_col]
+        ev[:, E_TOUCHED] = h[:, H_STATE] == 2.0
+        ev[:, E_OUTCOME] = OUTCOME_OPEN
+        return ev
+
+    def bonds(self, min_age: float) -> np.ndarray:
+        """Particle pairs whose gap has stayed below the bond gap for at least ``min_age``
+        [s]: (n, 2) permanent ids (record on)."""
+        nl, pid = self.nlist, self.state.pid
+        since = nl.hist[:, H_BOND]
+        slots = np.nonzero((since > 0.0) & (self.time - since >= min_age))[0]
+        owner = np.searchsorted(nl.start, slots, side="right") - 1
+        return np.column_stack([pid[owner], pid[nl.nbr[slots]]])
+
+    def set_solid_fraction(self, phi: np.ndarray) -> None:
+        """Local solids fraction per particle (storage order) for the passage record."""
+        self.rec_p[:, RP_PHI] = phi

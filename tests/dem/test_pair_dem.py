@@ -8,6 +8,7 @@ import pytest
 
 from cfddem.config.keys import resolve
 from cfddem.dem import DEMFailure
+from cfddem.dem.layout import E_V_OUT
 from cfddem.dem.pair_run import CAPTURE_ENERGY, pair_dem_system, simulate_pair, vdw_work
 from cfddem.pair import scene
 from cfddem.physics.constants import Z0
@@ -59,7 +60,7 @@ def test_verlet_energy_error_of_a_vdw_collision_is_inside_the_capture_margin():
     dem = pair_dem_system(built)
     while not dem.event_table().shape[0]:
         dem.advance(20000)
-    v_out = dem.event_table()[0, 5]
+    v_out = dem.event_table()[0, E_V_OUT]
     m_eff, v0 = built["geometry"].m_eff, built["v0"]
     d_energy = 0.5 * m_eff * (v_out ** 2 - v0 ** 2)
     scale = vdw_work(built, built["h_min"]) + 0.5 * m_eff * v0 ** 2

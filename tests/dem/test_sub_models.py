@@ -101,7 +101,8 @@ def test_kernels_equal_py_func(pair_factory, model):
         t = np.zeros_like(st.t)
         pair_fn(x, v, w, f, t, st.radius, st.mass, st.mat, nl.start, nl.nbr, nl.stripe_start,
                 hist, m.pp, m.n_mat, m.ids, m.ncp, dem.nct, dem.dt, dem.max_overlap,
-                dem.flags, dem.fvals)
+                dem.flags, dem.fvals, dem.time, dem.rec_p.copy(), dem.ebuf.copy(),
+                dem.ecount.copy())
         whist = dem.whist.copy()
         out = []
         for closing, drift in ((True, False), (False, True)):  # closing kick; next drift
@@ -109,7 +110,8 @@ def test_kernels_equal_py_func(pair_factory, model):
                          dem.walls.normal, dem.walls.offset, m.wall_material, whist, m.pp,
                          m.n_mat, m.ids, m.ncp, dem.nct, dem.f_ext, False, 0.0, 0.0, -9.81,
                          dem.tmask, dem.rmask, dem.dt, closing, 1.0, drift, st.x, dem.lo,
-                         dem.hi, dem.max_overlap, dem.flags, dem.fvals)
+                         dem.hi, dem.max_overlap, dem.flags, dem.fvals, dem.time,
+                         dem.rec_p.copy(), dem.ebuf.copy(), dem.ecount.copy())
             out += [f.copy(), t.copy(), v.copy(), w.copy(), d2]
         res.append((x, hist, *out))
     body = st.mass[:, None] * np.array([0.0, 0.0, -9.81])
