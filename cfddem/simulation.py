@@ -108,6 +108,7 @@ class Simulation:
         self.fluid_force = total
         t3 = _time.perf_counter()
         pid_before = st.pid
+        self.dem.set_solid_fraction(1.0 - c.eps_p)  # for the passage record
         self.dem.advance(self.n_sub, total)
         t4 = _time.perf_counter()
         pid_after = self.dem.state.pid

@@ -18,6 +18,8 @@ from ..io.schedule import Schedule
 from ..physics.constants import G
 from ..physics.materials import fluid, material
 from ..physics.pair_geometry import PairGeometry
+from ..agglomeration.theory import PairSetting
+from ..physics.near_contact import vdw_force
 from ..physics.regime import select_regime
 from ..physics.single_sphere import (
     min_fluidization_ergun,
@@ -79,7 +81,9 @@ def physics(cfg: dict) -> Physics:
     u_t = terminal_velocity(d, mat.rho_p, gas.rho_f, gas.mu)
     u_mf_wy = min_fluidization_wen_yu(d, mat.rho_p, gas.rho_f, gas.mu)
     u_mf_er = min_fluidization_ergun(d, mat.rho_p, gas.rho_f, gas.mu, EPS_MF_NOMINAL)
-    h_min = mat.roughness_over_r * r
+    nc_cfg = cfg["near_contact"]
+    h_min = near_gap(cfg, mat.roughness_over_r * r)
+    hamaker = mat.hamaker if nc_cfg["hamaker"] is None else nc_cfg["hamaker"]
     reasons = [
         f"particles: {n} x {p['material']} d = {d:g} m (sd {p['diameter_sd']:g} m), "
         f"rho_p = {mat.rho_p:g} kg/m3, E = {mat.youngs_modulus:.3g} Pa"
@@ -88,29 +92,11 @@ def physics(cfg: dict) -> Physics:
         f"u_t = {u_t:.3g} m/s (Schiller-Naumann), u_mf = {u_mf_wy:.3g} m/s (Wen & Yu), "
         f"{u_mf_er:.3g} m/s (Ergun at eps {EPS_MF_NOMINAL:g})"),
     ]
-    law = cfg["contact"]["near_contact"]
-    vdw = False
-    if law == "auto":
-        m = mat.rho_p * math.pi * d ** 3 / 6.0
-        st = m * u_t / (6.0 * math.pi * gas.mu * r * r)  # eq. (20) at v0 = u_t
-        if st > STOKES_LUBRICATION_LIMIT:
-            law = "none"
-            reasons.append(f"near contact: off: Stokes number at u_t St = {st:.3g} > "
-                           f"{STOKES_LUBRICATION_LIMIT:g}, lubrication negligible (Fig. 12)")
-        else:
-            reg = select_regime(PairGeometry(r, r, mat.rho_p, mat.rho_p), gas.mu, gas.l0,
-                                mat.hamaker, h_min, r, u_t)
-            law = reg.law
-            vdw = reg.vdw and cfg["contact"]["van_der_waals"]
-            reasons.append(f"near contact: on: St at u_t = {st:.3g} <= "
-                           f"{STOKES_LUBRICATION_LIMIT:g} (Fig. 12); regime: "
-                           + "; ".join(reg.reasons))
-    elif law == "none":
-        reasons.append("near contact: off (contact.near_contact = 'none')")
-    else:
-        vdw = cfg["contact"]["van_der_waals"] and mat.hamaker > 0.0
-        reasons.append(f"near contact: law {law!r} (set in the case), van der Waals "
-                       + ("on" if vdw else "off"))
+    law, vdw = near_contact_choice(cfg, mat, gas, h_min, hamaker, u_t, reasons)
+    if vdw:
+        bo = bond_number(d, mat.rho_p, hamaker, h_min, cfg["near_contact"]["z0"])
+        reasons.append(f"cohesion: Bond number F_vdW(h_min) / (m g) = {bo:.3g} (eq. 17 at "
+                       f"h_min = {h_min:.3g} m)")
     c = cfg["coupling"]
     reasons.append(f"drag: {c['drag']}, {c['scheme'].replace('_', '-')} in the gas momentum "
                    f"equation; void fraction: {c['void_fraction']}"
@@ -129,8 +115,121 @@ def physics(cfg: dict) -> Physics:
                        f"0.907 x 2/3 = {EPS_2D_CLOSE_PACKED:.3f}); the drag closures are the 3D "
                        "ones at that eps")
     return Physics(gas.rho_f, gas.mu, gas.l0, mat.rho_p, mat.youngs_modulus, mat.poisson_ratio,
-                   mat.hamaker if vdw else 0.0, h_min, d, n, law, vdw, u_t, u_mf_wy, u_mf_er,
+                   hamaker if vdw else 0.0, h_min, d, n, law, vdw, u_t, u_mf_wy, u_mf_er,
                    reasons)
+
+
+def bond_number(d: float, rho_p: float, hamaker: float, h_min: float, z0: float) -> float:
+    """Bond number Bo = F_vdW(h_min) / (m g): the van der Waals force of two touching identical
+    spheres of diameter d (eq. 17, r_eff = d/4, floored at z0) over one particle's weight."""
+    return vdw_force(h_min, 0.25 * d, hamaker, z0) / (rho_p * math.pi * d ** 3 / 6.0 * G)
+
+
+def near_gap(cfg: dict, preset: float) -> float:
+    """The roughness-limited minimum gap h_min [m]: near_contact.h_min, or h_min_over_r x R,
+    or the material preset ``preset``."""
+    nc_cfg = cfg["near_contact"]
+    if nc_cfg["h_min"] is not None and nc_cfg["h_min_over_r"] is not None:
+        raise ConfigError("near_contact: give near_contact.h_min or near_contact.h_min_over_r, "
+                          "not both")
+    if nc_cfg["h_min"] is not None:
+        return nc_cfg["h_min"]
+    if nc_cfg["h_min_over_r"] is not None:
+        return nc_cfg["h_min_over_r"] * 0.5 * cfg["particles"]["diameter"]
+    return preset
+
+
+def near_on(ph: Physics) -> bool:
+    """The near-contact sub-model is on (a lubrication law or van der Waals)."""
+    return ph.near_law != "none" or ph.hamaker > 0.0
+
+
+def d_min(cfg: dict) -> float:
+    """Smallest particle diameter [m] (normal sizes truncated at 2 sd)."""
+    p = cfg["particles"]
+    return p["diameter"] - 2.0 * p["diameter_sd"]
+
+
+def bond_gap(cfg: dict, ph: Physics) -> float:
+    """Bond gap of the agglomerate graph [m]: agglomerates.bond_gap_over_hmin x h_min, which
+    must lie inside the near-contact range h0 of the smallest particle."""
+    gap = cfg["agglomerates"]["bond_gap_over_hmin"] * ph.h_min
+    h0 = cfg["near_contact"]["h0_over_r"] * 0.5 * d_min(cfg)
+    if gap > h0:
+        raise ConfigError(f"agglomerates.bond_gap_over_hmin = "
+                          f"{cfg['agglomerates']['bond_gap_over_hmin']:g} gives a bond gap of "
+                          f"{gap:.3g} m, beyond the near-contact range h0 = {h0:.3g} m; allowed: "
+                          f"<= {h0 / ph.h_min:.3g}")
+    return gap
+
+
+def collision_velocities(cfg: dict, u_t: float) -> tuple[float, float, str, str]:
+    """(v_lo, v_hi, why v_lo, why v_hi) [m/s]: the range of collision velocities at which
+    ``auto`` judges the near-contact physics."""
+    nc_cfg, d = cfg["near_contact"], cfg["particles"]["diameter"]
+    if nc_cfg["v_collision_min"] is not None:
+        v_lo, why_lo = nc_cfg["v_collision_min"], "near_contact.v_collision_min"
+    else:
+        v_lo, why_lo = math.sqrt(G * d), "sqrt(g d): the impact speed of a fall through one radius"
+    inl = cfg["inlet"]
+    u_in = max([inl["velocity"], inl["jet_velocity"]] + [float(v) for _t, v in inl["profile"]])
+    if nc_cfg["v_collision_max"] is not None:
+        v_hi, why_hi = nc_cfg["v_collision_max"], "near_contact.v_collision_max"
+    else:
+        v_hi = max(u_t, u_in)
+        why_hi = "u_t" if u_t >= u_in else "the largest inlet velocity"
+    if v_hi < v_lo:
+        raise ConfigError(f"near_contact: the collision velocity range [{v_lo:g}, {v_hi:g}] m/s "
+                          "is empty; set near_contact.v_collision_min below "
+                          "near_contact.v_collision_max")
+    return v_lo, v_hi, why_lo, why_hi
+
+
+def near_contact_choice(cfg, mat, gas, h_min, hamaker, u_t, reasons) -> tuple[str, bool]:
+    """(law, van der Waals on) for ``near_contact.law``, appending the reasons.
+
+    ``auto``: the Stokes number (eq. 20) at the slowest expected collision v_lo decides
+    whether lubrication matters (St <= 1000, Fig. 12); the regime (Case 1/2/3, Sec. 2.2) and
+    whether van der Waals changes the isolated-pair outcome are judged at both ends of the
+    range [v_lo, v_hi] (:func:`collision_velocities`), and the stronger verdict wins
+    (attraction matters most at v_lo)."""
+    nc_cfg = cfg["near_contact"]
+    law = nc_cfg["law"]
+    d = cfg["particles"]["diameter"]
+    r = 0.5 * d
+    m = mat.rho_p * math.pi * d ** 3 / 6.0
+    if law == "auto":
+        v_lo, v_hi, why_lo, why_hi = collision_velocities(cfg, u_t)
+        st_lo = m * v_lo / (6.0 * math.pi * gas.mu * r * r)  # eq. (20)
+        st_hi = m * v_hi / (6.0 * math.pi * gas.mu * r * r)
+        judged = (f"judged at collision velocities v_lo = {v_lo:.3g} m/s ({why_lo}, St "
+                  f"{st_lo:.3g}) and v_hi = {v_hi:.3g} m/s ({why_hi}, St {st_hi:.3g})")
+        if st_lo > STOKES_LUBRICATION_LIMIT:
+            reasons.append(f"near contact: off: {judged}; even at v_lo St > "
+                           f"{STOKES_LUBRICATION_LIMIT:g}, lubrication negligible (Fig. 12)")
+            return "none", False
+        geo = PairGeometry(r, r, mat.rho_p, mat.rho_p)
+        h0 = nc_cfg["h0_over_r"] * r
+        regs = [select_regime(geo, gas.mu, gas.l0, hamaker, h_min, h0, v,
+                              z0=nc_cfg["z0"]) for v in (v_lo, v_hi)]
+        reg = max(regs, key=lambda g: (g.case, g.vdw))
+        vdw = any(g.vdw for g in regs) and nc_cfg["van_der_waals"]
+        reasons.append(f"near contact: on: {judged}; St(v_lo) <= {STOKES_LUBRICATION_LIMIT:g} "
+                       f"(Fig. 12); h_min = {h_min:.3g} m, A = {hamaker:.3g} J")
+        for v, g in zip((v_lo, v_hi), regs, strict=True):
+            reasons.append(f"  at {v:.3g} m/s: " + "; ".join(g.reasons))
+        reasons.append(f"  chosen: Case {reg.case}, law {reg.law!r}, van der Waals "
+                       + ("on" if vdw else "off")
+                       + ("" if nc_cfg["van_der_waals"] else
+                          " (near_contact.van_der_waals = false)"))
+        return reg.law, vdw
+    if law == "none":
+        reasons.append("near contact: off (near_contact.law = 'none')")
+        return "none", False
+    vdw = nc_cfg["van_der_waals"] and hamaker > 0.0
+    reasons.append(f"near contact: law {law!r} (set in the case), h_min = {h_min:.3g} m, "
+                   "van der Waals " + (f"on (A = {hamaker:.3g} J)" if vdw else "off"))
+    return law, vdw
 
 
 def depth(cfg: dict) -> float:
@@ -204,8 +303,19 @@ def schedules(cfg: dict) -> dict[str, Schedule]:
     """The output schedules (validated: a bad table is a ConfigError naming the key)."""
     o = cfg["output"]
     return {"vtk": Schedule.from_table("output.vtk_every", o["vtk_every"]),
-            "monitors": Schedule.from_table("output.monitors_every", o["monitors_every"])}
+            "monitors": Schedule.from_table("output.monitors_every", o["monitors_every"]),
+            "passages": Schedule.from_table("passages.write_every",
+                                            cfg["passages"]["write_every"]),
+            "agglomerates": Schedule.from_table("agglomerates.every",
+                                                cfg["agglomerates"]["every"])}
 
+
+def pair_setting(cfg: dict, ph: Physics) -> PairSetting:
+    """The isolated pair of the bed's mean radius with the bed's near-contact law."""
+    return PairSetting(radius=0.5 * ph.d, rho_p=ph.rho_p, mu=ph.mu, l0=ph.l0, law=ph.near_law,
+                       hamaker=ph.hamaker, z0=cfg["near_contact"]["z0"], h_min=ph.h_min,
+                       h0_over_r=cfg["near_contact"]["h0_over_r"],
+                       e_c=cfg["particles"]["restitution"])
 
 def check(cfg: dict) -> Physics:
     """Every cross-key check that needs no heavy work; returns the physics."""

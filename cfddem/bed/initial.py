@@ -16,7 +16,7 @@ from ..dem import DEMSystem, ParticleState
 from .build import depth as cell_depth
 
 # keys whose values shape the settled bed (the gas grid does not: settling has no gas)
-BED_KEYS = ("domain", "particles", "bed", "contact")
+BED_KEYS = ("domain", "particles", "bed", "contact", "near_contact")
 GAS_ONLY = {"domain": ("nx", "ny")}
 
 
@@ -43,22 +43,26 @@ def diameters(cfg: dict, n: int) -> np.ndarray:
 
 
 def insertion_lattice(cfg: dict, n: int, width: float, depth: float, height: float,
-                      d_max: float, planar: bool) -> np.ndarray:
+                      d_max: float, planar: bool, gap: float = 0.0) -> np.ndarray:
     """Positions (n, 3) on a simple lattice of solid fraction ``bed.insert_fill`` (cells of edge
-    a = d_max (pi / (6 fill))^(1/3), or the disc fraction in the plane), each particle jittered
-    inside its own cell (and inside the walls), so no two overlap and none touches a wall."""
+    a = d_max (pi / (6 fill))^(1/3), or the disc fraction in the plane, and at least
+    d_max + 2 gap), each particle jittered inside its own cell (and inside the walls) by at most
+    0.45 (a - d_max - 2 gap), so that every gap between two particles or a particle and a wall
+    exceeds ``gap`` [m] (the roughness-set minimum gap h_min, below which the solid contact
+    engages)."""
     fill = cfg["bed"]["insert_fill"]
     if planar:
         a = d_max * (math.pi / (4.0 * fill)) ** 0.5
     else:
         a = d_max * (math.pi / (6.0 * fill)) ** (1.0 / 3.0)
+    a = max(a, 1.01 * (d_max + 2.0 * gap))
 
     def axis(length):
         """Lattice nodes along one wall-bounded axis and the jitter half-width there."""
         m = max(1, int(length / a))
         if m == 1:
-            return np.array([0.5 * length]), 0.45 * max(length - d_max, 0.0)
-        return (np.arange(m) + 0.5) * (length / m), 0.45 * (length / m - d_max)
+            return np.array([0.5 * length]), 0.45 * max(length - d_max - 2.0 * gap, 0.0)
+        return (np.arange(m) + 0.5) * (length / m), 0.45 * (length / m - d_max - 2.0 * gap)
 
     xs, jx = axis(width)
     ys, jy = (np.array([0.5 * depth]), 0.0) if planar else axis(depth)
@@ -72,14 +76,14 @@ def insertion_lattice(cfg: dict, n: int, width: float, depth: float, height: flo
     rng = np.random.default_rng(cfg["particles"]["seed"])
     k = np.arange(n)
     i, j, layer = k % xs.size, (k // xs.size) % ys.size, k // per_layer
-    jz = 0.45 * (a - d_max)
+    jz = 0.45 * (a - d_max - 2.0 * gap)
     return np.column_stack([xs[i] + rng.uniform(-jx, jx, n), ys[j] + rng.uniform(-jy, jy, n),
                             (layer + 0.5) * a + rng.uniform(-jz, jz, n)])
 
 
 def settle(make_dem, cfg: dict, state: ParticleState, settle_time: float) -> DEMSystem:
     """Run the DEM (gravity only) for ``settle_time`` and zero the velocities."""
-    dem = make_dem(state)
+    dem = make_dem(state, settling=True)
     steps = max(1, math.ceil(settle_time / dem.dt))
     dem.advance(steps)
     dem.state.v[:] = 0.0
@@ -88,15 +92,16 @@ def settle(make_dem, cfg: dict, state: ParticleState, settle_time: float) -> DEM
 
 
 def initial_bed(case_dir: Path, cfg: dict, n: int, rho_p: float, make_dem,
-                log=print) -> ParticleState:
-    """The settled bed: loaded from ``bed.file`` if its hash matches, else inserted, settled,
-    and (with ``bed.cache``) saved. ``make_dem(state)`` builds the DEMSystem for settling."""
+                log=print, gap: float = 0.0) -> ParticleState:
+    """The settled bed: loaded from ``bed.file`` if its hash matches, else inserted (every gap
+    above ``gap`` [m]), settled, and (with ``bed.cache``) saved. ``make_dem(state,
+    settling=True)`` builds the DEMSystem for settling."""
     dom = cfg["domain"]
     planar = dom["mode"] == "2d"
     dia = diameters(cfg, n)
     if cfg["bed"]["method"] == "place":
         pos = insertion_lattice(cfg, n, dom["width"], cell_depth(cfg), dom["height"],
-                                float(dia.max()), planar)
+                                float(dia.max()), planar, gap)
         if cfg["bed"]["place_height"] is not None:
             pos[:, 2] += cfg["bed"]["place_height"] - pos[:, 2].max()
         if pos[:, 2].max() + 0.5 * dia.max() > dom["height"]:
@@ -114,7 +119,7 @@ def initial_bed(case_dir: Path, cfg: dict, n: int, rho_p: float, make_dem,
             return ParticleState.spheres(data["x"], data["radius"], rho_p)
         log(f"initial bed: {path} was made with other keys; settling a new bed")
     pos = insertion_lattice(cfg, n, dom["width"], cell_depth(cfg), dom["height"],
-                            float(dia.max()), planar)
+                            float(dia.max()), planar, gap)
     state = ParticleState.spheres(pos, 0.5 * dia, rho_p)
     log(f"initial bed: inserting {n} particles and settling for {cfg['bed']['settle_time']:g} s")
     dem = settle(make_dem, cfg, state, cfg["bed"]["settle_time"])

@@ -22,6 +22,7 @@ from ..cfd.solver import GasSolver
 from ..coupling.coupler import Coupler
 from ..coupling.substeps import dem_substeps
 from ..dem import ContactModel, DEMSystem, NearContact, SolidMaterial, Walls
+from ..agglomeration.recorder import BedRecorder
 from ..io.records import MonitorLog, write_json
 from ..io.snapshot import bed_snapshot
 from ..io.vtk import VtkSeries, grid_mesh, particle_mesh
@@ -55,12 +56,25 @@ def describe(config: dict) -> list[str]:
     return lines
 
 
-def _contact_model(cfg: dict, ph: build.Physics) -> ContactModel:
-    p, k = cfg["particles"], cfg["contact"]
+def _contact_model(cfg: dict, ph: build.Physics, settling: bool = False) -> ContactModel:
+    """The contact chain of the case. ``settling``: the gas-free settling of the initial bed,
+    with the solid contact engaging at h_min but no lubrication or attraction (the packing
+    only has to respect the roughness gap)."""
+    p, k, nck = cfg["particles"], cfg["contact"], cfg["near_contact"]
     near = None
-    if ph.near_law != "none":
-        near = NearContact(law=ph.near_law, mu=ph.mu, h_min=ph.h_min, l0=ph.l0,
-                           hamaker=ph.hamaker, scheme=k["near_contact_scheme"])
+    if build.near_on(ph):
+        if settling:
+            near = NearContact(law="none", mu=ph.mu, h_min=ph.h_min, z0=nck["z0"],
+                               h0_over_r=ph.h_min / (0.5 * build.d_min(cfg)),
+                               walls=nck["walls"])
+        else:
+            rec = cfg["passages"]["record"]
+            near = NearContact(law=ph.near_law, mu=ph.mu, h_min=ph.h_min, l0=ph.l0,
+                               hamaker=ph.hamaker, z0=nck["z0"], h0_over_r=nck["h0_over_r"],
+                               scheme=nck["scheme"], record=rec,
+                               capture_time=cfg["passages"]["capture_time"],
+                               bond_gap=build.bond_gap(cfg, ph) if rec else 0.0,
+                               walls=nck["walls"])
     return ContactModel([SolidMaterial(ph.young, ph.poisson)], p["restitution"], p["friction"],
                         p["rolling_friction"], normal=k["normal"], tangential=k["tangential"],
                         rolling=k["rolling"], near_contact=near)
@@ -73,10 +87,10 @@ def _dem_factory(cfg: dict, ph: build.Physics):
     hi = np.array([dom["width"], thick, dom["height"]])
     planar = dom["mode"] == "2d"
     walls = Walls.box(lo, hi, axes=(0, 2) if planar else (0, 1, 2))
-    model = _contact_model(cfg, ph)
+    models = {False: _contact_model(cfg, ph), True: _contact_model(cfg, ph, settling=True)}
 
-    def make(state):
-        return DEMSystem(state, model, walls, lo, hi, gravity=build.gravity_dem(),
+    def make(state, settling=False):
+        return DEMSystem(state, models[settling], walls, lo, hi, gravity=build.gravity_dem(),
                          dt=cfg["contact"]["dt_dem"], v_char=cfg["contact"]["impact_velocity"],
                          mode="2d" if planar else "slab", max_overlap=cfg["contact"]["max_overlap"],
                          skin=cfg["contact"]["skin"])
@@ -105,7 +119,7 @@ def _gas_mesh(sim, grid):
                      {"eps": gas.eps, "pressure": gas.p, "velocity": vel})
 
 
-def _particle_mesh(sim):
+def _particle_mesh(sim, recorder=None):
     st = sim.dem.state
     fluid = sim.fluid_force if sim.fluid_force is not None else np.zeros_like(st.v)
     mesh = particle_mesh(_grid_frame(st.x), st.pid, st.radius, _grid_frame(st.v),
@@ -116,6 +130,8 @@ def _particle_mesh(sim):
     if getattr(c, "ug_p", None) is not None and c.ug_p.shape[0] == st.n:
         gas_v[:, 0], gas_v[:, 1] = c.ug_p, c.vg_p  # already in the output frame (x, up)
     mesh.point_data["gas_velocity"] = gas_v
+    if recorder is not None:
+        mesh.point_data["agglomerate"] = recorder.agglomerate_ids(sim.dem)
     return mesh
 
 
@@ -138,7 +154,8 @@ def run(case_dir, config: dict, out_dir) -> dict:
         log("  " + line)
     make_dem = _dem_factory(cfg, ph)
     t0 = time.perf_counter()
-    state = initial_bed(Path(case_dir), cfg, ph.n, ph.rho_p, make_dem, log=log)
+    state = initial_bed(Path(case_dir), cfg, ph.n, ph.rho_p, make_dem, log=log,
+                        gap=ph.h_min if build.near_on(ph) else 0.0)
     settle_s = time.perf_counter() - t0
     dem = make_dem(state)
     dt = cfg["run"]["dt_cfd"]
@@ -180,10 +197,17 @@ def run(case_dir, config: dict, out_dir) -> dict:
             "eps_min": float(np.min(s.gas.eps)), "clipped_cells": s.coupler.n_clipped})
 
     sim.add_writer("monitors", scheds["monitors"], write_monitors)
+    recorder = None
+    if dem.model.record:
+        recorder = BedRecorder(out, dem, build.pair_setting(cfg, ph),
+                               cfg["agglomerates"]["persistence"])
+        sim.add_writer("passages", scheds["passages"], recorder.write_passages)
+        sim.add_writer("agglomerates", scheds["agglomerates"], recorder.sample_agglomerates)
     if cfg["output"]["vtk"]:
         parts, gas_series = VtkSeries(out, "particles"), VtkSeries(out, "gas")
-        sim.add_writer("vtk", scheds["vtk"], lambda s: (parts.write(s.t, _particle_mesh(s)),
-                                                        gas_series.write(s.t, _gas_mesh(s, grid))))
+        sim.add_writer("vtk", scheds["vtk"],
+                       lambda s: (parts.write(s.t, _particle_mesh(s, recorder)),
+                                  gas_series.write(s.t, _gas_mesh(s, grid))))
     status, message = "completed", ""
     try:
         figures = sim.run(progress=cfg["run"]["progress"])
@@ -196,6 +220,8 @@ def run(case_dir, config: dict, out_dir) -> dict:
                "final_bed_height": bed_height(dem.state),
                "u_t": ph.u_t, "u_mf_wen_yu": ph.u_mf_wen_yu, "u_mf_ergun_eps0.4": ph.u_mf_ergun,
                "physics": ph.reasons, "outputs": sorted(p.name for p in out.glob("*.pvd"))}
+    if recorder is not None:
+        summary["near_contact"] = recorder.finish(sim, cfg["case"]["title"])
     if cfg["output"]["snapshot"]:
         st = dem.state
         summary["snapshot"] = str(bed_snapshot(out / "bed.png", _grid_frame(st.x), st.radius,

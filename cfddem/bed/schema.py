@@ -7,6 +7,8 @@ from ..coupling.coupler import VOID_FRACTION_METHODS
 from ..physics.contact import NORMAL_IDS, ROLLING_IDS, TANGENTIAL_IDS
 from ..physics.drag import DRAG_LAWS
 from ..physics.materials import FLUIDS, MATERIALS
+from ..dem.near import SCHEME_IDS
+from ..physics.constants import Z0
 from ..physics.near_contact import LAW_IDS
 
 NEAR_CONTACT_CHOICES = ("auto",) + tuple(LAW_IDS)
@@ -84,14 +86,6 @@ SCHEMA = {
         "tangential": Key("history", "", "tangential law", type=str,
                           choices=tuple(TANGENTIAL_IDS)),
         "rolling": Key("none", "", "rolling resistance", type=str, choices=tuple(ROLLING_IDS)),
-        "near_contact": Key("auto", "", "lubrication law (physics.near_contact); 'auto' turns "
-                            "it on only when the particle Stokes number at u_t is below 1000 "
-                            "(Fig. 12 of Zhang et al. 2005)", type=str,
-                            choices=NEAR_CONTACT_CHOICES),
-        "near_contact_scheme": Key("path", "", "time integration of the lubrication force",
-                                   type=str, choices=("path", "exponential", "explicit")),
-        "van_der_waals": Key(True, "", "van der Waals with the material's Hamaker constant "
-                             "when near contact is on", type=bool),
         "max_overlap": Key(0.05, "-", "largest allowed overlap / radius before the run stops",
                            lo=0.0, lo_open=True, hi=0.5),
         "dt_dem": Key(None, "s", "DEM time step (default: contact-time limit / 20)", lo=0.0,
@@ -101,6 +95,54 @@ SCHEMA = {
                     lo_open=True, nullable=True),
         "impact_velocity": Key(1.0, "m/s", "impact speed used for the Hertz contact-time "
                                "limit of the DEM step", lo=0.0, lo_open=True),
+    },
+    "near_contact": {
+        "law": Key("auto", "", "lubrication law (physics.near_contact); 'auto' picks the "
+                   "paper's Case 1/2/3 law when the Stokes number at the slowest expected "
+                   "collision is below 1000 (Fig. 12 of Zhang et al. 2005), else none",
+                   type=str, choices=NEAR_CONTACT_CHOICES),
+        "scheme": Key("path", "", "time integration of the lubrication force", type=str,
+                      choices=tuple(SCHEME_IDS)),
+        "van_der_waals": Key(True, "", "van der Waals attraction (eq. 17) where near contact "
+                             "is on: with law 'auto' only if it matters at the expected "
+                             "collision velocities", type=bool),
+        "hamaker": Key(None, "J", "Hamaker constant (default: the material preset)", lo=0.0,
+                       hi=1e-17, nullable=True),
+        "h_min": Key(None, "m", "roughness-limited minimum gap, where the solid contact "
+                     "engages (default: the material's roughness x R; give h_min or "
+                     "h_min_over_r)", lo=0.0, lo_open=True, nullable=True),
+        "h_min_over_r": Key(None, "-", "minimum gap over the mean radius (alternative to "
+                            "h_min)", lo=0.0, lo_open=True, hi=0.5, nullable=True),
+        "h0_over_r": Key(1.0, "-", "lubrication cut-off h0 over min(R1, R2) (the paper's h0 = "
+                         "R)", lo=0.0, lo_open=True, hi=2.0),
+        "z0": Key(Z0, "m", "minimum molecular distance, the van der Waals floor", lo=1e-11,
+                  hi=1e-8),
+        "v_collision_min": Key(None, "m/s", "slowest collision velocity the bed is expected "
+                               "to see, at which 'auto' judges the physics (default sqrt(g d):"
+                               " a fall through one radius)", lo=0.0, lo_open=True,
+                               nullable=True),
+        "v_collision_max": Key(None, "m/s", "fastest expected collision velocity (default: "
+                               "the larger of u_t and the inlet velocities)", lo=0.0,
+                               lo_open=True, nullable=True),
+        "walls": Key(True, "", "near-contact forces between particles and walls too",
+                     type=bool),
+    },
+    "passages": {
+        "record": Key(True, "", "record every passage through the near-contact range (when "
+                      "near contact is on) into output/passages/ (Parquet parts)", type=bool),
+        "capture_time": Key(0.02, "s", "a passage still inside the range this long after "
+                            "entry is recorded as captured", lo=0.0, lo_open=True),
+        "write_every": Key({"time": 0.01}, "", "schedule of the passage writes: {time = s} "
+                           "or {steps = n}", type=dict),
+    },
+    "agglomerates": {
+        "bond_gap_over_hmin": Key(2.0, "-", "bond gap over h_min: a bond is a particle pair "
+                                  "whose gap stays below it for agglomerates.persistence",
+                                  lo=0.0, lo_open=True, hi=1e4),
+        "persistence": Key(0.01, "s", "time a pair must stay within the bond gap to count "
+                           "as bonded", lo=0.0),
+        "every": Key({"time": 0.005}, "", "schedule of the agglomerate samples "
+                     "(agglomerates.csv, agglomerate_sizes.csv)", type=dict),
     },
     "coupling": {
         "drag": Key("gidaspow", "", "drag closure", type=str, choices=tuple(DRAG_LAWS)),

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 import numba
 import numpy as np
 
@@ -34,6 +36,7 @@ from .layout import (
 )
 from .neighbour import HIST_ORDER, NeighbourList
 from .state import MODES, ParticleState
+from .threads import ThreadChooser
 from .timestep import auto_time_step, check_user_time_step
 from .walls import Walls
 
@@ -75,12 +78,15 @@ class DEMSystem:
     max_overlap : float
         Overlap (from h_min) above this fraction of the smaller radius stops the run.
     threads : int or None
-        Numba threads for the kernels (default: numba's current setting); systems with fewer
-        than ``PARALLEL_MIN_PARTICLES`` particles always run on one thread, because waking a
-        second thread costs more than the work (and much more on a loaded machine).
+        Numba threads for the kernels. None (default): chosen from measured speed between one
+        thread and all of numba's threads, chunk by chunk (:mod:`cfddem.dem.threads`), so a
+        loaded machine does not stall the run. Systems with fewer than
+        ``PARALLEL_MIN_PARTICLES`` particles always run on one thread, because waking a
+        second thread costs more than the work.
     """
 
     PARALLEL_MIN_PARTICLES = 2000
+    CHUNK_STEPS = 200  # steps per thread-count choice (threads=None)
     EVENT_BUFFER_MIN = 4096  # passage events per thread between two collections (record on)
 
     def __init__(self, state: ParticleState, model, walls: Walls, lo, hi,
@@ -106,6 +112,8 @@ class DEMSystem:
         self.sort_every = int(sort_every)
         self.max_overlap = float(max_overlap)
         self.threads = 1 if state.n < self.PARALLEL_MIN_PARTICLES else threads
+        self.chooser = ThreadChooser(numba.config.NUMBA_NUM_THREADS) \
+            if self.threads is None else None
         self.nct = np.ascontiguousarray(model.law_tables(state.radius))
         self.dt_auto, self.dt_reason = auto_time_step(model, state.radius, state.mass, v_char,
                                                       self.nct, dt_exclude)
@@ -201,9 +209,19 @@ class DEMSystem:
             NaN, excessive overlap or a particle leaving the domain, naming particle and step.
         """
         prev = numba.get_num_threads()
-        numba.set_num_threads(min(self.threads or prev, numba.config.NUMBA_NUM_THREADS))
         try:
-            self._advance(n_steps, f_ext)
+            if self.chooser is None:
+                numba.set_num_threads(min(self.threads, numba.config.NUMBA_NUM_THREADS))
+                self._advance(n_steps, f_ext)
+                return
+            done = 0
+            while done < n_steps:  # chunks, each on the thread count measured fastest
+                threads, k = self.chooser.pick(min(n_steps - done, self.CHUNK_STEPS))
+                numba.set_num_threads(threads)
+                t0 = time.perf_counter()
+                self._advance(k, f_ext if done == 0 else self.f_ext if self._has_ext else None)
+                self.chooser.record(threads, (time.perf_counter() - t0) / k)
+                done += k
         finally:
             numba.set_num_threads(prev)
 

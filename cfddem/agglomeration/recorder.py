@@ -1,0 +1,97 @@
+"""A bed run's passage record and agglomerate samples, as output writers.
+
+:class:`BedRecorder` streams the DEM's passage events into ``passages/`` (Parquet parts) on
+one schedule, samples the bond graph into ``agglomerates.csv`` and
+``agglomerate_sizes.csv`` on another, gives the agglomerate id of every particle for the VTK
+output, and at the end writes the passages still open, ``agglomerate_lifetimes.csv``, the
+figure ``passages.png`` and the summary figures.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ..io.records import MonitorLog
+from ..io.tables import ParquetParts, read_parts
+from .compare import fit_escape_stokes
+from .figures import bed_vs_pair_figure
+from .graph import SAMPLE_COLUMNS, AgglomerateTracker
+from .passages import clean, events_frame
+from .theory import PairSetting, critical_stokes
+
+
+class BedRecorder:
+    """Writers of the passage record and the agglomerate samples of one run.
+
+    Parameters
+    ----------
+    out : Path
+        Output folder.
+    dem : DEMSystem
+        With the passage record on (``NearContact(record=True)``).
+    setting : PairSetting
+        The isolated pair with the bed's law and parameters (for the figure and summary).
+    persistence : float
+        Time a pair must stay within the bond gap to count as bonded [s].
+    """
+
+    def __init__(self, out: Path, dem, setting: PairSetting, persistence: float):
+        self.out = Path(out)
+        self.setting = setting
+        self.persistence = float(persistence)
+        st = dem.state
+        self.radius = st.in_id_order("radius")
+        self.mass = st.in_id_order("mass")
+        self.mu = dem.model.near.mu
+        self.parts = ParquetParts(self.out / "passages")
+        self.tracker = AgglomerateTracker(self.mass)
+        self.samples = MonitorLog(self.out / "agglomerates.csv", SAMPLE_COLUMNS)
+        self.sizes_path = self.out / "agglomerate_sizes.csv"
+        pd.DataFrame(columns=["time", "size", "count"]).to_csv(self.sizes_path, index=False)
+        self.last_sample: dict = {}
+
+    def write_passages(self, sim) -> None:
+        """Writer: the passage events collected since the last call, as one Parquet part."""
+        self.parts.write(events_frame(sim.dem.pop_events(), self.radius, self.mass, self.mu))
+
+    def sample_agglomerates(self, sim) -> None:
+        """Writer: one sample of the bond graph."""
+        row, sizes = self.tracker.sample(sim.dem.time, sim.dem.bonds(self.persistence))
+        self.samples.write(row)
+        sizes.to_csv(self.sizes_path, mode="a", header=False, index=False)
+        self.last_sample = row
+
+    def agglomerate_ids(self, dem) -> np.ndarray:
+        """Agglomerate id per particle in storage order (-1: single) at the last sample."""
+        return self.tracker.ids[dem.state.pid]
+
+    def finish(self, sim, title: str = "") -> dict:
+        """Write the last events and the passages still open, the lifetimes and the figure;
+        returns the summary figures."""
+        dem = sim.dem
+        self.write_passages(sim)
+        self.parts.write(events_frame(dem.open_passages(), self.radius, self.mass, self.mu))
+        self.tracker.lifetimes(dem.time).to_csv(self.out / "agglomerate_lifetimes.csv",
+                                                index=False)
+        frame = read_parts(self.out / "passages")
+        pairs = frame[frame["wall"] < 0] if len(frame) else frame
+        good = clean(frame) if len(frame) else frame
+        crit = critical_stokes(self.setting)
+        fit = fit_escape_stokes(good) if len(good) else {"st_e": math.nan}
+        figure = bed_vs_pair_figure(self.out / "passages.png", good, self.setting, title)
+        closed = pairs[pairs["outcome"].isin(["escaped", "captured"])] if len(pairs) else pairs
+        return {
+            "passages": int(len(frame)), "passages_particle_pairs": int(len(pairs)),
+            "passages_clean": int(len(good)),
+            "capture_fraction": float((closed["outcome"] == "captured").mean())
+            if len(closed) else math.nan,
+            "st_c_theory": crit["st_c"], "st_e_theory": crit["st_e"],
+            "st_e_fitted": fit["st_e"], "st_e_fitted_ci": [fit.get("ci_lo", math.nan),
+                                                          fit.get("ci_hi", math.nan)],
+            "fraction_agglomerated": self.last_sample.get("fraction_agglomerated", math.nan),
+            "agglomerates": self.last_sample.get("n_agglomerates", 0),
+            "passages_figure": figure.name}
