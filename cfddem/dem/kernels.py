@@ -282,9 +282,10 @@ def walls_kick_drift(x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d, 
 def run_steps(n_steps, x, v, w, f, t, radius, mass, inertia, mat, nl_start, nl_j,
               stripe_start, hist, wall_n, wall_d, wall_mat, whist, pp, n_mat, model_ids, ncp,
               nct, f_ext, has_ext, gx, gy, gz, tmask, rmask, dt, lo, hi, x_ref, half_skin2,
-              max_overlap, flags, fvals, time, rec_p, ebuf, ecount):
+              max_overlap, flags, fvals, step0, rec_p, ebuf, ecount):
     """Up to ``n_steps`` velocity-Verlet steps without returning to Python, from
-    synchronised x, v and the total force ``f``, ``t`` at x, at time ``time``.
+    synchronised x, v and the total force ``f``, ``t`` at x, after ``step0`` steps (a float;
+    the time of step k is k dt, whatever the chunks the run is cut into).
 
     Returns (steps done, return needed). It stops early after a drift that moved a particle
     more than half the skin or that left a passage-event buffer more than half full (``f``,
@@ -295,13 +296,13 @@ def run_steps(n_steps, x, v, w, f, t, radius, mass, inertia, mat, nl_start, nl_j
     d2 = walls_kick_drift(x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d, wall_mat,
                           whist, pp, n_mat, model_ids, ncp, nct, f_ext, has_ext, gx, gy, gz,
                           tmask, rmask, dt, False, 1.0, True, x_ref, lo, hi, max_overlap,
-                          flags, fvals, time, rec_p, ebuf, ecount)
+                          flags, fvals, step0 * dt, rec_p, ebuf, ecount)
     for k in range(n_steps):
         if flags[0] != 0:
             return k + 1, False
         if d2 > half_skin2 or ecount.max() > half_cap:
             return k + 1, True
-        t_k = time + (k + 1) * dt
+        t_k = (step0 + k + 1) * dt
         pair_forces(x, v, w, f, t, radius, mass, mat, nl_start, nl_j, stripe_start, hist, pp,
                     n_mat, model_ids, ncp, nct, dt, max_overlap, flags, fvals, t_k, rec_p,
                     ebuf, ecount)

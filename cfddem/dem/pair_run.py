@@ -50,13 +50,16 @@ MAX_CROSSINGS = 4000.0  # give up after this many free-flight times h0 / v0
 BOX_HEIGHT = 0.05  # m: room along z for a chunk of free flight after the exit at h0
 
 
-def pair_dem_system(built: dict, scheme: str = "path", dt: float | None = None) -> DEMSystem:
-    """A DEMSystem for the pair scene described by ``cfddem.pair.scene.build(config)``."""
+def pair_dem_system(built: dict, scheme: str = "path", dt: float | None = None,
+                    capture_time: float = math.inf) -> DEMSystem:
+    """A DEMSystem for the pair scene described by ``cfddem.pair.scene.build(config)``
+    (``capture_time``: see :class:`cfddem.dem.NearContact`)."""
     geo, mat, mdl = built["geometry"], built["material"], built["model"]
     v0, h0, h_min, e_c = built["v0"], built["h0"], built["h_min"], built["e_c"]
     r1 = geo.r1
     nc = NearContact(law=mdl.law, mu=mdl.mu, h_min=h_min, l0=mdl.l0, hamaker=mdl.hamaker,
-                     z0=mdl.z0, h0_over_r=h0 / geo.r_cut, scheme=scheme, record=True)
+                     z0=mdl.z0, h0_over_r=h0 / geo.r_cut, scheme=scheme, record=True,
+                     capture_time=capture_time)
     model = ContactModel([SolidMaterial(mat.youngs_modulus, mat.poisson_ratio)],
                          restitution=max(e_c, 1e-6), friction=0.0, tangential="none",
                          near_contact=nc)

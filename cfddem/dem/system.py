@@ -244,10 +244,10 @@ class DEMSystem:
                 self.nct, self.f_ext, self._has_ext,
                 self.gravity[0], self.gravity[1], self.gravity[2], self.tmask, self.rmask, dt,
                 self.lo, self.hi, self._x_ref, half_skin2, self.max_overlap, self.flags,
-                self.fvals, self.time, self.rec_p, self.ebuf, self.ecount)
+                self.fvals, float(self.step), self.rec_p, self.ebuf, self.ecount)
             done += k
             self.step += k
-            self.time += k * dt
+            self.time = self.step * dt  # not a running sum: the same whatever the chunks
             check_flags(self.flags, self.fvals, st.pid, self.step, dt, self.max_overlap)
             if rebuild:
                 if record:
