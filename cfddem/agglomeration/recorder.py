@@ -71,7 +71,7 @@ class BedRecorder:
 
     def finish(self, sim, title: str = "") -> dict:
         """Write the last events and the passages still open, the lifetimes and the figure;
-        returns the summary figures."""
+        returns the summary figures (scalars, so that sweep tables take them)."""
         dem = sim.dem
         self.write_passages(sim)
         self.parts.write(events_frame(dem.open_passages(), self.radius, self.mass, self.mu))
@@ -90,8 +90,8 @@ class BedRecorder:
             "capture_fraction": float((closed["outcome"] == "captured").mean())
             if len(closed) else math.nan,
             "st_c_theory": crit["st_c"], "st_e_theory": crit["st_e"],
-            "st_e_fitted": fit["st_e"], "st_e_fitted_ci": [fit.get("ci_lo", math.nan),
-                                                          fit.get("ci_hi", math.nan)],
+            "st_e_fitted": fit["st_e"], "st_e_fitted_lo": fit.get("ci_lo", math.nan),
+            "st_e_fitted_hi": fit.get("ci_hi", math.nan),
             "fraction_agglomerated": self.last_sample.get("fraction_agglomerated", math.nan),
             "agglomerates": self.last_sample.get("n_agglomerates", 0),
             "passages_figure": figure.name}

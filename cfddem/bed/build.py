@@ -140,8 +140,15 @@ def near_gap(cfg: dict, preset: float) -> float:
 
 
 def near_on(ph: Physics) -> bool:
-    """The near-contact sub-model is on (a lubrication law or van der Waals)."""
+    """The near-contact forces are on (a lubrication law or van der Waals)."""
     return ph.near_law != "none" or ph.hamaker > 0.0
+
+
+def recording(cfg: dict, ph: Physics) -> bool:
+    """The passage record (and agglomerate sampling) is on: passages.record, by default
+    where the near-contact forces are on."""
+    rec = cfg["passages"]["record"]
+    return near_on(ph) if rec is None else rec
 
 
 def d_min(cfg: dict) -> float:

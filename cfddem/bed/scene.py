@@ -46,6 +46,14 @@ def describe(config: dict) -> list[str]:
     c = config["coupling"]
     lines = list(ph.reasons)
     lines.append(build.describe_inlet(config, ph))
+    if build.recording(config, ph):
+        gap = build.bond_gap(config, ph)
+        lines.append("passages: recorded into passages/ (a passage still inside the range "
+                     f"after {config['passages']['capture_time']:g} s counts as captured); "
+                     f"agglomerates: bonds are pairs closer than {gap:.3g} m for "
+                     f"{config['agglomerates']['persistence']:g} s"
+                     + ("" if build.near_on(ph) else "; CONTROL run: no near-contact forces, "
+                        "solid contact at h_min"))
     lines.append(f"grid: {config['domain']['nx']} x {config['domain']['ny']} cells of "
                  f"{config['domain']['width'] / config['domain']['nx']:.3g} x "
                  f"{config['domain']['height'] / config['domain']['ny']:.3g} m, depth "
@@ -58,17 +66,18 @@ def describe(config: dict) -> list[str]:
 
 def _contact_model(cfg: dict, ph: build.Physics, settling: bool = False) -> ContactModel:
     """The contact chain of the case. ``settling``: the gas-free settling of the initial bed,
-    with the solid contact engaging at h_min but no lubrication or attraction (the packing
-    only has to respect the roughness gap)."""
+    with the solid contact engaging at h_min and the attraction acting inside it, but no
+    lubrication (the packing has to respect the roughness gap and start with its contacts
+    pulled in, not reproduce a history)."""
     p, k, nck = cfg["particles"], cfg["contact"], cfg["near_contact"]
     near = None
-    if build.near_on(ph):
+    if build.near_on(ph) or build.recording(cfg, ph):
         if settling:
-            near = NearContact(law="none", mu=ph.mu, h_min=ph.h_min, z0=nck["z0"],
-                               h0_over_r=ph.h_min / (0.5 * build.d_min(cfg)),
+            near = NearContact(law="none", mu=ph.mu, h_min=ph.h_min, hamaker=ph.hamaker,
+                               z0=nck["z0"], h0_over_r=ph.h_min / (0.5 * build.d_min(cfg)),
                                walls=nck["walls"])
         else:
-            rec = cfg["passages"]["record"]
+            rec = build.recording(cfg, ph)
             near = NearContact(law=ph.near_law, mu=ph.mu, h_min=ph.h_min, l0=ph.l0,
                                hamaker=ph.hamaker, z0=nck["z0"], h0_over_r=nck["h0_over_r"],
                                scheme=nck["scheme"], record=rec,
@@ -155,7 +164,7 @@ def run(case_dir, config: dict, out_dir) -> dict:
     make_dem = _dem_factory(cfg, ph)
     t0 = time.perf_counter()
     state = initial_bed(Path(case_dir), cfg, ph.n, ph.rho_p, make_dem, log=log,
-                        gap=ph.h_min if build.near_on(ph) else 0.0)
+                        gap=ph.h_min if build.near_on(ph) or build.recording(cfg, ph) else 0.0)
     settle_s = time.perf_counter() - t0
     dem = make_dem(state)
     dt = cfg["run"]["dt_cfd"]
@@ -221,7 +230,7 @@ def run(case_dir, config: dict, out_dir) -> dict:
                "u_t": ph.u_t, "u_mf_wen_yu": ph.u_mf_wen_yu, "u_mf_ergun_eps0.4": ph.u_mf_ergun,
                "physics": ph.reasons, "outputs": sorted(p.name for p in out.glob("*.pvd"))}
     if recorder is not None:
-        summary["near_contact"] = recorder.finish(sim, cfg["case"]["title"])
+        summary.update(recorder.finish(sim, cfg["case"]["title"]))
     if cfg["output"]["snapshot"]:
         st = dem.state
         summary["snapshot"] = str(bed_snapshot(out / "bed.png", _grid_frame(st.x), st.radius,

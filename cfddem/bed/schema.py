@@ -128,15 +128,19 @@ SCHEMA = {
                      type=bool),
     },
     "passages": {
-        "record": Key(True, "", "record every passage through the near-contact range (when "
-                      "near contact is on) into output/passages/ (Parquet parts)", type=bool),
+        "record": Key(None, "", "record every passage through the near-contact range into "
+                      "output/passages/ (Parquet parts) and sample the agglomerates (default: "
+                      "on when near contact is on); true with near_contact.law = 'none' and "
+                      "van_der_waals = false is a control run: the same contact geometry "
+                      "(solid contact at h_min) and record, without near-contact forces",
+                      type=bool, nullable=True),
         "capture_time": Key(0.02, "s", "a passage still inside the range this long after "
                             "entry is recorded as captured", lo=0.0, lo_open=True),
         "write_every": Key({"time": 0.01}, "", "schedule of the passage writes: {time = s} "
                            "or {steps = n}", type=dict),
     },
     "agglomerates": {
-        "bond_gap_over_hmin": Key(2.0, "-", "bond gap over h_min: a bond is a particle pair "
+        "bond_gap_over_hmin": Key(1.0, "-", "bond gap over h_min: a bond is a particle pair "
                                   "whose gap stays below it for agglomerates.persistence",
                                   lo=0.0, lo_open=True, hi=1e4),
         "persistence": Key(0.01, "s", "time a pair must stay within the bond gap to count "

@@ -96,7 +96,7 @@ def owner_pairs(i, x, v, w, f, t, radius, mass, mat, nl_start, nl_j, hist, pp, n
                 # both members' counts unless it is entering now)
                 own = 2.0 if hist[s, H_STATE] != 0.0 else 0.0
                 third = rec_p[i, RP_NEAR_PREV] + rec_p[j, RP_NEAR_PREV] - own
-                passage_step(ncp, hist, s, h, vn, math.sqrt(vt2), time,
+                passage_step(ncp, hist, s, h, vn, vt2, time,
                              0.5 * (rec_p[i, RP_PHI] + rec_p[j, RP_PHI]), third, ebuf,
                              ecount, i, j)
                 rec_p[i, RP_NEAR] += 1.0
@@ -171,7 +171,7 @@ def wall_contacts(i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist
             if record != 0:
                 vt2 = max(v[i, 0] ** 2 + v[i, 1] ** 2 + v[i, 2] ** 2 - vn * vn, 0.0)
                 own = 1.0 if whist[row, H_STATE] != 0.0 else 0.0
-                passage_step(ncp, whist, row, h, vn, math.sqrt(vt2), time, rec_p[i, RP_PHI],
+                passage_step(ncp, whist, row, h, vn, vt2, time, rec_p[i, RP_PHI],
                              rec_p[i, RP_NEAR_PREV] - own, ebuf, ecount, i, -2 - k)
                 rec_p[i, RP_NEAR] += 1.0
             fn += near_contact_normal(model_ids, ncp, table, h, vn, ri, ri, mi, dt, fn,
@@ -282,17 +282,18 @@ def walls_kick_drift(x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d, 
 def run_steps(n_steps, x, v, w, f, t, radius, mass, inertia, mat, nl_start, nl_j,
               stripe_start, hist, wall_n, wall_d, wall_mat, whist, pp, n_mat, model_ids, ncp,
               nct, f_ext, has_ext, gx, gy, gz, tmask, rmask, dt, lo, hi, x_ref, half_skin2,
-              max_overlap, flags, fvals, step0, rec_p, ebuf, ecount):
+              max_overlap, flags, fvals, step0, rec_p, ebuf, ecount, event_room):
     """Up to ``n_steps`` velocity-Verlet steps without returning to Python, from
     synchronised x, v and the total force ``f``, ``t`` at x, after ``step0`` steps (a float;
     the time of step k is k dt, whatever the chunks the run is cut into).
 
     Returns (steps done, return needed). It stops early after a drift that moved a particle
-    more than half the skin or that left a passage-event buffer more than half full (``f``,
+    more than half the skin or when a passage-event buffer has less than ``event_room`` rows
+    left (the most one step can write; ``f``,
     ``t`` then hold the body forces only: the caller collects the events, rebuilds the list
     and completes that step with ``pair_forces`` and a closing ``walls_kick_drift``), or
     when a kernel set a failure flag."""
-    half_cap = ebuf.shape[1] // 2
+    full = ebuf.shape[1] - event_room
     d2 = walls_kick_drift(x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d, wall_mat,
                           whist, pp, n_mat, model_ids, ncp, nct, f_ext, has_ext, gx, gy, gz,
                           tmask, rmask, dt, False, 1.0, True, x_ref, lo, hi, max_overlap,
@@ -300,7 +301,7 @@ def run_steps(n_steps, x, v, w, f, t, radius, mass, inertia, mat, nl_start, nl_j
     for k in range(n_steps):
         if flags[0] != 0:
             return k + 1, False
-        if d2 > half_skin2 or ecount.max() > half_cap:
+        if d2 > half_skin2 or ecount.max() > full:
             return k + 1, True
         t_k = (step0 + k + 1) * dt
         pair_forces(x, v, w, f, t, radius, mass, mat, nl_start, nl_j, stripe_start, hist, pp,

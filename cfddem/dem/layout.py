@@ -45,7 +45,7 @@ N_HIST = 4
 # passage columns (record on)
 H_T_IN = 4       # time of entry into the near-contact range [s]
 H_V_IN = 5       # normal velocity dh/dt on entry [m/s] (< 0: approaching)
-H_VT_IN = 6      # magnitude of the tangential relative velocity (of the centres) on entry [m/s]
+H_VT_IN = 6      # squared tangential relative speed (of the centres) on entry [m^2/s^2]
 H_H_LOW = 7      # smallest gap seen during the passage [m]
 H_PHI = 8        # local solids fraction on entry (mean over the members) [-]
 H_THIRD = 9      # most third bodies (particles and walls) within range of either member [-]

@@ -255,7 +255,7 @@ def emit_event(ebuf, ecount, hist, hrow, i, j, t_out, v_out, outcome):
         ebuf[k, n, E_T_IN] = hist[hrow, H_T_IN]
         ebuf[k, n, E_T_OUT] = t_out
         ebuf[k, n, E_V_IN] = hist[hrow, H_V_IN]
-        ebuf[k, n, E_VT_IN] = hist[hrow, H_VT_IN]
+        ebuf[k, n, E_VT_IN] = math.sqrt(hist[hrow, H_VT_IN])
         ebuf[k, n, E_V_OUT] = v_out
         ebuf[k, n, E_H_LOW] = hist[hrow, H_H_LOW]
         ebuf[k, n, E_TOUCHED] = 1.0 if hist[hrow, H_STATE] == 2.0 else 0.0
@@ -266,24 +266,27 @@ def emit_event(ebuf, ecount, hist, hrow, i, j, t_out, v_out, outcome):
 
 
 @njit(cache=True)
-def passage_step(ncp, hist, hrow, h, vn, vt, t, phi, third, ebuf, ecount, i, j):
+def passage_step(ncp, hist, hrow, h, vn, vt2, t, phi, third, ebuf, ecount, i, j):
     """Passage record of a contact within the near-contact range at time t (called before
     :func:`near_contact_normal`, so ``H_STATE`` = 0 means this is the entry): on entry keep
-    t, the normal and tangential velocities, the solids fraction ``phi`` and the third-body
-    count; afterwards track the smallest gap and the largest third-body count, and record
-    the passage as captured once it has lasted ``NC_CAPTURE``. Keeps the bond time
-    (``H_BOND``) while h < ``NC_BOND``."""
+    t, the normal velocity, the squared tangential speed ``vt2`` (the square root is taken
+    only when the event is written), the solids fraction ``phi`` and the third-body count;
+    afterwards track the smallest gap and the largest third-body count, and record the
+    passage as captured once it has lasted ``NC_CAPTURE``. Keeps the bond time (``H_BOND``)
+    while h < ``NC_BOND``. Columns are written only when they change (the loop is hot)."""
     if hist[hrow, H_STATE] == 0.0:
         hist[hrow, H_T_IN] = t
         hist[hrow, H_V_IN] = vn
-        hist[hrow, H_VT_IN] = vt
+        hist[hrow, H_VT_IN] = vt2
         hist[hrow, H_H_LOW] = h
         hist[hrow, H_PHI] = phi
         hist[hrow, H_THIRD] = third
         hist[hrow, H_CAPTURED] = 0.0
     else:
-        hist[hrow, H_H_LOW] = min(hist[hrow, H_H_LOW], h)
-        hist[hrow, H_THIRD] = max(hist[hrow, H_THIRD], third)
+        if h < hist[hrow, H_H_LOW]:
+            hist[hrow, H_H_LOW] = h
+        if third > hist[hrow, H_THIRD]:
+            hist[hrow, H_THIRD] = third
         if hist[hrow, H_CAPTURED] == 0.0 and t - hist[hrow, H_T_IN] >= ncp[NC_CAPTURE]:
             if h < ncp[NC_HMIN]:
                 hist[hrow, H_STATE] = 2.0
@@ -292,7 +295,7 @@ def passage_step(ncp, hist, hrow, h, vn, vt, t, phi, third, ebuf, ecount, i, j):
     if h < ncp[NC_BOND]:
         if hist[hrow, H_BOND] == 0.0:
             hist[hrow, H_BOND] = t
-    else:
+    elif hist[hrow, H_BOND] != 0.0:
         hist[hrow, H_BOND] = 0.0
 
 

@@ -87,7 +87,7 @@ class DEMSystem:
 
     PARALLEL_MIN_PARTICLES = 2000
     CHUNK_STEPS = 200  # steps per thread-count choice (threads=None)
-    EVENT_BUFFER_MIN = 4096  # passage events per thread between two collections (record on)
+    EVENT_BUFFER_MIN = 4096  # room per thread beyond one step's worst case (record on)
 
     def __init__(self, state: ParticleState, model, walls: Walls, lo, hi,
                  gravity=(0.0, 0.0, -9.81), dt=None, v_char=1.0, mode="3d", skin=None,
@@ -140,10 +140,8 @@ class DEMSystem:
                 raise ValueError(f"bond gap {nc.bond_gap:g} m exceeds the near-contact range "
                                  f"h0 = {nc.h0_over_r * float(np.min(state.radius)):g} m of the "
                                  "smallest particle")
-            cap = max(self.EVENT_BUFFER_MIN, 2 * n)
-            self.ebuf = np.zeros((numba.config.NUMBA_NUM_THREADS, cap, N_EVENT))
-        else:
-            self.ebuf = np.zeros((1, 2, N_EVENT))
+        self.ebuf = np.zeros((numba.config.NUMBA_NUM_THREADS if model.record else 1, 0,
+                              N_EVENT))
         self.ecount = np.zeros(self.ebuf.shape[0], dtype=np.int64)
         self._x_ref = state.x.copy()
         self._rebuild(sort=self.sort_every > 0)
@@ -163,6 +161,16 @@ class DEMSystem:
             self.rec_p = np.ascontiguousarray(self.rec_p[perm])
         self.nlist.build(st.x, st.radius, perm)
         self._x_ref = st.x.copy()
+        if self.model.record and self.ebuf.shape[1] < self._event_room() + self.EVENT_BUFFER_MIN:
+            # the buffers are empty here (collected before every rebuild)
+            cap = 2 * (self._event_room() + self.EVENT_BUFFER_MIN)
+            self.ebuf = np.zeros((self.ebuf.shape[0], cap, N_EVENT))
+
+    def _event_room(self) -> int:
+        """Most passage events one step can write into one thread's buffer: one per contact
+        (list slot or particle-wall pair). The kernels return to have the buffers collected
+        before less room than this is left."""
+        return self.nlist.n_slots + self.whist.shape[0] if self.model.record else 0
 
     def _forces(self, dt: float, with_kick: bool = True) -> None:
         """Total force at the current positions into ``state.f``, ``state.t``, then the
@@ -244,7 +252,8 @@ class DEMSystem:
                 self.nct, self.f_ext, self._has_ext,
                 self.gravity[0], self.gravity[1], self.gravity[2], self.tmask, self.rmask, dt,
                 self.lo, self.hi, self._x_ref, half_skin2, self.max_overlap, self.flags,
-                self.fvals, float(self.step), self.rec_p, self.ebuf, self.ecount)
+                self.fvals, float(self.step), self.rec_p, self.ebuf, self.ecount,
+                self._event_room())
             done += k
             self.step += k
             self.time = self.step * dt  # not a running sum: the same whatever the chunks
@@ -266,8 +275,8 @@ class DEMSystem:
         cap = self.ebuf.shape[1]
         if int(self.ecount.max()) > cap:
             raise DEMFailure(f"passage-event buffer overflow at step {self.step} "
-                             f"({int(self.ecount.max())} events in one thread, room for {cap});"
-                             " raise DEMSystem.EVENT_BUFFER_MIN")
+                             f"({int(self.ecount.max())} events in one thread, room for {cap})"
+                             ": a bug (one step writes at most one event per contact)")
         rows = [self.ebuf[k, :c] for k, c in enumerate(self.ecount) if c]
         self.ecount[:] = 0
         if not rows:
@@ -302,9 +311,10 @@ class DEMSystem:
         ev = np.full((h.shape[0], N_EVENT), np.nan)
         ev[:, E_I] = pid[np.concatenate([owner, p])]
         ev[:, E_J] = np.concatenate([pid[nl.nbr[slots]], -2 - k])
-        for e_col, h_col in ((E_T_IN, H_T_IN), (E_V_IN, H_V_IN), (E_VT_IN, H_VT_IN),
-                             (E_H_LOW, H_H_LOW), (E_PHI, H_PHI), (E_THIRD, H_THIRD)):
+        for e_col, h_col in ((E_T_IN, H_T_IN), (E_V_IN, H_V_IN), (E_H_LOW, H_H_LOW),
+                             (E_PHI, H_PHI), (E_THIRD, H_THIRD)):
             ev[:, e_col] = h[:, h_col]
+        ev[:, E_VT_IN] = np.sqrt(h[:, H_VT_IN])
         ev[:, E_TOUCHED] = h[:, H_STATE] == 2.0
         ev[:, E_OUTCOME] = OUTCOME_OPEN
         return ev

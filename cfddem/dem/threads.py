@@ -32,10 +32,12 @@ class ThreadChooser:
         self.cost: dict[int, float | None] = {c: None for c in self.candidates}
         self.every = PROBE_EVERY
         self.since_probe = 0
+        self.probing = False
 
     def pick(self, steps: int) -> tuple[int, int]:
         """(threads, steps) for the next chunk of at most ``steps`` steps: a short probe of a
         count not yet or not lately measured, else the fastest."""
+        self.probing = False
         for c in self.candidates:
             if self.cost[c] is None:
                 return c, steps if c == self.candidates[0] else min(steps, PROBE_STEPS)
@@ -43,6 +45,7 @@ class ThreadChooser:
         self.since_probe += 1
         if len(self.candidates) > 1 and self.since_probe >= self.every:
             self.since_probe = 0
+            self.probing = True
             return next(c for c in self.candidates if c != best), min(steps, PROBE_STEPS)
         return best, steps
 
@@ -51,8 +54,10 @@ class ThreadChooser:
         old = self.cost[threads]
         self.cost[threads] = seconds_per_step if old is None else \
             (1.0 - EMA_WEIGHT) * old + EMA_WEIGHT * seconds_per_step
-        others = [self.cost[c] for c in self.candidates if c != threads and self.cost[c]]
-        if others and seconds_per_step > BACKOFF_RATIO * min(others):
+        if not self.probing:
+            return
+        best = min(c for c in self.candidates if c != threads)
+        if seconds_per_step > BACKOFF_RATIO * self.cost[best]:
             self.every = min(2 * self.every, PROBE_EVERY_MAX)
-        elif others and seconds_per_step < min(others):
+        elif seconds_per_step < self.cost[best]:
             self.every = PROBE_EVERY

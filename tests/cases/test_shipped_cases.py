@@ -6,7 +6,9 @@ import json
 import shutil
 from pathlib import Path
 
+import pandas as pd
 import pytest
+import pyvista as pv
 
 from cfddem.config import ConfigError
 from cfddem.config.keys import apply_overrides, resolve
@@ -52,6 +54,15 @@ def test_case_runs_a_few_steps(name, tmp_path):
     assert len(rows) >= 4 and all(float(r["max_overlap"]) < 0.5 for r in rows)
     assert json.loads((out / "summary.json").read_text())["n_particles"] == summary["n_particles"]
     assert len(list(out.glob("particles_*.vtu"))) >= 4
+    if "passages" in summary:  # fine-powder cases: the passage record and the agglomerates
+        for f in ("agglomerates.csv", "agglomerate_sizes.csv", "agglomerate_lifetimes.csv",
+                  "passages.png"):
+            assert (out / f).is_file(), f
+        events = pd.read_parquet(out / "passages")
+        assert len(events) == summary["passages"] > 0
+        assert set(events["outcome"].unique()) <= {"escaped", "captured", "released", "open"}
+        last = sorted(out.glob("particles_*.vtu"))[-1]
+        assert pv.read(last).point_data["agglomerate"].shape == (summary["n_particles"],)
 
 
 def test_bad_keys_are_errors_naming_the_key():
