@@ -24,6 +24,7 @@ COMMANDS = {
     "run": "run a case directory (case.toml): writes its output folder",
     "check": "validate a case and print the active physics and why each part is on or off",
     "pair": "isolated-pair collision through the lubrication area (theory, exact integration)",
+    "sweep": "run a case over a set of parameter values on dask.distributed (resumable)",
 }
 
 

@@ -9,7 +9,10 @@ path) and ``pair_fig9.png`` (v(h) and F(h), as the paper's Fig. 9) into the outp
 
 Gaps given ``*_over_r`` are relative to r_cut = min(R1, R2) (R for identical spheres, as in the
 paper). ``collision.v0`` unset means ``v0_over_ut`` x u_t of particle 1 (u_t by
-``collision.ut_law``; ``stokes`` is the paper's definition, u_t = 0.098 m/s for FCC 50 um).
+``collision.ut_law``; ``stokes`` is the paper's definition, u_t = 0.098 m/s for FCC 50 um);
+``collision.st`` sets v0 from the Stokes number instead. ``dem.run = true`` also simulates the
+collision with the DEM (``cfddem.dem.pair_run.simulate_pair``, automatic time step) and adds its
+result under ``dem`` in the summary (``e_dem``, ``error`` = e_DEM - e_exact, steps, wall time).
 """
 
 from __future__ import annotations
@@ -31,6 +34,7 @@ from ..physics.pair_theory import (
 )
 from ..physics.regime import select_regime
 from ..physics.single_sphere import CD_LAWS, min_fluidization_wen_yu, terminal_velocity
+from ..dem.near import SCHEME_IDS
 from .integrator import pair_path
 
 LAW_CHOICES = ("auto",) + tuple(nc.LAW_IDS)
@@ -65,6 +69,8 @@ SCHEMA = {
         "v0": Key(None, "m/s", "approach velocity at h0 (default: v0_over_ut x u_t)", lo=0.0,
                   lo_open=True, nullable=True),
         "v0_over_ut": Key(0.2, "-", "v0 / u_t when v0 is not set", lo=0.0, lo_open=True),
+        "st": Key(None, "-", "Stokes number m_eff v0 / (12 pi mu r_eff^2) that sets v0 (eq. 20; "
+                  "instead of v0 / v0_over_ut)", lo=0.0, lo_open=True, nullable=True),
         "ut_law": Key("stokes", "", "drag law for u_t (stokes = the paper's u_t)", type=str,
                       choices=tuple(CD_LAWS)),
         "h0": Key(None, "m", "entry gap of the lubrication area (default: h0_over_r x r_cut)",
@@ -82,6 +88,12 @@ SCHEMA = {
                    type=str, choices=LAW_CHOICES),
         "vdw": Key("auto", "", "van der Waals: auto (regime decides), on, off", type=str,
                    choices=("auto", "on", "off")),
+    },
+    "dem": {
+        "run": Key(False, "", "also simulate the collision with the DEM (e_DEM beside e_exact; "
+                   "cfddem.dem.pair_run)", type=bool),
+        "scheme": Key("path", "", "DEM near-contact time integration", type=str,
+                      choices=tuple(SCHEME_IDS)),
     },
     "output": {
         "n_points": Key(200, "-", "gaps per stage in the v(h), F(h) path", type=int, lo=10,
@@ -128,6 +140,11 @@ def build(config: dict) -> dict:
                           f"Z0 = {Z0:g} m")
     u_t = terminal_velocity(2 * r1, mat.rho_p, gas.rho_f, gas.mu, c["ut_law"])
     v0 = c["v0"] if c["v0"] is not None else c["v0_over_ut"] * u_t
+    if c["st"] is not None:
+        if c["v0"] is not None:
+            raise ConfigError("collision.st: not allowed with collision.v0 (allowed: one of the "
+                              "two)")
+        v0 = c["st"] * (12.0 * math.pi * gas.mu * geo.r_eff ** 2) / geo.m_eff  # eq. 20
     regime = select_regime(geo, gas.mu, gas.l0, mat.hamaker, h_min, h0, v0, c["e_c"])
     law = regime.law if mdl["law"] == "auto" else mdl["law"]
     vdw = regime.vdw if mdl["vdw"] == "auto" else mdl["vdw"] == "on"
@@ -246,6 +263,11 @@ def run(case_dir, config: dict, out_dir) -> dict:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     summary = evaluate(config, path=True)
+    if config["dem"]["run"]:
+        from ..dem.pair_run import simulate_pair
+
+        dem = simulate_pair(build(config), config["dem"]["scheme"])
+        summary["dem"] = _finite_or_none(dem | {"error": dem["e_dem"] - summary["exact"]["e"]})
     with open(out / "pair.json", "w") as fh:
         json.dump({"config": config, "summary": summary}, fh, indent=1, allow_nan=False)
     if config["output"]["figure"]:
@@ -253,5 +275,7 @@ def run(case_dir, config: dict, out_dir) -> dict:
     ex = summary["exact"]
     print(f"pair: St = {summary['st']:.4g}, Case {summary['regime']['case']}, law "
           f"{summary['law']}: St_c* = {ex['st_c']:.4g}, St_e* = {ex['st_e']:.4g}, "
-          f"e = {ex['e']:.5f} ({ex['stage']}); wrote {out / 'pair.json'}")
+          f"e = {ex['e']:.5f} ({ex['stage']})"
+          + (f", e_DEM = {summary['dem']['e_dem']}" if "dem" in summary else "")
+          + f"; wrote {out / 'pair.json'}")
     return summary

@@ -1,0 +1,256 @@
+"""Run sweep points on dask.distributed: a LocalCluster by default, or any running scheduler.
+
+Each point runs ``scene.run(case_dir, config, DIR/<hash>/)`` in a worker process; the scene's
+prints go to ``DIR/<hash>/log.txt``. Threads: a LocalCluster gets ``threads_per_worker=1``
+(one point at a time per process) and each point sets numba to ``cores // workers`` threads
+(``NUMBA_NUM_THREADS`` and ``OPENBLAS_NUM_THREADS=1`` in the workers' environment), so workers
+x threads <= cores. On an existing cluster each point takes the cores of its host divided by
+the task slots dask runs on that host, unless ``threads`` is given.
+
+Numba's on-disk cache (``__pycache__`` beside the kernels) is shared by the workers: numba
+writes each cache file to a temporary name and renames it into place, so two workers that
+compile the same kernel cold both end with a valid file (two workers starting on an empty
+cache: README, Sweeps).
+
+Resume: a point whose folder holds ``result.json`` with status ``done`` and the same
+configuration hash is not run again. A point that raises is run once more (``retries``), then
+recorded as ``failed`` with its error; a later sweep tries failed points again. Ctrl-C cancels
+the futures and closes the cluster; the finished points are on disk and a re-run resumes.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+import sys
+import time
+import traceback
+from pathlib import Path
+
+from ..config import ConfigError
+from . import table as tb
+from .points import combine, resolve_points
+
+
+def cores() -> int:
+    """CPU cores this process may use."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not Linux
+        return os.cpu_count() or 1
+
+
+def run_point(case_dir: str, scene: str, config: dict, folder: str, threads) -> dict:
+    """Run one point in a worker (module-level so that dask pickles it by reference).
+
+    ``threads`` is an int, or a dict {host: threads} resolved against this worker's host.
+    Returns {status, wall_s, summary, error}; exceptions of the run are caught and returned.
+    """
+    import importlib
+
+    import numba
+
+    from ..scenes import SCENES
+
+    if isinstance(threads, dict):
+        from distributed import get_worker
+        from distributed.comm import get_address_host
+
+        threads = threads.get(get_address_host(get_worker().address), 1)
+    numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
+    out = Path(folder)
+    out.mkdir(parents=True, exist_ok=True)
+    tb.write_json(out / "config.resolved.json", config)
+    t0 = time.perf_counter()
+    status, error, summary = "done", None, None
+    with open(out / "log.txt", "a") as log, contextlib.redirect_stdout(log), \
+            contextlib.redirect_stderr(log):
+        try:
+            module = importlib.import_module(SCENES[scene])
+            summary = module.run(Path(case_dir), config, out)
+        except Exception as exc:  # one failing point never stops the sweep
+            traceback.print_exc()
+            status, error = "failed", f"{type(exc).__name__}: {exc}"
+    return {"status": status, "wall_s": time.perf_counter() - t0,
+            "summary": tb._jsonable(summary), "error": error,
+            "threads": numba.get_num_threads()}
+
+
+def _local_cluster(n_workers: int, threads: int):
+    """LocalCluster of ``n_workers`` single-slot processes whose numba pool has ``threads``."""
+    import dask
+    from distributed import LocalCluster
+
+    pkg_parent = str(Path(__file__).resolve().parents[2])  # this cfddem, also in the workers
+    path = os.pathsep.join(p for p in (pkg_parent, os.environ.get("PYTHONPATH")) if p)
+    # before the worker process starts: numba and OpenBLAS read these once, at import
+    env = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
+    env.update({"NUMBA_NUM_THREADS": str(threads), "OPENBLAS_NUM_THREADS": "1",
+                "PYTHONPATH": path})
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": env}):
+        return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
+                            dashboard_address=None, silence_logs=logging.ERROR)
+
+
+def _threads_by_host(client) -> dict:
+    """{host: cores of that host // task slots dask runs there} for an existing cluster."""
+    from distributed.comm import get_address_host
+
+    info = client.scheduler_info()["workers"]
+    slots, host_cores = {}, client.run(cores)
+    for addr, w in info.items():
+        host = get_address_host(addr)
+        slots[host] = slots.get(host, 0) + int(w.get("nthreads", 1))
+    out = {}
+    for addr, n in host_cores.items():
+        host = get_address_host(addr)
+        out[host] = max(1, n // max(1, slots.get(host, 1)))
+    return out
+
+
+def sweep(case, vary: dict | None = None, *, points: list[dict] | None = None,
+          zip: bool = False, out=None, overrides=(), client=None, scheduler: str | None = None,
+          workers: int | None = None, threads: int | None = None, retries: int = 1,
+          progress: bool = True):
+    """Run a case over a set of points; return the results table (pandas.DataFrame).
+
+    Parameters
+    ----------
+    case : path
+        Case directory (or its case.toml).
+    vary : dict
+        ``{dotted key: [values]}``; the points are the product of the lists (``zip=True``: the
+        lists side by side). Alternatively ``points``: a list of ``{dotted key: value}``.
+    out : path
+        Sweep directory (default ``CASE/sweep``): ``DIR/<hash>/`` per point, ``DIR/sweep.csv``.
+    overrides : list of str
+        ``section.key=value`` applied to every point (as ``cfddem run --set``).
+    client, scheduler, workers, threads
+        A ``distributed.Client`` to use, or a scheduler address to connect to; otherwise a
+        LocalCluster of ``workers`` processes (default: one per core, at most one per point).
+        ``threads``: numba threads per point (default: cores // workers).
+    retries : int
+        Extra attempts for a point that raises before it is recorded as failed.
+    progress : bool
+        A tqdm bar over the points (done, running, failed, ETA) on stderr.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per point in point order: the varied keys, ``status`` (done or failed),
+        ``wall_s``, ``attempts``, ``error``, ``point`` (folder name) and the summary scalars.
+        ``df.attrs['vary']`` lists the varied keys.
+    """
+    if (vary is None) == (points is None):
+        raise ConfigError("sweep: give exactly one of vary={key: [values]} or points=[...]")
+    if retries < 0:
+        raise ConfigError(f"--retries = {retries}: out of range; allowed: an integer >= 0")
+    pts = combine(vary, zip) if vary is not None else [dict(p) for p in points]
+    if not pts:
+        raise ConfigError("sweep: points is empty")
+    keys = list(dict.fromkeys(k for p in pts for k in p))
+    case_dir, resolved = resolve_points(case, pts, overrides)
+    out = Path(out) if out is not None else case_dir / "sweep"
+    out.mkdir(parents=True, exist_ok=True)
+    tb.write_json(out / tb.META, {"case": str(case_dir), "vary": keys, "zip": bool(zip),
+                                  "overrides": list(overrides), "n_points": len(resolved)})
+    results, todo = [], []
+    for p in resolved:
+        old = tb.read_result(out / p.name)
+        if old and old.get("status") == "done" and old.get("hash") == p.hash:
+            results.append(old | {"index": p.index, "values": p.values})
+        else:
+            todo.append(p)
+    df = tb.write_table(out, results, keys)
+    if not todo:
+        if progress:
+            print(f"cfddem sweep: all {len(resolved)} points already done in {out}",
+                  file=sys.stderr)
+        return df
+    own_cluster = None
+    if client is None:
+        if scheduler:
+            from distributed import Client
+
+            client = Client(scheduler)
+        else:
+            n = workers or min(cores(), len(todo))
+            if n < 1:
+                raise ConfigError(f"--workers = {n}: out of range; allowed: an integer >= 1")
+            own_cluster = _local_cluster(n, threads or max(1, cores() // n))
+            from distributed import Client
+
+            client = Client(own_cluster)
+    owns_client = own_cluster is not None or scheduler is not None
+    if threads is None:
+        threads = (max(1, cores() // len(own_cluster.workers)) if own_cluster
+                   else _threads_by_host(client))
+    try:
+        results += _drive(client, case_dir, todo, out, keys, results, threads, retries,
+                          progress)
+    finally:
+        if owns_client:
+            with contextlib.suppress(Exception):
+                client.close()
+            if own_cluster is not None:
+                with contextlib.suppress(Exception):
+                    own_cluster.close()
+    return tb.write_table(out, results, keys)
+
+
+def _drive(client, case_dir, todo, out, keys, done_before, threads, retries, progress):
+    """Submit the points, collect results as they finish, resubmit failures; Ctrl-C cancels."""
+    from distributed import as_completed
+    from tqdm import tqdm
+
+    by_key, attempts, new = {}, {}, []
+
+    def submit(p):
+        attempts[p.hash] = attempts.get(p.hash, 0) + 1
+        fut = client.submit(run_point, str(case_dir), p.scene, p.config, str(out / p.name),
+                            threads, key=f"cfddem-point-{p.hash[:16]}-{attempts[p.hash]}",
+                            pure=False)
+        by_key[fut.key] = p
+        return fut
+
+    futures = [submit(p) for p in todo]
+    n_total = len(done_before) + len(todo)
+    bar = tqdm(total=n_total, initial=len(done_before), unit="point", disable=not progress,
+               file=sys.stderr, dynamic_ncols=True)
+    n_failed = 0
+    slots = max(1, sum(client.nthreads().values()))
+    pending = set(futures)
+    bar.set_postfix_str(f"done {len(done_before)}, running {min(len(pending), slots)}, failed 0")
+    ac = as_completed(futures)
+    try:
+        for fut in ac:
+            p = by_key.pop(fut.key)
+            pending.discard(fut)
+            try:
+                res = fut.result()
+            except Exception as exc:  # the worker died (segfault, killed) or the task errored
+                res = {"status": "failed", "wall_s": None, "summary": None,
+                       "error": f"{type(exc).__name__}: {exc}"}
+            if res["status"] == "failed" and attempts[p.hash] <= retries:
+                nf = submit(p)
+                pending.add(nf)
+                ac.add(nf)
+                continue
+            record = {"index": p.index, "values": p.values, "hash": p.hash, "point": p.name,
+                      "attempts": attempts[p.hash], **res,
+                      "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
+            tb.write_json(out / p.name / tb.RESULT, record)
+            new.append(record)
+            tb.write_table(out, done_before + new, keys)
+            n_failed += res["status"] == "failed"
+            bar.update(1)
+            bar.set_postfix_str(f"done {len(done_before) + len(new) - n_failed}, running "
+                                f"{min(len(pending), slots)}, failed {n_failed}")
+    except KeyboardInterrupt:
+        with contextlib.suppress(Exception):
+            client.cancel(list(pending), force=True)
+        bar.close()
+        raise
+    bar.close()
+    return new

@@ -1,0 +1,116 @@
+"""The sweep's records: one ``result.json`` per point folder and the table ``DIR/sweep.csv``.
+
+Both are written aside and moved into place with :func:`os.replace` (atomic on POSIX), so a
+crash or Ctrl-C leaves either the old file or the new one, never half of one. The table is
+rewritten after every finished point: its columns are the varied keys, the run columns
+(:data:`RUN_COLUMNS`) and every scalar of the run's summary flattened to dotted names
+(``exact.e``, ``dem.e_dem``); lists and long texts stay in ``result.json``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+RUN_COLUMNS = ("status", "wall_s", "attempts", "error", "point")
+RESULT = "result.json"
+TABLE = "sweep.csv"
+META = "sweep.json"
+
+
+def _jsonable(obj):
+    """numpy scalars and arrays to Python; non-finite floats kept (``allow_nan``)."""
+    if isinstance(obj, dict):
+        return {str(k): _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return _jsonable(obj.tolist())
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, Path):
+        return str(obj)
+    return obj
+
+
+def write_atomic(path: Path, text: str) -> None:
+    """Write ``text`` to a temporary file beside ``path`` and move it into place."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def write_json(path: Path, obj) -> None:
+    write_atomic(path, json.dumps(_jsonable(obj), indent=1, allow_nan=True) + "\n")
+
+
+def read_result(folder: Path) -> dict | None:
+    """The point's ``result.json``, or None when absent or unreadable."""
+    try:
+        return json.loads((Path(folder) / RESULT).read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def flatten(summary: dict, prefix: str = "") -> dict:
+    """Scalar leaves of a nested summary as ``{dotted name: value}`` (numbers, bools, short
+    strings, None); lists and texts longer than 80 characters are left out."""
+    out = {}
+    for k, v in (summary or {}).items():
+        name = f"{prefix}{k}"
+        if isinstance(v, dict):
+            out.update(flatten(v, name + "."))
+        elif isinstance(v, bool) or v is None or isinstance(v, (int, float)):
+            out[name] = v
+        elif isinstance(v, str) and len(v) <= 80:
+            out[name] = v
+    return out
+
+
+def row_of(result: dict) -> dict:
+    """One table row from a point's result record."""
+    row = dict(result["values"])
+    row.update({c: result.get(c) for c in RUN_COLUMNS})
+    for k, v in flatten(result.get("summary") or {}).items():
+        row[f"summary.{k}" if k in row else k] = v  # a summary 'status' is not the run's
+    return row
+
+
+def write_table(out_dir: Path, results: list[dict], keys: list[str]) -> "pandas.DataFrame":  # noqa: F821
+    """Rewrite ``DIR/sweep.csv`` from the result records (point order); return the DataFrame."""
+    import pandas as pd
+
+    rows = [row_of(r) for r in sorted(results, key=lambda r: r["index"])]
+    df = pd.DataFrame(rows)
+    lead = [c for c in list(keys) + list(RUN_COLUMNS) if c in df.columns]
+    df = df[lead + [c for c in df.columns if c not in lead]] if len(df) else df
+    write_atomic(Path(out_dir) / TABLE, df.to_csv(index=False))
+    df.attrs["vary"] = list(keys)
+    return df
+
+
+def read_table(out_dir: Path) -> "pandas.DataFrame":  # noqa: F821
+    """``DIR/sweep.csv`` with ``attrs['vary']`` (the varied keys) from ``DIR/sweep.json``."""
+    import pandas as pd
+
+    out_dir = Path(out_dir)
+    df = pd.read_csv(out_dir / TABLE)
+    try:
+        df.attrs["vary"] = json.loads((out_dir / META).read_text())["vary"]
+    except (OSError, ValueError, KeyError):
+        df.attrs["vary"] = []
+    return df
+
