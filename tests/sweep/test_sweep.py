@@ -1,0 +1,127 @@
+"""cfddem.sweep on a LocalCluster of 2 workers: 4 pair points, a resume that runs nothing, a
+failing point that leaves the others done. Each row is checked against the pair scene
+evaluated in this process (the exact e does not depend on where it ran)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+import cfddem
+from cfddem.cli import main as cli
+from cfddem.config import ConfigError
+from cfddem.pair import scene
+from cfddem.sweeps.points import combine, config_hash, parse_vary, resolve_points
+from cfddem.sweeps.runner import _local_cluster
+
+CASE = Path(__file__).resolve().parents[2] / "cases" / "pair_fcc"
+VARY = {"collision.e_c": [0.5, 0.9], "collision.v0_over_ut": [0.2, 1.0]}
+FAST = ["output.figure=false", "output.n_points=20"]
+
+
+@pytest.fixture(scope="module")
+def client():
+    from distributed import Client
+
+    cluster = _local_cluster(2, 1)
+    c = Client(cluster)
+    yield c
+    c.close()
+    cluster.close()
+
+
+def _expected_e(values: dict) -> float:
+    _, (p,) = resolve_points(CASE, [values], FAST)
+    return scene.evaluate(p.config)["exact"]["e"]
+
+
+def _stamps(out: Path) -> dict:
+    """(mtime_ns, size) of every point's result.json and log.txt."""
+    return {str(f.relative_to(out)): (f.stat().st_mtime_ns, f.stat().st_size)
+            for f in sorted(out.glob("*/*")) if f.name in ("result.json", "log.txt")}
+
+
+def test_four_points_then_resume_runs_nothing(client, tmp_path):
+    out = tmp_path / "sw"
+    df = cfddem.sweep(CASE, VARY, out=out, overrides=FAST, client=client, progress=False)
+    assert len(df) == 4 and list(df["status"]) == ["done"] * 4
+    assert list(df.attrs["vary"]) == list(VARY)
+    for _, row in df.iterrows():
+        values = {k: row[k] for k in VARY}
+        assert row["exact.e"] == _expected_e(values)  # same code, same inputs: bitwise
+        folder = out / row["point"]
+        cfg = json.loads((folder / "config.resolved.json").read_text())
+        assert config_hash("pair", cfg).startswith(row["point"])
+        assert cfg["collision"]["e_c"] == values["collision.e_c"]
+        assert json.loads((folder / "result.json").read_text())["status"] == "done"
+        assert (folder / "pair.json").is_file()
+    table = (out / "sweep.csv").read_text().splitlines()
+    assert len(table) == 5 and table[0].startswith("collision.e_c,collision.v0_over_ut,status")
+
+    before = _stamps(out)
+    assert len(before) == 8
+    again = cfddem.sweep(CASE, VARY, out=out, overrides=FAST, client=client, progress=False)
+    assert _stamps(out) == before  # no point ran: its log would have grown
+    assert again["exact.e"].tolist() == df["exact.e"].tolist()
+
+    # the CLI on the finished sweep: resumes without starting a cluster
+    assert cli(["sweep", str(CASE), "--vary", "collision.e_c=0.5,0.9",
+                "--vary", "collision.v0_over_ut=0.2,1.0", "--out", str(out), "--no-progress"]
+               + [a for o in FAST for a in ("--set", o)]) == 0
+    assert _stamps(out) == before
+
+    # a lost result: only that point runs again
+    victim = df["point"][2]
+    (out / victim / "result.json").unlink()
+    third = cfddem.sweep(CASE, VARY, out=out, overrides=FAST, client=client, progress=False)
+    after = _stamps(out)
+    changed = {k.split("/")[0] for k in after if after[k] != before.get(k)}
+    assert changed == {victim}
+    assert third["exact.e"].tolist() == df["exact.e"].tolist()
+
+
+def test_failing_point_is_retried_once_and_recorded(client, tmp_path):
+    # h0 = 0.05 R below h_min = 0.1 R: valid keys, refused when the scene builds the pair
+    points = [{"collision.e_c": 0.5}, {"collision.e_c": 0.9},
+              {"collision.e_c": 0.7, "collision.h0_over_r": 0.05}, {"collision.e_c": 0.3}]
+    out = tmp_path / "sw"
+    df = cfddem.sweep(CASE, points=points, out=out, overrides=FAST, client=client,
+                      progress=False)
+    assert df["status"].tolist() == ["done", "done", "failed", "done"]
+    bad = df.iloc[2]
+    assert bad["attempts"] == 2 and "h_min" in bad["error"] and "h0" in bad["error"]
+    assert (out / bad["point"] / "log.txt").read_text().count("Traceback") == 2
+    for i in (0, 1, 3):
+        assert df["exact.e"][i] == _expected_e(points[i])
+    rec = json.loads((out / bad["point"] / "result.json").read_text())
+    assert rec["status"] == "failed" and rec["summary"] is None
+    # a re-run tries the failed point again (once more, with its retry) and skips the others
+    before = _stamps(out)
+    cfddem.sweep(CASE, points=points, out=out, overrides=FAST, client=client, progress=False,
+                 retries=0)
+    after = _stamps(out)
+    assert {k.split("/")[0] for k in after if after[k] != before[k]} == {bad["point"]}
+
+
+def test_vary_parsing_and_refusals(tmp_path):
+    assert parse_vary("collision.e_c=0.5, 0.9,1") == ("collision.e_c", [0.5, 0.9, 1])
+    assert parse_vary("model.law=k1,'slip'")[1] == ["k1", "slip"]
+    assert parse_vary("inlet.profile=[[0, 1], [1, 2]],[[0, 3]]")[1] == [[[0, 1], [1, 2]],
+                                                                        [[0, 3]]]
+    assert combine({"a.b": [1, 2], "c.d": [3, 4]}, zipped=True) == [{"a.b": 1, "c.d": 3},
+                                                                   {"a.b": 2, "c.d": 4}]
+    assert len(combine({"a.b": [1, 2], "c.d": [3, 4, 5]})) == 6
+    with pytest.raises(ConfigError, match="same number of values"):
+        combine({"a.b": [1, 2], "c.d": [3]}, zipped=True)
+    with pytest.raises(ConfigError, match="same configuration"):
+        resolve_points(CASE, [{"collision.e_c": 0.5}, {"collision.e_c": 0.5}])
+    with pytest.raises(ConfigError, match=r"collision\.e_cc: unknown key"):
+        resolve_points(CASE, [{"collision.e_cc": 0.5}])
+    with pytest.raises(ConfigError, match=r"collision\.e_c = 1\.5: out of range"):
+        resolve_points(CASE, [{"collision.e_c": 1.5}])
+    # a typo is refused before any cluster starts: exit code 2, nothing written
+    assert cli(["sweep", str(CASE), "--vary", "collision.e_cc=0.5",
+                "--out", str(tmp_path / "x")]) == 2
+    assert not (tmp_path / "x").exists()
