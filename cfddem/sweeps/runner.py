@@ -23,7 +23,9 @@ from __future__ import annotations
 import contextlib
 import logging
 import os
+import signal
 import sys
+import threading
 import time
 import traceback
 from pathlib import Path
@@ -88,9 +90,19 @@ def _local_cluster(n_workers: int, threads: int):
     env = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
     env.update({"NUMBA_NUM_THREADS": str(threads), "OPENBLAS_NUM_THREADS": "1",
                 "PYTHONPATH": path})
-    with dask.config.set({"distributed.nanny.pre-spawn-environ": env}):
-        return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
-                            dashboard_address=None, silence_logs=logging.ERROR)
+    # the workers start with SIGINT ignored (kept across exec): Ctrl-C at a terminal reaches
+    # the whole process group, and only this process should act on it (it closes the cluster)
+    handler = signal.getsignal(signal.SIGINT)
+    ignore = handler is not None and threading.current_thread() is threading.main_thread()
+    if ignore:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        with dask.config.set({"distributed.nanny.pre-spawn-environ": env}):
+            return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
+                                dashboard_address=None, silence_logs=logging.ERROR)
+    finally:
+        if ignore:
+            signal.signal(signal.SIGINT, handler)
 
 
 def _threads_by_host(client) -> dict:
