@@ -45,6 +45,7 @@ from cfddem.scenes import load_case
 HERE = Path(__file__).parent
 CASE = HERE.parents[1] / "cases" / "min_fluidization"
 TOL_PLATEAU, TOL_UMF = 0.03, 0.15
+BASE_OVERRIDES = ["run.progress=false", "output.snapshot=false"]
 
 
 def packed_voidage(out: Path, cfg: dict, bed_height: float) -> float:
@@ -90,10 +91,23 @@ def main(argv=None) -> int:
     ap.add_argument("--set", dest="overrides", action="append", default=[],
                     help="case override, e.g. domain.nx=4 (for the speed/accuracy study)")
     args = ap.parse_args(argv)
-    _, _, scene, cfg = load_case(CASE, ["run.progress=false", "output.snapshot=false"]
-                                 + args.overrides)
+    _, _, scene, cfg = load_case(CASE, BASE_OVERRIDES + args.overrides)
     out = Path(tempfile.mkdtemp(prefix="min_fluidization_"))
     summary = scene.run(CASE, cfg, out)
+    # the study runs of speed_accuracy.py keep the case's figure
+    res = analyse(out, cfg, summary, None if args.overrides else HERE / "min_fluidization.png")
+    res["overrides"] = args.overrides
+    if not args.overrides:
+        (HERE / "min_fluidization.json").write_text(json.dumps(res, indent=1) + "\n")
+    print(json.dumps(res) if args.json else json.dumps(res, indent=1))
+    return 0 if res["pass"] else 1
+
+
+def analyse(out: Path, cfg: dict, summary: dict, figure: Path | None) -> dict:
+    """The figures of one run of the case (its output folder ``out``, resolved ``cfg`` and
+    summary); draws the curve into ``figure`` when given."""
+    from cfddem.bed import scene
+
     mon = read_monitors(out / "monitors.csv")
     t, u, dp = mon["time"], mon["inlet_velocity"], mon["dp_bed"]
     prof = np.array(cfg["inlet"]["profile"], dtype=float)
@@ -141,20 +155,18 @@ def main(argv=None) -> int:
                  fontsize=9)
     ax.legend(fontsize=7, loc="lower right")
     fig.tight_layout()
-    if not args.overrides:  # the study runs of speed_accuracy.py keep the case's figure
-        fig.savefig(HERE / "min_fluidization.png", dpi=120)
+    if figure is not None:
+        fig.savefig(figure, dpi=120)
+    plt.close(fig)
     res = {"u_mf": u_mf, "u_mf_ergun": u_er, "u_mf_wen_yu": u_wy, "plateau_dp": plateau,
            "plateau_dp_standard_error": plateau_se, "support": support,
            "bed_weight_per_area": weight, "eps_packed": eps_packed,
            "rel_error_plateau": err_plateau, "rel_error_u_mf_vs_ergun": err_umf,
            "tolerance_plateau": TOL_PLATEAU, "tolerance_u_mf": TOL_UMF, "pass": bool(ok),
            "wall_s": summary["wall_s"], "dem_substeps": summary["dem_substeps"],
-           "grid": [cfg["domain"]["nx"], cfg["domain"]["ny"]], "overrides": args.overrides,
+           "grid": [cfg["domain"]["nx"], cfg["domain"]["ny"]],
            "command": "python validation/coupled/min_fluidization.py --json"}
-    if not args.overrides:
-        (HERE / "min_fluidization.json").write_text(json.dumps(res, indent=1) + "\n")
-    print(json.dumps(res) if args.json else json.dumps(res, indent=1))
-    return 0 if ok else 1
+    return res
 
 
 if __name__ == "__main__":
