@@ -15,7 +15,7 @@ x, y (equal widths) and counts, per decomposition:
 - bytes per step: ghosts x (72 + 48) B, forward x, v, omega (9 float64) and reverse force and
   torque (6 float64) of the ghosts (pairs across a cut computed once, LAMMPS' newton on); per
   migrant 112 B of particle record (x, v, omega, radius, mass, inertia, material, pid) plus
-  its contacts' history (8 float64 + 2 int64 ids = 80 B each) and wall history.
+  its contacts' history (the neighbour list's history floats per slot + 2 int64 ids each).
 
 Prints one JSON line per sample and a final one with the settled bed's figures (height, solid
 fraction, ghosts per m^2 of cut for both widths) that docs/scale-out.md extrapolates.
@@ -37,10 +37,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from dem_settle import D, settle_system  # noqa: E402
 
-from cfddem.dem.interaction import N_HIST  # noqa: E402
-
 FWD_B, REV_B = 9 * 8, 6 * 8  # per ghost per step
-PARTICLE_B, CONTACT_B = 14 * 8, (N_HIST + 2) * 8  # per migrant, per migrating contact
+PARTICLE_B = 14 * 8  # per migrant; per migrating contact: its history row + 2 pids (main)
 
 
 def owners(x: np.ndarray, hi: np.ndarray, cuts: tuple[int, int]) -> np.ndarray:
@@ -84,6 +82,7 @@ def main(argv=None) -> int:
     numba.set_num_threads(args.threads)
     dem = settle_system(args.nx, args.ny, args.nz, threads=args.threads)
     hi, r_max, skin = dem.hi, float(dem.state.radius.max()), dem.skin
+    contact_b = (dem.nlist.n_hist + 2) * 8  # the list's history floats per contact + 2 pids
     widths = {"dry": 2 * r_max + skin, "near_h0_R": 2 * r_max + r_max + skin}
     prev = None
     step = 0
@@ -108,7 +107,7 @@ def main(argv=None) -> int:
                 d["migrants"] = int(np.count_nonzero(moved))
                 mig_contacts = int(np.count_nonzero(moved[pairs[:, 0]] | moved[pairs[:, 1]]))
                 d["migration_bytes"] = int(d["migrants"] * PARTICLE_B
-                                           + mig_contacts * CONTACT_B)
+                                           + mig_contacts * contact_b)
             rec[name] = d
         print(json.dumps(rec), flush=True)
         prev = owner_now
@@ -126,6 +125,7 @@ def main(argv=None) -> int:
              "bed_top_q99": z_top, "solid_fraction": phi, "cut_area_m2": area,
              "contacts_per_particle": 2.0 * pairs.shape[0] / x.shape[0],
              "halo_width_m": widths, "steps": step, "dt": dem.dt,
+             "history_floats_per_contact": int(dem.nlist.n_hist),
              "rebuilds": int(dem.nlist.builds)}
     own = owners(x, hi, (2, 1))
     for wname, w in widths.items():
