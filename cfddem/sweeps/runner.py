@@ -9,8 +9,8 @@ the task slots dask runs on that host, unless ``threads`` is given.
 
 Numba's on-disk cache (``__pycache__`` beside the kernels) is shared by the workers: numba
 writes each cache file to a temporary name and renames it into place, so two workers that
-compile the same kernel cold both end with a valid file (two workers starting on an empty
-cache: README, Sweeps).
+compile the same kernel cold both end with a valid file (checked with two workers on an empty
+cache: both compiled and saved, the next two loaded all kernels, results bitwise unchanged).
 
 Resume: a point whose folder holds ``result.json`` with status ``done`` and the same
 configuration hash is not run again. A point that raises is run once more (``retries``), then
@@ -185,7 +185,10 @@ def sweep(case, vary: dict | None = None, *, points: list[dict] | None = None,
         if scheduler:
             from distributed import Client
 
-            client = Client(scheduler)
+            try:
+                client = Client(scheduler, timeout="20s")
+            except (OSError, TimeoutError) as exc:
+                raise ConfigError(f"--scheduler {scheduler}: cannot connect ({exc})") from None
         else:
             n = workers or min(cores(), len(todo))
             if n < 1:
