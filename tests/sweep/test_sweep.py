@@ -72,6 +72,18 @@ def test_four_points_then_resume_runs_nothing(client, tmp_path):
                + [a for o in FAST for a in ("--set", o)]) == 0
     assert _stamps(out) == before
 
+    # the figure: one line per v0_over_ut, through the table's exact.e against e_c
+    fig = cfddem.plot_sweep(out, "exact.e")
+    assert (out / "exact.e.png").is_file()
+    lines = fig.axes[0].get_lines()
+    assert len(lines) == 2
+    for line, (_, g) in zip(lines, df.groupby("collision.v0_over_ut")):
+        g = g.sort_values("collision.e_c")
+        assert list(line.get_xdata()) == list(g["collision.e_c"])
+        assert list(line.get_ydata()) == list(g["exact.e"])
+    with pytest.raises(ConfigError, match="not a column"):
+        cfddem.plot_sweep(df, "exact.ee")
+
     # a lost result: only that point runs again
     victim = df["point"][2]
     (out / victim / "result.json").unlink()
