@@ -21,6 +21,7 @@ the futures and closes the cluster; the finished points are on disk and a re-run
 from __future__ import annotations
 
 import contextlib
+import io
 import logging
 import os
 import signal
@@ -41,6 +42,49 @@ def cores() -> int:
         return len(os.sched_getaffinity(0))
     except AttributeError:  # not Linux
         return os.cpu_count() or 1
+
+
+class _ThreadRoutedStream(io.TextIOBase):
+    """Stand-in for sys.stdout / sys.stderr that writes to the current thread's log file when
+    one is set (a point running in this thread) and to the original stream otherwise: a dask
+    worker with several task slots runs points side by side in threads of one process, where
+    ``contextlib.redirect_stdout`` (one global swap) would mix and then break their logs."""
+
+    def __init__(self, fallback):
+        self.fallback = fallback
+        self.local = threading.local()
+
+    def _target(self):
+        return getattr(self.local, "stream", None) or self.fallback
+
+    def write(self, text):
+        return self._target().write(text)
+
+    def flush(self):
+        self._target().flush()
+
+    def isatty(self):
+        return False
+
+
+_ROUTE_LOCK = threading.Lock()
+
+
+@contextlib.contextmanager
+def _log_to(stream):
+    """Send this thread's sys.stdout and sys.stderr writes to ``stream`` for the block."""
+    with _ROUTE_LOCK:
+        for name in ("stdout", "stderr"):
+            if not isinstance(getattr(sys, name), _ThreadRoutedStream):
+                setattr(sys, name, _ThreadRoutedStream(getattr(sys, name)))
+    routers = (sys.stdout, sys.stderr)
+    for r in routers:
+        r.local.stream = stream
+    try:
+        yield
+    finally:
+        for r in routers:
+            r.local.stream = None
 
 
 def run_point(case_dir: str, scene: str, config: dict, folder: str, threads) -> dict:
@@ -66,8 +110,7 @@ def run_point(case_dir: str, scene: str, config: dict, folder: str, threads) -> 
     tb.write_json(out / "config.resolved.json", config)
     t0 = time.perf_counter()
     status, error, summary = "done", None, None
-    with open(out / "log.txt", "a") as log, contextlib.redirect_stdout(log), \
-            contextlib.redirect_stderr(log):
+    with open(out / "log.txt", "a") as log, _log_to(log):
         try:
             module = importlib.import_module(SCENES[scene])
             summary = module.run(Path(case_dir), config, out)
@@ -98,8 +141,11 @@ def _local_cluster(n_workers: int, threads: int):
         signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
         with dask.config.set({"distributed.nanny.pre-spawn-environ": env}):
+            # no dashboard; the scheduler's own HTTP server (health, metrics) on a free port
+            # rather than 8787, which another cluster on the machine may hold
             return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
-                                dashboard_address=None, silence_logs=logging.ERROR)
+                                dashboard_address=None, silence_logs=logging.ERROR,
+                                scheduler_kwargs={"dashboard_address": ":0"})
     finally:
         if ignore:
             signal.signal(signal.SIGINT, handler)
