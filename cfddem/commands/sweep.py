@@ -4,6 +4,7 @@ case per point, on dask.distributed (cfddem.sweeps)."""
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 
 
 def add_arguments(p):
@@ -30,6 +31,8 @@ def add_arguments(p):
     p.add_argument("--hue", default=None, help="varied key for the plot's lines (default: second)")
     p.add_argument("--no-progress", dest="progress", action="store_false",
                    help="no progress bar")
+    p.add_argument("--dry-run", action="store_true",
+                   help="list the points (folder, done or to run, values) and stop")
 
 
 def main(args) -> int:
@@ -45,6 +48,8 @@ def main(args) -> int:
         vary[key] = values
     if not vary:
         raise ConfigError("--vary: at least one KEY=V1,V2,... is needed")
+    if args.dry_run:
+        return _dry_run(args, vary)
     try:
         df = sweep(args.case, vary, zip=args.zip, out=args.out, overrides=args.overrides,
                    scheduler=args.scheduler, workers=args.workers, threads=args.threads,
@@ -54,9 +59,7 @@ def main(args) -> int:
               "to resume", file=sys.stderr)
         return 130
     failed = df[df["status"] == "failed"] if len(df) else df
-    from pathlib import Path
-
-    out = Path(args.out) if args.out else Path(args.case) / "sweep"
+    out = Path(df.attrs["out"])
     print(f"cfddem sweep: {len(df) - len(failed)} of {len(df)} points done, {len(failed)} "
           f"failed; table {out / 'sweep.csv'}")
     for _, r in failed.iterrows():
@@ -65,3 +68,22 @@ def main(args) -> int:
         plot_sweep(df, args.plot, x=args.x, hue=args.hue, path=out / f"{args.plot}.png")
         print(f"cfddem sweep: figure {out / (args.plot + '.png')}")
     return 1 if len(failed) else 0
+
+
+def _dry_run(args, vary) -> int:
+    """Print each point's folder, whether a run would skip it, and its values."""
+    from ..sweeps.points import combine, resolve_points
+    from ..sweeps.table import read_result
+
+    case_dir, points = resolve_points(args.case, combine(vary, args.zip), args.overrides)
+    out = Path(args.out) if args.out else case_dir / "sweep"
+    n_done = 0
+    for p in points:
+        old = read_result(out / p.name)
+        same = bool(old) and old.get("hash") == p.hash
+        state = old["status"] if same and old.get("status") in ("done", "failed") else "to run"
+        n_done += state == "done"
+        print(f"{p.name}  {state:7s}  " + ", ".join(f"{k}={v!r}" for k, v in p.values.items()))
+    print(f"cfddem sweep: {len(points)} points in {out}, {n_done} done, "
+          f"{len(points) - n_done} to run")
+    return 0

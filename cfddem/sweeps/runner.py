@@ -198,7 +198,7 @@ def sweep(case, vary: dict | None = None, *, points: list[dict] | None = None,
     pandas.DataFrame
         One row per point in point order: the varied keys, ``status`` (done or failed),
         ``wall_s``, ``attempts``, ``error``, ``point`` (folder name) and the summary scalars.
-        ``df.attrs['vary']`` lists the varied keys.
+        ``df.attrs['vary']`` lists the varied keys, ``df.attrs['out']`` the sweep directory.
     """
     if (vary is None) == (points is None):
         raise ConfigError("sweep: give exactly one of vary={key: [values]} or points=[...]")

@@ -99,6 +99,7 @@ def write_table(out_dir: Path, results: list[dict], keys: list[str]) -> "pandas.
     df = df[lead + [c for c in df.columns if c not in lead]] if len(df) else df
     write_atomic(Path(out_dir) / TABLE, df.to_csv(index=False))
     df.attrs["vary"] = list(keys)
+    df.attrs["out"] = str(out_dir)
     return df
 
 
@@ -108,6 +109,7 @@ def read_table(out_dir: Path) -> "pandas.DataFrame":  # noqa: F821
 
     out_dir = Path(out_dir)
     df = pd.read_csv(out_dir / TABLE)
+    df.attrs["out"] = str(out_dir)
     try:
         df.attrs["vary"] = json.loads((out_dir / META).read_text())["vary"]
     except (OSError, ValueError, KeyError):

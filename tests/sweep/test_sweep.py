@@ -71,6 +71,10 @@ def test_four_points_then_resume_runs_nothing(client, tmp_path):
                 "--vary", "collision.v0_over_ut=0.2,1.0", "--out", str(out), "--no-progress"]
                + [a for o in FAST for a in ("--set", o)]) == 0
     assert _stamps(out) == before
+    assert cli(["sweep", str(CASE), "--vary", "collision.e_c=0.5,0.9,0.7",
+                "--vary", "collision.v0_over_ut=0.2,1.0", "--out", str(out), "--dry-run"]
+               + [a for o in FAST for a in ("--set", o)]) == 0
+    assert _stamps(out) == before and len(list(out.glob("*/"))) == 4  # listed, nothing run
 
     # the figure: one line per v0_over_ut, through the table's exact.e against e_c
     fig = cfddem.plot_sweep(out, "exact.e")
