@@ -141,3 +141,23 @@ def test_vary_parsing_and_refusals(tmp_path):
     assert cli(["sweep", str(CASE), "--vary", "collision.e_cc=0.5",
                 "--out", str(tmp_path / "x")]) == 2
     assert not (tmp_path / "x").exists()
+
+
+def test_bed_scene_points(client, tmp_path):
+    """The bed scene through the same engine: two inlet velocities of cases/bed_2d, 10 CFD
+    steps each; every summary scalar in the table is the one the scene wrote to summary.json.
+    bed.method = place: the lattice at rest, so no settled-bed file is read or written."""
+    bed = CASE.parent / "bed_2d"
+    out = tmp_path / "bed"
+    df = cfddem.sweep(bed, {"inlet.velocity": [0.8, 1.2]}, out=out, client=client,
+                      progress=False, overrides=["bed.method=place", "run.end_time=0.002", "run.progress=false",
+                                                 "output.snapshot=false", "output.vtk=false"])
+    assert df["status"].tolist() == ["done", "done"]
+    for _, row in df.iterrows():
+        summary = json.loads((out / row["point"] / "summary.json").read_text())
+        assert summary["status"] == "completed" and row["summary.status"] == "completed"
+        for key in ("final_dp_bed", "final_bed_height", "steps", "n_particles"):
+            assert row[key] == summary[key]
+        cfg = json.loads((out / row["point"] / "config.resolved.json").read_text())
+        assert cfg["inlet"]["velocity"] == row["inlet.velocity"]
+    assert df["final_dp_bed"][0] != df["final_dp_bed"][1]
