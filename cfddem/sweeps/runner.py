@@ -11,6 +11,10 @@ Numba's on-disk cache (``__pycache__`` beside the kernels) is shared by the work
 writes each cache file to a temporary name and renames it into place, so two workers that
 compile the same kernel cold both end with a valid file (checked with two workers on an empty
 cache: both compiled and saved, the next two loaded all kernels, results bitwise unchanged).
+What numba does not guard is two processes saving *different* signatures of one function at
+once: each picks the data file's name from the index it read (``IndexDataCacheFile.save``,
+numba 0.68), so they can pick the same name. On an empty cache the sweep therefore runs its
+first point alone and starts the others once it has finished.
 
 Resume: a point whose folder holds ``result.json`` with status ``done`` and the same
 configuration hash is not run again. A point that raises is run once more (``retries``), then
@@ -85,6 +89,16 @@ def _log_to(stream):
     finally:
         for r in routers:
             r.local.stream = None
+
+
+def numba_cache_cold() -> bool:
+    """True when no numba cache index of cfddem's kernels exists yet (a fresh checkout, or an
+    empty ``NUMBA_CACHE_DIR``)."""
+    import numba
+
+    root = Path(numba.config.CACHE_DIR) if numba.config.CACHE_DIR \
+        else Path(__file__).resolve().parents[1]
+    return not any(True for _ in root.rglob("*.nbi"))
 
 
 def run_point(case_dir: str, scene: str, config: dict, folder: str, threads) -> dict:
@@ -275,7 +289,12 @@ def _drive(client, case_dir, todo, out, keys, done_before, threads, retries, pro
         by_key[fut.key] = p
         return fut
 
-    futures = [submit(p) for p in todo]
+    # on an empty numba cache the first point runs alone: it compiles and saves the kernels,
+    # and the others load them instead of compiling side by side (numba picks a cache data
+    # file name from the index it read, so two processes saving different signatures of one
+    # function at once can collide)
+    rest = list(todo[1:]) if numba_cache_cold() else []
+    futures = [submit(p) for p in (todo[:1] if rest else todo)]
     n_total = len(done_before) + len(todo)
     bar = tqdm(total=n_total, initial=len(done_before), unit="point", disable=not progress,
                file=sys.stderr, dynamic_ncols=True)
@@ -288,6 +307,11 @@ def _drive(client, case_dir, todo, out, keys, done_before, threads, retries, pro
         for fut in ac:
             p = by_key.pop(fut.key)
             pending.discard(fut)
+            for q in rest:  # the cache is warm now
+                nf = submit(q)
+                pending.add(nf)
+                ac.add(nf)
+            rest = []
             try:
                 res = fut.result()
             except Exception as exc:  # the worker died (segfault, killed) or the task errored
