@@ -122,7 +122,7 @@ def run_point(case_dir: str, scene: str, config: dict, folder: str, threads) -> 
     out = Path(folder)
     out.mkdir(parents=True, exist_ok=True)
     tb.write_json(out / "config.resolved.json", config)
-    t0 = time.perf_counter()
+    t0, started = time.perf_counter(), time.time()
     status, error, summary = "done", None, None
     with open(out / "log.txt", "a") as log, _log_to(log):
         try:
@@ -133,7 +133,7 @@ def run_point(case_dir: str, scene: str, config: dict, folder: str, threads) -> 
             status, error = "failed", f"{type(exc).__name__}: {exc}"
     return {"status": status, "wall_s": time.perf_counter() - t0,
             "summary": tb._jsonable(summary), "error": error,
-            "threads": numba.get_num_threads()}
+            "threads": numba.get_num_threads(), "started": started, "ended": time.time()}
 
 
 def _local_cluster(n_workers: int, threads: int):

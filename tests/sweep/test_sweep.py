@@ -161,3 +161,15 @@ def test_bed_scene_points(client, tmp_path):
         cfg = json.loads((out / row["point"] / "config.resolved.json").read_text())
         assert cfg["inlet"]["velocity"] == row["inlet.velocity"]
     assert df["final_dp_bed"][0] != df["final_dp_bed"][1]
+
+
+def test_cold_cache_runs_the_first_point_alone(client, tmp_path, monkeypatch):
+    from cfddem.sweeps import runner
+
+    monkeypatch.setattr(runner, "numba_cache_cold", lambda: True)
+    out = tmp_path / "cold"
+    df = cfddem.sweep(CASE, {"collision.e_c": [0.4, 0.6, 0.8]}, out=out, overrides=FAST,
+                      client=client, progress=False)
+    rec = [json.loads((out / p / "result.json").read_text()) for p in df["point"]]
+    assert [r["status"] for r in rec] == ["done"] * 3
+    assert min(r["started"] for r in rec[1:]) >= rec[0]["ended"]
