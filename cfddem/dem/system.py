@@ -79,7 +79,7 @@ class DEMSystem:
         Overlap (from h_min) above this fraction of the smaller radius stops the run.
     threads : int or None
         Numba threads for the kernels. None (default): chosen from measured speed between one
-        thread and all of numba's threads, chunk by chunk (:mod:`cfddem.dem.threads`), so a
+        thread and numba's current thread count (numba.get_num_threads()), chunk by chunk (:mod:`cfddem.dem.threads`), so a
         loaded machine does not stall the run. Systems with fewer than
         ``PARALLEL_MIN_PARTICLES`` particles always run on one thread, because waking a
         second thread costs more than the work.
@@ -112,7 +112,7 @@ class DEMSystem:
         self.sort_every = int(sort_every)
         self.max_overlap = float(max_overlap)
         self.threads = 1 if state.n < self.PARALLEL_MIN_PARTICLES else threads
-        self.chooser = ThreadChooser(numba.config.NUMBA_NUM_THREADS) \
+        self.chooser = ThreadChooser(numba.get_num_threads()) \
             if self.threads is None else None
         self.nct = np.ascontiguousarray(model.law_tables(state.radius))
         self.dt_auto, self.dt_reason = auto_time_step(model, state.radius, state.mass, v_char,
