@@ -4,7 +4,8 @@ Derived columns use exactly the definitions of the isolated-pair theory
 (:mod:`cfddem.physics.pair_theory`): r_eff = R_i R_j / (R_i + R_j), m_eff = m_i m_j / (m_i +
 m_j) (a wall: R_i, m_i), St = m_eff |v_in| / (12 pi mu r_eff^2) (eq. 20 of Zhang, Noda & Horio
 2005 for identical spheres), e = -v_out / v_in for a passage that left the range after an
-approach (0 for a captured one), and the impact cosine |v_n| / |v_rel| at entry (1: head-on).
+approach (0 for a captured one; NaN for a release after a capture, whose entry velocity
+belongs to the captured passage), and the impact cosine |v_n| / |v_rel| at entry (1: head-on).
 """
 
 from __future__ import annotations
@@ -31,7 +32,7 @@ from ..dem.layout import (
     OUTCOME_CAPTURED,
     OUTCOME_ESCAPED,
     OUTCOME_NAMES,
-    OUTCOME_RELEASED,
+
 )
 
 COLUMNS = ["id_i", "id_j", "wall", "t_in", "t_out", "v_in", "v_t_in", "v_out", "h_low",
@@ -68,7 +69,7 @@ def events_frame(events: np.ndarray, radius_by_id: np.ndarray, mass_by_id: np.nd
         v_in, v_out, vt = ev[:, E_V_IN], ev[:, E_V_OUT], ev[:, E_VT_IN]
         st = m_eff * np.abs(v_in) / (12.0 * math.pi * mu * r_eff ** 2)
         outcome = ev[:, E_OUTCOME].astype(np.int64)
-        left = np.isin(outcome, (OUTCOME_ESCAPED, OUTCOME_RELEASED)) & (v_in < 0.0)
+        left = (outcome == OUTCOME_ESCAPED) & (v_in < 0.0)
         e = np.where(left, -v_out / v_in, np.where(outcome == OUTCOME_CAPTURED, 0.0, np.nan))
         impact = np.abs(v_in) / np.hypot(v_in, vt)
     names = np.array([OUTCOME_NAMES.get(k, "unknown") for k in range(max(OUTCOME_NAMES) + 1)])
@@ -81,10 +82,15 @@ def events_frame(events: np.ndarray, radius_by_id: np.ndarray, mass_by_id: np.nd
         "m_eff": m_eff, "st": st, "e": e, "impact_cos": impact})
 
 
-def clean(frame: pd.DataFrame, min_impact_cos: float = 0.9, walls: bool = False) -> pd.DataFrame:
+def clean(frame: pd.DataFrame, min_impact_cos: float = 0.98, walls: bool = False) -> pd.DataFrame:
     """Events the isolated-pair theory describes: approached (v_in < 0), no third body in range
     during the passage, near head-on (impact cosine >= ``min_impact_cos``), closed (escaped or
-    captured), particle pairs only unless ``walls``."""
+    captured), particle pairs only unless ``walls``.
+
+    The default cosine 0.98 follows from the dilute granular gas (validation/agglomeration):
+    the law damps only normal motion, so an oblique pair turns tangential into normal motion
+    and escapes with a higher e than the head-on theory; at St 1.8-3.2 the median excess was
+    +0.120 for cosines 0.90-0.95, +0.045 for 0.95-0.98 and +0.007 for 0.98-1."""
     keep = (frame["v_in"] < 0.0) & (frame["third"] == 0) \
         & (frame["impact_cos"] >= min_impact_cos) \
         & frame["outcome"].isin(["escaped", "captured"])

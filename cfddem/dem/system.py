@@ -253,7 +253,7 @@ class DEMSystem:
                 self.gravity[0], self.gravity[1], self.gravity[2], self.tmask, self.rmask, dt,
                 self.lo, self.hi, self._x_ref, half_skin2, self.max_overlap, self.flags,
                 self.fvals, float(self.step), self.rec_p, self.ebuf, self.ecount,
-                self._event_room())
+                self._event_room(), numba.get_num_threads() == 1)
             done += k
             self.step += k
             self.time = self.step * dt  # not a running sum: the same whatever the chunks
