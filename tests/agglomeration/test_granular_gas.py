@@ -164,14 +164,19 @@ def test_small_constant_e_gas_follows_haff():
     """phi = 5 % (g0 = 1.14), N = 300, e = 0.7, run to one predicted Haff time. The fitted
     tau's relative error is about 1/sqrt(collisions) (the per-collision loss v_n^2 (1 - e^2)
     of a flux-weighted gas has a coefficient of variation 1): 3 such errors allowed. The
-    collision count is a Poisson-like count: 4 sqrt(expected) allowed."""
+    collision count is a Poisson-like count: 4 sqrt(expected) allowed. Measured: tau
+    +1.6 % (8.8 % allowed; without the wall correction of granular_common it would be
+    -10.9 %), collisions 1165 against 1232 (-1.9 sqrt(expected))."""
     run = hc.run_haff(300, seed=5, e=0.7, phi=0.05, t_end_tau=1.0, samples=30,
                       log=lambda *a: None)
     stats = hc.collision_stats(run, 0.7)
     n_col, expected = stats["collisions"], stats["expected"]
+    # the record's losses sum v_in^2 - v_out^2 against the drop of the kinetic energy:
+    # measured 0.9 % short here (0.03-0.27 % in the N = 600 validation runs)
+    assert stats["energy_budget"] == pytest.approx(1.0, abs=0.02)
     assert abs(n_col - expected) <= 4.0 * math.sqrt(expected)
     th = run["theory"]
     assert th.g == pytest.approx(gc.g0_carnahan_starling(th.phi))
-    tau_pred = th.haff_tau(hc.SIGMA0, stats["e_eff"])
+    tau_pred = th.haff_tau(hc.SIGMA0, stats["e_contact"])
     tau_fit = hc.fit_tau(run["times"], run["temps"])
     assert abs(tau_fit / tau_pred - 1.0) <= 3.0 / math.sqrt(n_col)

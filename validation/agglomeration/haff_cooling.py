@@ -1,7 +1,7 @@
 """Homogeneous cooling of a dilute granular gas: Haff's law with constant e, and the cooling
 the near-contact law gives instead.
 
-usage: python validation/agglomeration/haff_cooling.py [--seeds 3] [--n 600] [--out DIR]
+usage: python validation/agglomeration/haff_cooling.py [--seeds 6] [--n 600] [--out DIR]
 
 Part A (constant e, judged). The gas of granular_common.py (FCC 50 um, phi = 1 %, closed
 elastic frictionless box, no gravity, no gas) with dry linear spring-dashpot contacts of
@@ -16,17 +16,18 @@ seed's tau is fitted (least squares in ln T, T0 fixed at its exact initial value
 t <= ``T_END`` tau_pred. Pass: the prediction inside the 95 % Student-t interval of the seeds'
 mean tau (the measured spread) around the prediction with the DEM's own restitution,
 measured from the collisions themselves (the prediction with the prescribed e is reported
-beside it: the linear dashpot at the automatic dt gives e about 1 % above the prescribed one,
-validation/dem/README.md, i.e. 1 - e^2 about 2.5 % low). For that the contacts carry a zero-force
+beside it). For that the contacts carry a zero-force
 near-contact record (law ``none``, h0 = 0.02 R): every collision is an event with its normal
-velocities in and out, which gives the measured collision rate against omega(t) and the
-measured effective restitution (1 - e_eff^2) = sum v_in^2 (1 - e^2) / sum v_in^2 against the
-prescribed e.
+velocities in and out, which gives the measured collision rate against omega(t), the
+measured restitution at contact (1 - e_c^2) = sum (v_in^2 - v_out^2) / sum v_in^2 (normal
+speeds carried from h0 to contact, ``collision_stats``) against the prescribed e, the
+collision-weighted <v_n^2> against the Maxwellian 4 sigma^2, and the energy budget.
 
 Part B (near-contact law, reported against two predictions, no pass criterion: the
 predictions are approximations whose error is the finding). The near-contact gas of
 granular_gas.py (Case 1, e_c = 1: all dissipation is lubrication; its saved run is reused).
-Each passage through h0 (D = 2R + h0 = 3R between centres) removes energy; with the
+Each passage through h0 (D = 2R + h0 = 3R between centres) removes energy (the number of
+passages is checked against int N omega_D(t) / 2 dt with the measured T(t)); with the
 flux-weighted Maxwellian passage distribution at the current T (granular_common):
 
     d sigma^2/dt = -(2 / (3 n m)) Gamma_D <dE>,  Gamma_D = 2 sqrt(pi) n^2 g(D) D^2 sigma f_w
@@ -129,21 +130,45 @@ def fit_tau(times: np.ndarray, temps: np.ndarray) -> float:
 
 def collision_stats(run: dict, e: float) -> dict:
     """Collisions of the record: measured count against int N omega(t) / 2 dt with the
-    measured T(t), and the measured effective restitution."""
+    measured T(t); the DEM's restitution at contact; the collision-weighted <v_n^2> against
+    the Maxwellian 4 sigma^2; and the energy budget (record losses against the drop of the
+    kinetic energy).
+
+    The record measures v_n on entering and leaving the gap h0 = ``H0_RECORD`` R, i.e. at
+    D_rec = 2R + h0, not at contact D_c = 2R. Outside contact the relative motion is
+    straight and frictionless, so |g| and the angular momentum D v_t are kept:
+    v_n(D_c)^2 = v_n(D_rec)^2 - v_t(D_rec)^2 ((D_rec/D_c)^2 - 1), the same on the way out
+    (v_t is unchanged by a frictionless contact). Without this the oblique collisions bias
+    e upwards (about 2 % in 1 - e^2 at h0 = 0.02 R); the loss v_in^2 - v_out^2 is the same at
+    both radii."""
     n = run["theory"].n
     fr = events_frame(run["events"], np.full(n, RADIUS), np.full(n, mass()), 1.0)
     col = fr[(fr["wall"] < 0) & fr["touched"] & (fr["v_in"] < 0) & (fr["outcome"] == "escaped")]
     th = run["theory"]
     sig = np.sqrt(run["temps"])
     rate = 0.5 * n * np.array([th.omega(s) for s in sig])
-    t_last = col["t_out"].max() if len(col) else run["times"][-1]
+    t_last = float(col["t_out"].max()) if len(col) else float(run["times"][-1])
     expected = float(np.trapezoid(rate, run["times"]))
-    vin2 = col["v_in"].to_numpy() ** 2
-    loss = float(np.sum(vin2 * (1.0 - col["e"].to_numpy() ** 2)) / np.sum(vin2))
+    vin2, vout2 = col["v_in"].to_numpy() ** 2, col["v_out"].to_numpy() ** 2
+    stretch = ((2.0 + H0_RECORD) / 2.0) ** 2 - 1.0
+    vt2 = col["v_t_in"].to_numpy() ** 2 * stretch
+    vin2_c, vout2_c = vin2 - vt2, np.maximum(vout2 - vt2, 0.0)
+    loss_c = float(np.sum(vin2_c - vout2_c) / np.sum(vin2_c))
+    loss_rec = float(np.sum(vin2 - vout2) / np.sum(vin2))
+    s2_in = np.interp(col["t_in"].to_numpy(), run["times"], run["temps"])
+    w = vin2_c / (4.0 * s2_in)
+    m = mass()
+    # every closed collision ended before the last sample; open ones (a few) are missing
+    ke_drop = 1.5 * n * m * (run["temps"][0] - run["temps"][-1])
     return {"collisions": int(len(col)), "expected": expected,
-            "ratio": len(col) / expected, "one_minus_e2_measured": loss,
-            "one_minus_e2_prescribed": 1.0 - e * e, "e_eff": math.sqrt(1.0 - loss),
-            "e_median": float(np.median(col["e"])), "t_last_event": float(t_last)}
+            "ratio": len(col) / expected, "one_minus_e2_contact": loss_c,
+            "one_minus_e2_at_record_radius": loss_rec,
+            "one_minus_e2_prescribed": 1.0 - e * e, "e_contact": math.sqrt(1.0 - loss_c),
+            "e_median_at_record_radius": float(np.median(col["e"])),
+            "vn2_over_4sigma2": float(np.mean(w)),
+            "vn2_over_4sigma2_se": float(np.std(w) / math.sqrt(w.size)),
+            "energy_budget": float(0.25 * m * np.sum(vin2 - vout2) / ke_drop),
+            "t_last_event": t_last}
 
 
 # ----------------------------------------------------------------- part B: near contact
@@ -213,7 +238,11 @@ def nc_predictions(nc_run: dict, log=print) -> dict:
     one_minus_e2 = rate0 / rate0_e0
     a_coef = -rate0 / s0 ** 1.5
     tau_eff = 2.0 / (a_coef * math.sqrt(s0))
-    return {"times": times, "pred_head_on": sol_i.y[0], "pred_oblique": sol_ii.y[0],
+    # passages expected: int N/2 omega_D(sigma(t)) dt with the measured T(t)
+    rate = 0.5 * th.n * np.array([th.omega(x) for x in np.sqrt(nc_run["temps"])])
+    expected = np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1])
+                                                 * np.diff(times))])
+    return {"times": times, "pred_head_on": sol_i.y[0], "passages_expected": expected, "pred_oblique": sol_ii.y[0],
             "haff_eff": haff(times, s0, tau_eff), "e_eff0": math.sqrt(1.0 - one_minus_e2),
             "tau_eff": tau_eff, "passage_theory": {"D": th.dist, "g": th.g,
                                                     "f_wall": th.f_wall,
@@ -231,7 +260,9 @@ def captured_history(nc_run: dict) -> dict:
     rel = np.sort(fr.loc[fr["outcome"] == "released", "t_out"].to_numpy())
     t = nc_run["times"]
     held = np.searchsorted(cap, t, side="right") - np.searchsorted(rel, t, side="right")
-    passages = np.searchsorted(np.sort(fr["t_in"].to_numpy()), t, side="right")
+    # one row per passage: a released row repeats the entry of its captured row
+    entries = np.sort(fr.loc[fr["outcome"] != "released", "t_in"].to_numpy())
+    passages = np.searchsorted(entries, t, side="right")
     return {"held": held, "captured_total": int(cap.size), "released_total": int(rel.size),
             "passages": passages}
 
@@ -239,7 +270,7 @@ def captured_history(nc_run: dict) -> dict:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=600)
-    ap.add_argument("--seeds", type=int, default=3)
+    ap.add_argument("--seeds", type=int, default=6)
     ap.add_argument("--e", type=float, default=E_CONST)
     ap.add_argument("--t-end", type=float, default=T_END, help="in predicted Haff times")
     ap.add_argument("--out", default=str(HERE / "out"))
@@ -265,7 +296,7 @@ def main(argv=None) -> int:
     sem = float(np.std(taus, ddof=1) / math.sqrt(k)) if k > 1 else math.nan
     half = float(student_t.ppf(0.975, k - 1) * sem) if k > 1 else math.nan
     # the DEM's restitution: (1 - e^2) measured per collision, its mean over the seeds
-    loss_meas = np.array([s["one_minus_e2_measured"] for s in stats])
+    loss_meas = np.array([s["one_minus_e2_contact"] for s in stats])
     e_meas = math.sqrt(1.0 - float(loss_meas.mean()))
     tau_pred_meas = th.haff_tau(SIGMA0, e_meas)
     n_col = np.array([s["collisions"] for s in stats])
@@ -319,7 +350,8 @@ def main(argv=None) -> int:
                 "T_pred_oblique": float(pred["pred_oblique"][i] / temps[0]),
                 "T_haff_eff": float(pred["haff_eff"][i] / temps[0]),
                 "captured_pairs_held": int(hist["held"][i]),
-                "passages_so_far": int(hist["passages"][i])} for i in sel],
+                "passages_so_far": int(hist["passages"][i]),
+                "passages_expected": float(pred["passages_expected"][i])} for i in sel],
         "captured_total": hist["captured_total"], "released_total": hist["released_total"]}
     for row in part_b["at"]:
         print("(B)", row)
@@ -367,6 +399,8 @@ def figure(runs, tau_pred, nc_run, pred, hist, path):
     ax[2].set_ylabel("pairs")
     ax2 = ax[2].twinx()
     ax2.plot(t, hist["passages"], "0.5", lw=1, label="passages so far")
+    ax2.plot(t, pred["passages_expected"], "k:", lw=1,
+             label="kinetic theory, D = 3R, measured T(t)")
     ax2.set_ylabel("passages")
     ax[2].set_title("captured pairs (record)")
     ax[2].legend(fontsize=7, loc="upper left")
