@@ -23,13 +23,14 @@ Checks (each pass/fail in granular_gas.json):
     (0.387 against 0.194 at St 2.5), because the tangential motion, which the law does not
     damp, turns into normal separation. The head-on curve e(St) (``restitution_curve``) is
     reported beside it with the same statistic, per bin and by impact cosine.
-(b) capture (pass: the predicted fraction inside the Wilson 95 % interval). Captured in the record means still inside h0 ``capture_time`` after entry; an
-    escaping passage just above St_e* takes longer than that (its exit speed -> 0), so the
-    record's threshold is St_rec > St_e*, the St whose isolated-pair passage lasts exactly
-    capture_time (``passage_time``). (b1) Measured capture fraction of the clean passages
-    against the fraction the pair theory predicts for their measured (St, cos) (the
-    measured impact distribution; judged), and against the head-on rule St < St_rec and
-    St < St_e* (reported). (b2) The closed form for a Maxwellian gas: the fraction of passage entries
+(b) capture (pass: the predicted fraction inside the Wilson 95 % interval). Captured in
+    the record means still inside h0 ``capture_time`` after entry; an escaping passage just
+    above St_e* takes longer than that (its exit speed -> 0), so the record's threshold is
+    St_rec > St_e*, the St whose isolated-pair passage lasts exactly capture_time
+    (``passage_time``). (b1) Measured capture fraction of the clean passages against the
+    fraction the pair theory predicts for their measured (St, cos) (the measured impact
+    distribution; judged), and against the head-on rule St < St_rec and St < St_e*
+    (reported). (b2) The closed form for a Maxwellian gas: the fraction of passage entries
     with v_n < v with the flux-weighted distribution at the measured T(t) (granular_common
     docstring) against the entries of the early window (T > ``EARLY_T`` T0), all entries and
     the near-head-on ones (cos >= 0.9), Wilson 95 %; the closed form itself against a Monte
@@ -74,7 +75,11 @@ from granular_common import (  # noqa: E402
 
 from cfddem.agglomeration.compare import log_bins, wilson_interval  # noqa: E402
 from cfddem.agglomeration.passages import clean, events_frame  # noqa: E402
-from cfddem.agglomeration.theory import PairSetting, critical_stokes, restitution_curve  # noqa: E402
+from cfddem.agglomeration.theory import (  # noqa: E402
+    PairSetting,
+    critical_stokes,
+    restitution_curve,
+)
 from cfddem.dem import NearContact  # noqa: E402
 from cfddem.dem.layout import E_I, E_J, E_T_IN, N_EVENT  # noqa: E402
 from cfddem.physics.pair_theory import velocity_along  # noqa: E402

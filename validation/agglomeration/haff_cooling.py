@@ -80,7 +80,7 @@ from granular_gas import (  # noqa: E402
 )
 
 from cfddem.agglomeration.passages import events_frame  # noqa: E402
-from cfddem.agglomeration.theory import critical_stokes, restitution_curve  # noqa: E402
+from cfddem.agglomeration.theory import restitution_curve  # noqa: E402
 from cfddem.dem import NearContact  # noqa: E402
 from cfddem.dem.layout import N_EVENT  # noqa: E402
 
@@ -242,7 +242,8 @@ def nc_predictions(nc_run: dict, log=print) -> dict:
     rate = 0.5 * th.n * np.array([th.omega(x) for x in np.sqrt(nc_run["temps"])])
     expected = np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1])
                                                  * np.diff(times))])
-    return {"times": times, "pred_head_on": sol_i.y[0], "passages_expected": expected, "pred_oblique": sol_ii.y[0],
+    return {"times": times, "pred_head_on": sol_i.y[0], "passages_expected": expected,
+            "pred_oblique": sol_ii.y[0],
             "haff_eff": haff(times, s0, tau_eff), "e_eff0": math.sqrt(1.0 - one_minus_e2),
             "tau_eff": tau_eff, "passage_theory": {"D": th.dist, "g": th.g,
                                                     "f_wall": th.f_wall,
