@@ -1,7 +1,7 @@
 """Dilute granular gas with the near-contact law: its passages against the isolated-pair
 theory and its capture fraction against the impact-velocity distribution.
 
-usage: python validation/agglomeration/granular_gas.py [--n 1000] [--out DIR]
+usage: python validation/agglomeration/granular_gas.py [--n 2000] [--t-end 10] [--out DIR]
 
 The gas (granular_common.py): FCC d = 50 um in air, phi = 1 %, no gravity, no drag, Case 1 of
 Zhang, Noda & Horio (2005): k1 lubrication, h_min = 0.1 R, h0 = R, elastic contact e_c = 1
@@ -506,10 +506,10 @@ def _json(obj):
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--n", type=int, default=1000)
+    ap.add_argument("--n", type=int, default=2000)
     ap.add_argument("--phi", type=float, default=0.01)
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--t-end", type=float, default=12.0, help="in initial mean free times")
+    ap.add_argument("--t-end", type=float, default=10.0, help="in initial mean free times")
     ap.add_argument("--capture-time", type=float, default=0.03, help="s")
     ap.add_argument("--out", default=str(HERE / "out"))
     ap.add_argument("--reuse", action="store_true",
