@@ -134,6 +134,8 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, default=None)
     ap.add_argument("--run-dir", type=Path, default=None, help="the case's run folder")
     ap.add_argument("--control", type=Path, default=None, help="the control's run folder")
+    ap.add_argument("--no-control", action="store_true",
+                    help="skip the control run (and the agglomerate comparison)")
     ap.add_argument("--set", dest="overrides", action="append", default=[])
     args = ap.parse_args(argv)
     out = args.out or HERE / "out" / args.case.name
@@ -141,9 +143,11 @@ def main(argv=None) -> int:
     run_dir = args.run_dir or out / "run"
     control_dir = args.control or out / "control"
     ensure_run(args.case, run_dir, args.overrides)
-    ensure_run(args.case, control_dir, args.overrides + CONTROL)
+    if not args.no_control:
+        ensure_run(args.case, control_dir, args.overrides + CONTROL
+                   + [f"bed.file={(out / 'control_bed.npz').resolve()}"])
     cfg, ph, frame, aggl = load(run_dir)
-    _, _, _, aggl_control = load(control_dir)
+    aggl_control = None if args.no_control else load(control_dir)[3]
     setting = build.pair_setting(cfg, ph)
     crit = critical_stokes(setting)
     pairs = frame[(frame["wall"] < 0) & (frame["v_in"] < 0)
@@ -156,7 +160,8 @@ def main(argv=None) -> int:
     fit = fit_escape_stokes(ev)
     e_figure(out / "e_vs_st.png", ev, setting, rows)
     capture_figure(out / "capture_vs_st.png", cap, touch, crit, fit)
-    agglomerate_figure(out / "agglomerates.png", aggl, aggl_control)
+    if aggl_control is not None:
+        agglomerate_figure(out / "agglomerates.png", aggl, aggl_control)
     theory = with_theory(pairs, setting)
     by_phi = prediction_table(theory, "phi", PHI_BINS)
     third = theory.assign(third_bodies=np.minimum(theory["third"], 3))
@@ -180,9 +185,10 @@ def main(argv=None) -> int:
         "no_contact_bins": touch.to_dict(orient="records"),
         "by_solids_fraction": by_phi.astype({"phi_bin": str}).to_dict(orient="records"),
         "by_third_bodies": by_third.to_dict(orient="records"),
-        "agglomerated_fraction_final": {"bed": float(aggl["fraction_agglomerated"].iloc[-1]),
-                                        "control": float(
-                                            aggl_control["fraction_agglomerated"].iloc[-1])},
+        "agglomerated_fraction_final": {
+            "bed": float(aggl["fraction_agglomerated"].iloc[-1]),
+            "control": None if aggl_control is None else
+            float(aggl_control["fraction_agglomerated"].iloc[-1])},
         "checks": checks}
     (out / "results.json").write_text(json.dumps(results, indent=2, default=float) + "\n")
     print(json.dumps({"theory": crit, "clean": len(ev), "checks": checks}, indent=2,

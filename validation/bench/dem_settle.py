@@ -60,12 +60,13 @@ def main(argv=None) -> int:
     ap.add_argument("ny", type=int)
     ap.add_argument("nz", type=int)
     ap.add_argument("steps", type=int)
-    ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--threads", type=int, default=1,
+                    help="numba threads; 0: the DEM's automatic choice between 1 and all")
     ap.add_argument("--near-contact", action="store_true")
     args = ap.parse_args(argv)
-    numba.set_num_threads(args.threads)
+    numba.set_num_threads(args.threads or numba.config.NUMBA_NUM_THREADS)
     settle_system(2, 2, 2, args.near_contact).advance(5)  # compile (or load cache): excluded
-    dem = settle_system(args.nx, args.ny, args.nz, args.near_contact, args.threads)
+    dem = settle_system(args.nx, args.ny, args.nz, args.near_contact, args.threads or None)
     t0, c0 = time.perf_counter(), time.process_time()
     dem.advance(args.steps)
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
