@@ -8,7 +8,7 @@ ALGORITHMS = ("simple", "simplec")
 TIME_SCHEMES = ("euler", "bdf2")
 CONVECTION_SCHEMES = ("upwind", "vanleer")
 PRESSURE_SOLVERS = ("auto", "direct", "amg")
-MOMENTUM_SOLVERS = ("direct", "bicgstab")
+MOMENTUM_SOLVERS = ("gauss_seidel", "bicgstab", "direct")
 
 # Measured crossover (validation/cfd/pressure_scaling.py, see validation/cfd/README.md): splu
 # (factorised for every new matrix) against AMG-CG with the hierarchy built once per 50 solves
@@ -71,19 +71,27 @@ class SolverOptions:
         ``"direct"`` (scipy splu), ``"amg"`` (pyamg smoothed-aggregation preconditioned CG)
         or ``"auto"`` (direct up to ``DIRECT_PRESSURE_MAX_CELLS`` cells, else amg).
     pressure_rtol : float
-        Relative tolerance of the AMG-CG pressure-correction solve, -.
-    amg_rebuild_every : int
-        Rebuild the AMG hierarchy after this many solves ...
-    amg_rebuild_tol : float
-        ... or as soon as a diagonal coefficient of the pressure-correction matrix differs
-        by more than this fraction from the matrix the hierarchy was built on (eps or a_P
-        changed); otherwise the old hierarchy preconditions the new matrix.
+        Relative tolerance of the AMG pressure-correction solve inside the SIMPLE
+        iterations, - (the outer iterations converge the pressure; the step's last
+        projection is solved to ``mass_tol`` whatever this is). 0.05 is OpenFOAM's usual
+        ``relTol`` for GAMG.
+    pressure_refresh_tol : float
+        The pressure-correction matrix (with the d of its velocity correction, its LU
+        factors or AMG hierarchy) is kept over SIMPLE iterations and time steps until a face
+        coefficient eps_f A_f d_f has moved by more than this fraction from it, -; 0 rebuilds
+        it whenever d changes (the textbook loop).
+    pressure_refresh_every : int
+        ... and at the latest after this many pressure solves.
     momentum_solver : str
-        ``"bicgstab"`` (Jacobi-preconditioned BiCGStab on the correction; faster than
-        ``"direct"`` (splu) already at 64 x 64 in our measurements) or ``"direct"``.
+        ``"gauss_seidel"`` (symmetric Gauss-Seidel sweeps on the stencil rows: the upwind
+        momentum matrix with deferred correction is diagonally dominant), ``"bicgstab"``
+        (Jacobi-preconditioned BiCGStab on the correction) or ``"direct"`` (splu).
     momentum_rtol : float
         Tolerance of the iterative momentum solve relative to the current residual of the
-        momentum equation (not to its right-hand side), -.
+        momentum equation (not to its right-hand side), -; 0.1 as OpenFOAM's usual
+        ``relTol`` of U.
+    momentum_max_sweeps : int
+        At most this many symmetric Gauss-Seidel sweeps per momentum solve.
     divergence_limit : float
         A normalised residual above this, a velocity above this many times the velocity
         scale, or any non-finite value stops the run with
@@ -99,11 +107,12 @@ class SolverOptions:
     tol: float = 1e-6
     mass_tol: float = 1e-8
     pressure_solver: str = "auto"
-    pressure_rtol: float = 1e-8
-    amg_rebuild_every: int = 50
-    amg_rebuild_tol: float = 0.2
-    momentum_solver: str = "bicgstab"
-    momentum_rtol: float = 1e-3
+    pressure_rtol: float = 0.05
+    pressure_refresh_tol: float = 0.2
+    pressure_refresh_every: int = 200
+    momentum_solver: str = "gauss_seidel"
+    momentum_rtol: float = 0.1
+    momentum_max_sweeps: int = 20
     divergence_limit: float = 1e4
 
     def __post_init__(self):
@@ -117,5 +126,9 @@ class SolverOptions:
         for name in ("alpha_u", "alpha_p"):
             if not 0.0 < getattr(self, name) <= 1.0:
                 raise ValueError(f"SolverOptions.{name} must be in (0, 1]")
-        if self.max_iter < 1:
-            raise ValueError("SolverOptions.max_iter must be >= 1")
+        for name in ("max_iter", "pressure_refresh_every", "momentum_max_sweeps"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"SolverOptions.{name} must be >= 1")
+        for name in ("pressure_rtol", "pressure_refresh_tol", "momentum_rtol"):
+            if not getattr(self, name) >= 0.0:
+                raise ValueError(f"SolverOptions.{name} must be >= 0")

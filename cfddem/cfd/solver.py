@@ -9,10 +9,24 @@ import numpy as np
 
 from .boundary import INLET, OUTLET, Boundaries
 from .grid import Grid
-from .linear import PressureSolver, StencilMatrix, solve_momentum
+from .linear import (
+    PressureSolver,
+    StencilMatrix,
+    field_extent,
+    sgs_solve,
+    solve_momentum,
+    stencil_residual,
+)
 from .momentum import SCHEME_IDS, assemble_momentum
 from .options import DIRECT_PRESSURE_MAX_CELLS, Fluid, SolverOptions
-from .pressure import correct_velocities, correction_rows, face_eps, imbalance
+from .pressure import (
+    correct_velocities_kernel,
+    correction_matrix_kernel,
+    face_coefficients_kernel,
+    face_eps,
+    imbalance_kernel,
+    max_relative_change,
+)
 
 
 class DivergenceError(RuntimeError):
@@ -112,19 +126,27 @@ class GasSolver:
         psolver = o.pressure_solver
         if psolver == "auto":
             psolver = "direct" if grid.n_cells <= DIRECT_PRESSURE_MAX_CELLS else "amg"
-        self.pressure_solver = PressureSolver(psolver, o.pressure_rtol, o.amg_rebuild_every,
-                                              o.amg_rebuild_tol)
+        self.pressure_solver = PressureSolver(psolver, o.pressure_rtol,
+                                              o.pressure_refresh_every, o.pressure_refresh_tol)
         self.momentum_solver = o.momentum_solver
         self._zu = np.zeros((nx + 1, ny))
         self._zv = np.zeros((nx, ny + 1))
         self._work_u = self._work(nx + 1, ny)
         self._work_v = self._work(ny + 1, nx)
+        # d of the latest momentum assembly and the face coefficients eps_f A_f d_f (current,
+        # and those of the kept pressure matrix); see _pressure_matrix
+        self._du, self._dv = np.zeros((nx + 1, ny)), np.zeros((nx, ny + 1))
+        self._coef = (np.zeros((nx + 1, ny)), np.zeros((nx, ny + 1)),
+                      np.zeros((nx + 1, ny)), np.zeros((nx, ny + 1)))
+        self._div = np.zeros((nx, ny))
+        self._p_uses = o.pressure_refresh_every   # no matrix yet: the first solve builds one
+        self.n_pressure_refresh = 0
         self._exchange = (self._zu, self._zu, self._zv, self._zv)  # last step's beta, src
 
     @staticmethod
     def _work(n1, n2):
         n = n1 * n2
-        return (np.empty((n, 5)), np.empty(n), np.empty(n), np.empty(n))
+        return (np.empty((n, 5)), np.empty(n), np.empty(n), np.empty(n), np.empty(n))
 
     def _field(self, a, name, shape=None):
         shape = shape or (self.grid.nx, self.grid.ny)
@@ -259,125 +281,199 @@ class GasSolver:
         src_u = self._zu if src_u is None else self._field(src_u, "src_u", shp_u)
         src_v = self._zv if src_v is None else self._field(src_v, "src_v", shp_v)
         t_new = self.t if steady else self.t + dt
-        rho = f.rho
         normal = self.bcs.normal_values(g, t_new)
         tang = self.bcs.tangential_values(g)
         pout = self.bcs.outlet_pressures(g)
-        codes = self.bcs.codes
-        for side, sl in (("west", 0), ("east", -1)):
-            if codes[0 if sl == 0 else 1] != OUTLET and not self._per:
-                self.u[sl] = normal[side]
-        for side, sl in (("south", 0), ("north", -1)):
-            if codes[2 if sl == 0 else 3] != OUTLET:
-                self.v[:, sl] = normal[side]
+        self._impose_normal(normal)
         u_old, v_old = self.u.copy(), self.v.copy()
         # transient terms enter the kernel as a_tr = rho e_tr V / dt, b = a_tr q_tr
         e_tr, u_tr, v_tr, deps_dt = self._time_terms(dt, steady, eps_new, eps_old, u_old, v_old)
-        eps_old_t = np.ascontiguousarray(e_tr.T)
-        eps_new_t = np.ascontiguousarray(eps_new.T)
-        beta_vt = np.ascontiguousarray(beta_v.T)
-        src_vt = np.ascontiguousarray(src_v.T)
-        v_old_t = np.ascontiguousarray(v_tr.T)
         eu, ev = face_eps(eps_new, self._per)
-        # velocity scale of residuals and of the divergence check: boundary speeds, the old
-        # field, the free-fall speed sqrt(a L) of the body forces (gravity, sources) and the
-        # displacement speed max(|d(eps)/dt| / eps) max(dx, dy) of the particles' motion (the
-        # gas speed through one face that carries a cell's change of gas volume; without it a
-        # gas at rest, eps changing and no other driver was measured against the 1e-30 floor
-        # and "diverged" at 1e30)
-        length = max(g.lx, g.ly)
-        accel = math.hypot(*f.gravity) + max(np.max(np.abs(src_u)), np.max(np.abs(src_v))) / rho
-        dilation = float(np.max(np.abs(deps_dt) / eps_new)) * max(g.dx, g.dy)
-        uscale = max(self.bcs.velocity_scale(g, t_new), float(np.max(np.abs(u_old))),
-                     float(np.max(np.abs(v_old))), math.sqrt(accel * length), dilation, 1e-30)
+        uscale = self._velocity_scale(t_new, u_old, v_old, src_u, src_v, deps_dt, eps_new)
         ref = self.reference_flux(eps_new, t_new, uscale)
-        scheme = SCHEME_IDS[o.convection]
-        simplec = o.algorithm == "simplec"
-        pin = not self.bcs.has_outlet
-        mu = f.mu
-        gx, gy = f.gravity
+        # the u system in frame a = x; the v system in frame a = y (every array transposed)
+        args_u = (u_tr, eps_new, e_tr, self._bc_u, normal["west"], normal["east"],
+                  tang["south"], tang["north"], pout[0], pout[1], g.dx, g.dy, g.depth,
+                  f.rho, f.mu, inv_dt, o.alpha_u, f.gravity[0], beta_u, src_u)
+        args_v = (np.ascontiguousarray(v_tr.T), np.ascontiguousarray(eps_new.T),
+                  np.ascontiguousarray(e_tr.T), self._bc_v, normal["south"], normal["north"],
+                  tang["west"], tang["east"], pout[2], pout[3], g.dy, g.dx, g.depth, f.rho,
+                  f.mu, inv_dt, o.alpha_u, f.gravity[1], np.ascontiguousarray(beta_v.T),
+                  np.ascontiguousarray(src_v.T))
+        areas = (g.dx * g.depth, g.dy * g.depth, g.cell_volume)
         p_iters = 0
         converged = False
         for it in range(1, o.max_iter + 1):
-            # --- u momentum (frame a = x)
-            vals, rhs, du, apu = self._work_u
-            assemble_momentum(self.u, self.v, u_tr, eps_new, e_tr, self.p, self._bc_u,
-                              normal["west"], normal["east"], tang["south"], tang["north"],
-                              pout[0], pout[1], g.dx, g.dy, g.depth, rho, mu, inv_dt,
-                              o.alpha_u, gx, beta_u, src_u, scheme, simplec, vals, rhs, du, apu)
-            a_u = self._mat_u.fill(vals)
-            res_u_vec = rhs - a_u @ self.u.ravel()
-            res_u = float(np.sum(np.abs(res_u_vec)) / (np.sum(apu) * uscale))
-            du_f = du.reshape(nx + 1, ny).copy()
-            if self._per:
-                du_f[-1] = du_f[0]
-            # --- v momentum (frame a = y: everything transposed)
-            vals_v, rhs_v, dv, apv = self._work_v
-            p_t = np.ascontiguousarray(self.p.T)
-            vt = np.ascontiguousarray(self.v.T)
-            ut = np.ascontiguousarray(self.u.T)
-            assemble_momentum(vt, ut, v_old_t, eps_new_t, eps_old_t, p_t, self._bc_v,
-                              normal["south"], normal["north"], tang["west"], tang["east"],
-                              pout[2], pout[3], g.dy, g.dx, g.depth, rho, mu, inv_dt,
-                              o.alpha_u, gy, beta_vt, src_vt, scheme, simplec, vals_v, rhs_v,
-                              dv, apv)
-            a_v = self._mat_v.fill(vals_v)
-            res_v_vec = rhs_v - a_v @ vt.ravel()
-            res_v = float(np.sum(np.abs(res_v_vec)) / (np.sum(apv) * uscale))
-            dv_f = dv.reshape(ny + 1, nx).T.copy()
-            self._check("u-momentum", res_u, res_u_vec, (nx + 1, ny), "u-face", it, dt)
-            self._check("v-momentum", res_v, res_v_vec, (ny + 1, nx), "v-face", it, dt,
-                        transposed=True)
-            u_new = solve_momentum(a_u, res_u_vec, self.u.ravel(), self.momentum_solver,
-                                   o.momentum_rtol).reshape(nx + 1, ny)
-            v_new = solve_momentum(a_v, res_v_vec, vt.ravel(), self.momentum_solver,
-                                   o.momentum_rtol).reshape(ny + 1, nx).T
-            self._check_field("u-momentum", u_new, "u-face", it, dt)
-            self._check_field("v-momentum", v_new, "v-face", it, dt)
-            self.u[...] = u_new
-            self.v[...] = v_new
-            for eq, field, kind in (("u-momentum", self.u, "u-face"),
-                                    ("v-momentum", self.v, "v-face")):
-                k = int(np.argmax(np.abs(field)))
-                vmax = float(np.abs(field).flat[k])
-                if vmax > o.divergence_limit * uscale:
-                    i, j = np.unravel_index(k, field.shape)
-                    self._diverged(eq, "velocity / velocity scale", vmax / uscale,
-                                   f"{kind} (i, j) = ({i}, {j})", it, dt)
-            # --- pressure correction
-            div = imbalance(g, self.u, self.v, eu, ev, deps_dt)
-            res_m = float(np.sum(np.abs(div)) / ref)
-            self._check("continuity", res_m, div.ravel(), (nx, ny), "cell", it, dt)
-            a_p = self._mat_p.fill(correction_rows(g, du_f, dv_f, eu, ev, pin))
-            pc = self.pressure_solver.solve(a_p, -div.ravel()).reshape(nx, ny)
-            p_iters += self.pressure_solver.last_iterations
-            correct_velocities(self.u, self.v, du_f, dv_f, pc, self._per)
-            self.p += o.alpha_p * pc
+            res_u, res_v = self._momentum(args_u, args_v, uscale, it, dt)
+            res_m, a_p, n_p = self._pressure_correction(eu, ev, deps_dt, areas, ref, it, dt)
+            p_iters += n_p
             if res_u < o.tol and res_v < o.tol and res_m < o.tol:
                 converged = True
                 break
-        div = imbalance(g, self.u, self.v, eu, ev, deps_dt)
-        cont = float(np.sum(np.abs(div)) / ref)
-        if cont > o.mass_tol:
-            # final projection with a tolerance that guarantees mass_tol (L1 <= sqrt(n) L2)
-            atol = 0.1 * o.mass_tol * ref / math.sqrt(g.n_cells)
-            pc = self.pressure_solver.solve(a_p, -div.ravel(), atol=atol).reshape(nx, ny)
-            p_iters += self.pressure_solver.last_iterations
-            correct_velocities(self.u, self.v, du_f, dv_f, pc, self._per)
-            self.p += o.alpha_p * pc
-            div = imbalance(g, self.u, self.v, eu, ev, deps_dt)
-            cont = float(np.sum(np.abs(div)) / ref)
-            if cont > o.mass_tol:
-                raise RuntimeError(
-                    f"continuity residual {cont:.3e} above SolverOptions.mass_tol = "
-                    f"{o.mass_tol:g} after the final projection (step {self.n_steps + 1}); "
-                    "use pressure_solver='direct' or lower pressure_rtol")
+        cont, n_p = self._final_projection(a_p, eu, ev, deps_dt, areas, ref)
+        p_iters += n_p
         self._older = None if steady else (u_old, v_old, eps_old.copy(), dt)
         self._exchange = (beta_u, src_u, beta_v, src_v)
         self.t = t_new
         self.eps = eps_new.copy()
         self.n_steps += 1
         return StepInfo(it, converged, res_u, res_v, res_m, cont, ref, p_iters)
+
+    # ------------------------------------------------------------------ step parts
+    def _impose_normal(self, normal):
+        """Prescribed normal velocities on the non-outlet, non-periodic boundary faces."""
+        codes = self.bcs.codes
+        if not self._per:
+            if codes[0] != OUTLET:
+                self.u[0] = normal["west"]
+            if codes[1] != OUTLET:
+                self.u[-1] = normal["east"]
+        if codes[2] != OUTLET:
+            self.v[:, 0] = normal["south"]
+        if codes[3] != OUTLET:
+            self.v[:, -1] = normal["north"]
+
+    def _velocity_scale(self, t_new, u_old, v_old, src_u, src_v, deps_dt, eps_new):
+        """Velocity scale of the residuals and of the divergence check, m/s.
+
+        Boundary speeds, the old field, the free-fall speed sqrt(a L) of the body forces
+        (gravity, sources) and the displacement speed max(|d(eps)/dt| / eps) max(dx, dy) of
+        the particles' motion (the gas speed through one face that carries a cell's change of
+        gas volume; without it a gas at rest, eps changing and no other driver was measured
+        against the 1e-30 floor and "diverged" at 1e30).
+        """
+        g, f = self.grid, self.fluid
+        length = max(g.lx, g.ly)
+        accel = math.hypot(*f.gravity) + max(np.max(np.abs(src_u)),
+                                             np.max(np.abs(src_v))) / f.rho
+        dilation = float(np.max(np.abs(deps_dt) / eps_new)) * max(g.dx, g.dy)
+        return max(self.bcs.velocity_scale(g, t_new), float(np.max(np.abs(u_old))),
+                   float(np.max(np.abs(v_old))), math.sqrt(accel * length), dilation, 1e-30)
+
+    def _momentum(self, args_u, args_v, uscale, it, dt):
+        """Assemble both momentum systems from the current fields, then solve both.
+
+        Returns the normalised residuals (before the solves) of u and v. Leaves the
+        pressure-correction coefficients d in ``self._du`` / ``self._dv`` (grid layout).
+        """
+        o = self.options
+        nx, ny = self.grid.nx, self.grid.ny
+        scheme = SCHEME_IDS[o.convection]
+        simplec = o.algorithm == "simplec"
+        vals_u, rhs_u, du, apu, res_uv = self._work_u
+        vals_v, rhs_v, dv, apv, res_vv = self._work_v
+        u_flat = self.u.reshape(-1)
+        assemble_momentum(self.u, self.v, args_u[0], args_u[1], args_u[2], self.p,
+                          *args_u[3:], scheme, simplec, vals_u, rhs_u, du, apu)
+        l1_u = stencil_residual(vals_u, self._mat_u.cols, u_flat, rhs_u, res_uv)
+        res_u = l1_u / (float(np.sum(apu)) * uscale)
+        vt = np.ascontiguousarray(self.v.T)
+        vt_flat = vt.reshape(-1)
+        assemble_momentum(vt, np.ascontiguousarray(self.u.T), args_v[0], args_v[1], args_v[2],
+                          np.ascontiguousarray(self.p.T), *args_v[3:], scheme, simplec,
+                          vals_v, rhs_v, dv, apv)
+        l1_v = stencil_residual(vals_v, self._mat_v.cols, vt_flat, rhs_v, res_vv)
+        res_v = l1_v / (float(np.sum(apv)) * uscale)
+        self._du[...] = du.reshape(nx + 1, ny)
+        if self._per:
+            self._du[-1] = self._du[0]
+        self._dv[...] = dv.reshape(ny + 1, nx).T
+        self._check("u-momentum", res_u, res_uv, (nx + 1, ny), "u-face", it, dt)
+        self._check("v-momentum", res_v, res_vv, (ny + 1, nx), "v-face", it, dt,
+                    transposed=True)
+        if self.momentum_solver == "gauss_seidel":
+            sgs_solve(vals_u, self._mat_u.cols, u_flat, rhs_u, l1_u, o.momentum_rtol,
+                      o.momentum_max_sweeps)
+            sgs_solve(vals_v, self._mat_v.cols, vt_flat, rhs_v, l1_v, o.momentum_rtol,
+                      o.momentum_max_sweeps)
+        else:
+            u_flat[:] = solve_momentum(self._mat_u.fill(vals_u), res_uv, u_flat,
+                                       self.momentum_solver, o.momentum_rtol)
+            vt_flat[:] = solve_momentum(self._mat_v.fill(vals_v), res_vv, vt_flat,
+                                        self.momentum_solver, o.momentum_rtol)
+        self.v[...] = vt.T
+        for eq, field, kind in (("u-momentum", self.u, "u-face"),
+                                ("v-momentum", self.v, "v-face")):
+            k, vmax = field_extent(field.reshape(-1))
+            if not math.isfinite(vmax):
+                i, j = np.unravel_index(k, field.shape)
+                self._diverged(eq, "solution", math.nan, f"{kind} (i, j) = ({i}, {j})", it,
+                               dt)
+            if vmax > o.divergence_limit * uscale:
+                i, j = np.unravel_index(k, field.shape)
+                self._diverged(eq, "velocity / velocity scale", vmax / uscale,
+                               f"{kind} (i, j) = ({i}, {j})", it, dt)
+        return res_u, res_v
+
+    def _pressure_matrix(self):
+        """The pressure-correction matrix, refreshed from the latest d when it drifted.
+
+        The velocity correction takes its d from the kept face coefficients (d = c / (eps_f
+        A_f) with the current eps_f), so the corrected velocities satisfy the discrete
+        continuity of the matrix exactly; the converged SIMPLE solution does not depend on d
+        (d only scales the corrections, Patankar 1980 sec. 6.7). A new matrix (new LU factors or AMG hierarchy)
+        is built when a face coefficient eps_f A_f d_f moved by more than
+        ``pressure_refresh_tol`` from the kept one, or after ``pressure_refresh_every``
+        solves. Returns ``(matrix, same_matrix)``.
+        """
+        o = self.options
+        cx, cy, cx0, cy0 = self._coef
+        pin = not self.bcs.has_outlet
+        fresh = (self._p_uses >= o.pressure_refresh_every
+                 or max_relative_change(cx, cx0) > o.pressure_refresh_tol
+                 or max_relative_change(cy, cy0) > o.pressure_refresh_tol)
+        if fresh:
+            cx0[...] = cx
+            cy0[...] = cy
+            correction_matrix_kernel(cx0, cy0, pin, self._mat_p.pos, self._mat_p.matrix.data)
+            self.pressure_solver.forget()
+            self._p_uses = 0
+            self.n_pressure_refresh += 1
+        self._p_uses += 1
+        return self._mat_p.matrix, not fresh
+
+    def _pressure_correction(self, eu, ev, deps_dt, areas, ref, it, dt):
+        """Continuity residual of the momentum solution, then one pressure correction.
+
+        Returns ``(res_m, matrix, pressure iterations)``.
+        """
+        g, o = self.grid, self.options
+        ax, ay, vol = areas
+        div = self._div
+        res_m = imbalance_kernel(self.u, self.v, eu, ev, deps_dt, ax, ay, vol, div) / ref
+        self._check("continuity", res_m, div.ravel(), (g.nx, g.ny), "cell", it, dt)
+        cx, cy = self._coef[0], self._coef[1]
+        face_coefficients_kernel(self._du, self._dv, eu, ev, ax, ay, cx, cy)
+        a_p, same = self._pressure_matrix()
+        pc = self.pressure_solver.solve(a_p, -div.reshape(-1), same_matrix=same)
+        correct_velocities_kernel(self.u, self.v, self._coef[2], self._coef[3], eu, ev, ax, ay,
+                                  pc.reshape(g.nx, g.ny), self._per)
+        self.p += o.alpha_p * pc.reshape(g.nx, g.ny)
+        return res_m, a_p, self.pressure_solver.last_iterations
+
+    def _final_projection(self, a_p, eu, ev, deps_dt, areas, ref):
+        """Continuity residual of the step's fields; one more, tight projection if above
+        ``mass_tol`` (L1 <= sqrt(n) L2 sets the tolerance). Returns ``(residual, iterations)``.
+        """
+        g, o = self.grid, self.options
+        ax, ay, vol = areas
+        div = self._div
+        cont = imbalance_kernel(self.u, self.v, eu, ev, deps_dt, ax, ay, vol, div) / ref
+        if cont <= o.mass_tol:
+            return cont, 0
+        atol = 0.1 * o.mass_tol * ref / math.sqrt(g.n_cells)
+        pc = self.pressure_solver.solve(a_p, -div.reshape(-1), atol=atol, rtol=0.0,
+                                        same_matrix=True).reshape(g.nx, g.ny)
+        correct_velocities_kernel(self.u, self.v, self._coef[2], self._coef[3], eu, ev, ax, ay,
+                                  pc, self._per)
+        self.p += o.alpha_p * pc
+        cont = imbalance_kernel(self.u, self.v, eu, ev, deps_dt, ax, ay, vol, div) / ref
+        if cont > o.mass_tol:
+            raise RuntimeError(
+                f"continuity residual {cont:.3e} above SolverOptions.mass_tol = "
+                f"{o.mass_tol:g} after the final projection (step {self.n_steps + 1}); "
+                "use pressure_solver='direct' or lower pressure_rtol")
+        return cont, self.pressure_solver.last_iterations
 
     def _time_terms(self, dt, steady, eps_new, eps_old, u_old, v_old):
         """Transient coefficients ``(e_tr, u_tr, v_tr, d(eps)/dt)`` of Euler or BDF2.
