@@ -44,6 +44,9 @@ class StencilMatrix:
         pos = np.full(n * 5, -1, dtype=np.int64)
         pos[self.take] = np.arange(self.take.size)
         self.pos = pos.reshape(n, 5)
+        # plain 5-point pattern (no wrap, no twin row): neighbours at r -+ n2, r -+ 1
+        self.n2 = n2
+        self.structured = not (wrap1 or wrap2 or tie_last)
 
     def fill(self, vals: np.ndarray) -> sp.csr_matrix:
         """Matrix with the rows ``vals`` (``(n, 5)``: ``[P, W, E, S, N]``)."""
@@ -99,6 +102,57 @@ def sgs_solve(vals, cols, x, rhs, r0, rtol, max_sweeps):
                     s -= vals[r, m] * x[c]
             x[r] = s / vals[r, 0]
     return max_sweeps
+
+
+@njit(cache=True)
+def sgs_solve_grid(vals, n2, x, rhs, r0, rtol, max_sweeps):
+    """:func:`sgs_solve` for the plain pattern (row ``r = i * n2 + j``, neighbours
+    ``r -+ n2``, ``r -+ 1`` inside the grid): index arithmetic instead of a column table."""
+    n = x.size
+    n1 = n // n2
+    inv = np.empty(n)
+    for r in range(n):
+        inv[r] = 1.0 / vals[r, 0]
+    target = rtol * r0
+    for k in range(max_sweeps):
+        acc = 0.0
+        for i in range(n1):
+            for j in range(n2):
+                r = i * n2 + j
+                s = rhs[r]
+                if i > 0:
+                    s -= vals[r, 1] * x[r - n2]
+                if i < n1 - 1:
+                    s -= vals[r, 2] * x[r + n2]
+                if j > 0:
+                    s -= vals[r, 3] * x[r - 1]
+                if j < n2 - 1:
+                    s -= vals[r, 4] * x[r + 1]
+                acc += abs(s - vals[r, 0] * x[r])
+                x[r] = s * inv[r]
+        if acc <= target:
+            return k + 1
+        for i in range(n1 - 1, -1, -1):
+            for j in range(n2 - 1, -1, -1):
+                r = i * n2 + j
+                s = rhs[r]
+                if i > 0:
+                    s -= vals[r, 1] * x[r - n2]
+                if i < n1 - 1:
+                    s -= vals[r, 2] * x[r + n2]
+                if j > 0:
+                    s -= vals[r, 3] * x[r - 1]
+                if j < n2 - 1:
+                    s -= vals[r, 4] * x[r + 1]
+                x[r] = s * inv[r]
+    return max_sweeps
+
+
+def momentum_sweeps(mat: "StencilMatrix", vals, x, rhs, r0, rtol, max_sweeps) -> int:
+    """Symmetric Gauss-Seidel on the rows ``vals`` of ``mat``'s pattern (see :func:`sgs_solve`)."""
+    if mat.structured:
+        return sgs_solve_grid(vals, mat.n2, x, rhs, r0, rtol, max_sweeps)
+    return sgs_solve(vals, mat.cols, x, rhs, r0, rtol, max_sweeps)
 
 
 @njit(cache=True)

@@ -42,20 +42,17 @@ def van_leer_excess(flux, q_up, q_c_pos, q_d_pos, q_up_neg, has_up_pos, has_up_n
     Van Leer (1974) limiter psi(r) = (r + |r|) / (1 + |r|); face value
     q_C + psi(r) (q_D - q_C) / 2 with r = (q_C - q_U) / (q_D - q_C).
     """
-    if flux >= 0.0:
-        if not has_up_pos:
-            return 0.0
-        qc, qd, qu = q_c_pos, q_d_pos, q_up
-    else:
-        if not has_up_neg:
-            return 0.0
-        qc, qd, qu = q_d_pos, q_c_pos, q_up_neg
-    den = qd - qc
-    if abs(den) < 1e-30:
-        return 0.0
-    r = (qc - qu) / den
-    psi = (r + abs(r)) / (1.0 + abs(r))
-    return 0.5 * psi * den
+    pos = flux >= 0.0
+    up = (q_c_pos - q_up) if pos else (q_d_pos - q_up_neg)       # q_C - q_U
+    down = (q_d_pos - q_c_pos) if pos else (q_c_pos - q_d_pos)   # q_D - q_C
+    ok = has_up_pos if pos else has_up_neg
+    # psi(r) (q_D - q_C) / 2 with r = up / down equals, for r > 0, the harmonic form
+    # up down / (up + down), and 0 for r <= 0; written with selects instead of branches
+    # (the signs are data-dependent and mispredict)
+    prod = up * down
+    den = up + down
+    val = max(prod, 0.0) / (den if den != 0.0 else 1.0)
+    return val if ok else 0.0
 
 
 @njit(cache=True)
@@ -204,6 +201,199 @@ def assemble_momentum(q, w, q_old, eps, eps_old, p, bc, qn_lo, qn_hi, qt_lo, qt_
             ap0[r] = ap
             denom = ap_r - (aw + ae + as_ + an) if simplec else ap_r
             d[r] = eps_f * ab / denom
+
+
+# row kinds and flags of momentum_static / momentum_rows
+ROW_FREE, ROW_FIXED, ROW_TWIN = 0, 1, 2
+HAS_W, HAS_E, S_BND, N_BND, S_WALL, N_WALL = 1, 2, 4, 8, 16, 32
+N_STATIC = 9
+
+
+@njit(cache=True)
+def momentum_static(eps, eps_old, q_old, bc, qn_lo, qn_hi, qt_lo, qt_hi, da, db, depth, rho,
+                    mu, inv_dt, g_a, beta, src, kind, flags, stat, ga, gb):
+    """The parts of :func:`assemble_momentum` that stay fixed over a time step's iterations.
+
+    Writes per row ``r``: ``kind`` (free, fixed value, periodic twin), ``flags`` (neighbour
+    cells, b-boundaries) and ``stat[r] = [d_w, d_e, d_s, d_n, d_sb, d_nb, a_tr + beta V,
+    b_0, eps_f A]``: the diffusion conductances (``d_sb``, ``d_nb``: to a wall or inlet on
+    the b-sides), the transient and drag diagonal, the source ``b_0 = a_tr q_tr + src V +
+    eps_f rho g_a V + d_sb q_t,lo + d_nb q_t,hi`` (the fixed value on fixed rows) and the
+    pressure-force area. ``ga`` ``(na+1, nb)``: ``rho eps A`` on the a-faces (mass flux per
+    unit velocity); ``gb`` ``(na, nb+1)``: half of ``rho eps A`` on the b-faces.
+    """
+    na1, nb = q_old.shape
+    na = na1 - 1
+    per_a = bc[0] == PERIODIC
+    per_b = bc[2] == PERIODIC
+    ab = db * depth
+    aa = da * depth
+    vol_full = da * db * depth
+    for i in range(na1):
+        for j in range(nb):
+            ga[i, j] = rho * _eps_aface(eps, i, j, per_a) * ab
+    for i in range(na):
+        for j in range(nb + 1):
+            gb[i, j] = 0.5 * rho * _eps_bface(eps, i, j, per_b) * aa
+    for i in range(na1):
+        for j in range(nb):
+            r = i * nb + j
+            for s in range(N_STATIC):
+                stat[r, s] = 0.0
+            flags[r] = 0
+            lo_out = (not per_a) and i == 0 and bc[0] == OUTLET
+            hi_out = (not per_a) and i == na and bc[1] == OUTLET
+            fixed = (not per_a) and ((i == 0 and not lo_out) or (i == na and not hi_out))
+            if fixed:
+                kind[r] = ROW_FIXED
+                stat[r, 7] = qn_lo[j] if i == 0 else qn_hi[j]
+                continue
+            if per_a and i == na:
+                kind[r] = ROW_TWIN
+                continue
+            kind[r] = ROW_FREE
+            iw = na - 1 if (per_a and i == 0) else i - 1
+            ie = i
+            fl = 0
+            if lo_out:
+                iw = -1
+            else:
+                fl |= HAS_W
+            if hi_out:
+                ie = -1
+            else:
+                fl |= HAS_E
+            half = lo_out or hi_out
+            vol = 0.5 * vol_full if half else vol_full
+            frac = 0.5 if half else 1.0
+            eps_f = _eps_aface(eps, i, j, per_a)
+            eps_fo = _eps_aface(eps_old, i, j, per_a)
+            if iw >= 0:
+                stat[r, 0] = mu * eps[iw, j] * ab / da
+            if ie >= 0:
+                stat[r, 1] = mu * eps[ie, j] * ab / da
+            jm = (j - 1) % nb if per_b else j - 1
+            jp = (j + 1) % nb if per_b else j + 1
+            south_bnd = (not per_b) and j == 0
+            north_bnd = (not per_b) and j == nb - 1
+            eps_s = 0.0
+            eps_n = 0.0
+            nc = 0
+            for ic in (iw, ie):
+                if ic >= 0:
+                    nc += 1
+                    if not south_bnd:
+                        eps_s += 0.25 * (eps[ic, j] + eps[ic, jm])
+                    else:
+                        eps_s += 0.5 * eps[ic, j]
+                    if not north_bnd:
+                        eps_n += 0.25 * (eps[ic, j] + eps[ic, jp])
+                    else:
+                        eps_n += 0.5 * eps[ic, j]
+            if nc == 1:
+                eps_s *= 2.0
+                eps_n *= 2.0
+            if south_bnd:
+                fl |= S_BND
+                if bc[2] == WALL or bc[2] == INLET:
+                    fl |= S_WALL
+                    stat[r, 4] = 2.0 * mu * eps_s * aa * frac / db
+            else:
+                stat[r, 2] = mu * eps_s * aa * frac / db
+            if north_bnd:
+                fl |= N_BND
+                if bc[3] == WALL or bc[3] == INLET:
+                    fl |= N_WALL
+                    stat[r, 5] = 2.0 * mu * eps_n * aa * frac / db
+            else:
+                stat[r, 3] = mu * eps_n * aa * frac / db
+            flags[r] = fl
+            a_tr = rho * eps_fo * vol * inv_dt
+            stat[r, 6] = a_tr + beta[i, j] * vol
+            b = a_tr * q_old[i, j] + src[i, j] * vol + eps_f * rho * g_a * vol
+            stat[r, 7] = b + stat[r, 4] * qt_lo[i] + stat[r, 5] * qt_hi[i]
+            stat[r, 8] = eps_f * ab
+
+
+@njit(cache=True)
+def momentum_rows(q, w, p, qt_lo, qt_hi, p_lo, p_hi, per_a, per_b, alpha, scheme, simplec,
+                  kind, flags, stat, ga, gb, vals, rhs, d, ap0):
+    """Rows of :func:`assemble_momentum` from the current ``q, w, p`` and the step's
+    :func:`momentum_static` tables (the same arithmetic; only the fluxes, the deferred
+    correction, the pressure force and the relaxation are recomputed per iteration)."""
+    na1, nb = q.shape
+    na = na1 - 1
+    for i in range(na1):
+        for j in range(nb):
+            r = i * nb + j
+            k = kind[r]
+            if k != ROW_FREE:
+                vals[r, 0] = 1.0
+                vals[r, 1] = -1.0 if k == ROW_TWIN else 0.0
+                vals[r, 2] = 0.0
+                vals[r, 3] = 0.0
+                vals[r, 4] = 0.0
+                rhs[r] = stat[r, 7]
+                ap0[r] = 0.0
+                d[r] = 0.0
+                continue
+            fl = flags[r]
+            has_w = (fl & HAS_W) != 0
+            has_e = (fl & HAS_E) != 0
+            iw = -1
+            ie = -1
+            if has_w:
+                iw = na - 1 if (per_a and i == 0) else i - 1
+            if has_e:
+                ie = i
+            im = (i - 1) % na if per_a else i - 1
+            ip = (i + 1) % na if per_a else i + 1
+            fq_p = ga[i, j] * q[i, j]
+            fw = 0.5 * (ga[im, j] * q[im, j] + fq_p) if has_w else fq_p
+            fe = 0.5 * (fq_p + ga[ip, j] * q[ip, j]) if has_e else fq_p
+            fs = 0.0
+            fn = 0.0
+            if has_w:
+                fs += gb[iw, j] * w[iw, j]
+                fn += gb[iw, j + 1] * w[iw, j + 1]
+            if has_e:
+                fs += gb[ie, j] * w[ie, j]
+                fn += gb[ie, j + 1] * w[ie, j + 1]
+            aw = stat[r, 0] + max(fw, 0.0) if has_w else 0.0
+            ae = stat[r, 1] + max(-fe, 0.0) if has_e else 0.0
+            as_ = 0.0
+            an = 0.0
+            a_sb = 0.0
+            a_nb = 0.0
+            b = stat[r, 7]
+            if (fl & S_BND) == 0:
+                as_ = stat[r, 2] + max(fs, 0.0)
+            elif (fl & S_WALL) != 0:
+                a_sb = stat[r, 4] + max(fs, 0.0)
+                b += max(fs, 0.0) * qt_lo[i]
+            if (fl & N_BND) == 0:
+                an = stat[r, 3] + max(-fn, 0.0)
+            elif (fl & N_WALL) != 0:
+                a_nb = stat[r, 5] + max(-fn, 0.0)
+                b += max(-fn, 0.0) * qt_hi[i]
+            ap = aw + ae + as_ + an + a_sb + a_nb + stat[r, 6]
+            p_minus = p[iw, j] if has_w else p_lo
+            p_plus = p[ie, j] if has_e else p_hi
+            b += stat[r, 8] * (p_minus - p_plus)
+            if scheme == VANLEER:
+                b -= _dc_a(q, i, j, fe, fw, iw, ie, na, per_a)
+                b -= _dc_b(q, i, j, fn, fs, nb, per_b)
+            ap_r = ap / alpha
+            b += (1.0 - alpha) * ap_r * q[i, j]
+            vals[r, 0] = ap_r
+            vals[r, 1] = -aw
+            vals[r, 2] = -ae
+            vals[r, 3] = -as_
+            vals[r, 4] = -an
+            rhs[r] = b
+            ap0[r] = ap
+            denom = ap_r - (aw + ae + as_ + an) if simplec else ap_r
+            d[r] = stat[r, 8] / denom
 
 
 @njit(cache=True)

@@ -13,11 +13,11 @@ from .linear import (
     PressureSolver,
     StencilMatrix,
     field_extent,
-    sgs_solve,
+    momentum_sweeps,
     solve_momentum,
     stencil_residual,
 )
-from .momentum import SCHEME_IDS, assemble_momentum
+from .momentum import N_STATIC, SCHEME_IDS, momentum_rows, momentum_static
 from .options import DIRECT_PRESSURE_MAX_CELLS, Fluid, SolverOptions
 from .pressure import (
     correct_velocities_kernel,
@@ -133,6 +133,8 @@ class GasSolver:
         self._zv = np.zeros((nx, ny + 1))
         self._work_u = self._work(nx + 1, ny)
         self._work_v = self._work(ny + 1, nx)
+        self._tables_u = self._tables(nx + 1, ny)
+        self._tables_v = self._tables(ny + 1, nx)
         # d of the latest momentum assembly and the face coefficients eps_f A_f d_f (current,
         # and those of the kept pressure matrix); see _pressure_matrix
         self._du, self._dv = np.zeros((nx + 1, ny)), np.zeros((nx, ny + 1))
@@ -147,6 +149,13 @@ class GasSolver:
     def _work(n1, n2):
         n = n1 * n2
         return (np.empty((n, 5)), np.empty(n), np.empty(n), np.empty(n), np.empty(n))
+
+    @staticmethod
+    def _tables(n1, n2):
+        """kind, flags, stat, ga, gb of :func:`~cfddem.cfd.momentum.momentum_static`."""
+        n = n1 * n2
+        return (np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64),
+                np.zeros((n, N_STATIC)), np.zeros((n1, n2)), np.zeros((n1 - 1, n2 + 1)))
 
     def _field(self, a, name, shape=None):
         shape = shape or (self.grid.nx, self.grid.ny)
@@ -291,15 +300,19 @@ class GasSolver:
         eu, ev = face_eps(eps_new, self._per)
         uscale = self._velocity_scale(t_new, u_old, v_old, src_u, src_v, deps_dt, eps_new)
         ref = self.reference_flux(eps_new, t_new, uscale)
-        # the u system in frame a = x; the v system in frame a = y (every array transposed)
-        args_u = (u_tr, eps_new, e_tr, self._bc_u, normal["west"], normal["east"],
-                  tang["south"], tang["north"], pout[0], pout[1], g.dx, g.dy, g.depth,
-                  f.rho, f.mu, inv_dt, o.alpha_u, f.gravity[0], beta_u, src_u)
-        args_v = (np.ascontiguousarray(v_tr.T), np.ascontiguousarray(eps_new.T),
-                  np.ascontiguousarray(e_tr.T), self._bc_v, normal["south"], normal["north"],
-                  tang["west"], tang["east"], pout[2], pout[3], g.dy, g.dx, g.depth, f.rho,
-                  f.mu, inv_dt, o.alpha_u, f.gravity[1], np.ascontiguousarray(beta_v.T),
-                  np.ascontiguousarray(src_v.T))
+        # the u system in frame a = x; the v system in frame a = y (every array transposed):
+        # the coefficients fixed over the step's iterations once, here
+        tu, tv = self._tables_u, self._tables_v
+        momentum_static(eps_new, e_tr, u_tr, self._bc_u, normal["west"], normal["east"],
+                        tang["south"], tang["north"], g.dx, g.dy, g.depth, f.rho, f.mu, inv_dt,
+                        f.gravity[0], beta_u, src_u, *tu)
+        momentum_static(np.ascontiguousarray(eps_new.T), np.ascontiguousarray(e_tr.T),
+                        np.ascontiguousarray(v_tr.T), self._bc_v, normal["south"],
+                        normal["north"], tang["west"], tang["east"], g.dy, g.dx, g.depth,
+                        f.rho, f.mu, inv_dt, f.gravity[1], np.ascontiguousarray(beta_v.T),
+                        np.ascontiguousarray(src_v.T), *tv)
+        args_u = (tang["south"], tang["north"], pout[0], pout[1], self._per, False)
+        args_v = (tang["west"], tang["east"], pout[2], pout[3], False, self._per)
         areas = (g.dx * g.depth, g.dy * g.depth, g.cell_volume)
         p_iters = 0
         converged = False
@@ -363,15 +376,15 @@ class GasSolver:
         vals_u, rhs_u, du, apu, res_uv = self._work_u
         vals_v, rhs_v, dv, apv, res_vv = self._work_v
         u_flat = self.u.reshape(-1)
-        assemble_momentum(self.u, self.v, args_u[0], args_u[1], args_u[2], self.p,
-                          *args_u[3:], scheme, simplec, vals_u, rhs_u, du, apu)
+        momentum_rows(self.u, self.v, self.p, *args_u, o.alpha_u, scheme, simplec,
+                      *self._tables_u, vals_u, rhs_u, du, apu)
         l1_u = stencil_residual(vals_u, self._mat_u.cols, u_flat, rhs_u, res_uv)
         res_u = l1_u / (float(np.sum(apu)) * uscale)
         vt = np.ascontiguousarray(self.v.T)
         vt_flat = vt.reshape(-1)
-        assemble_momentum(vt, np.ascontiguousarray(self.u.T), args_v[0], args_v[1], args_v[2],
-                          np.ascontiguousarray(self.p.T), *args_v[3:], scheme, simplec,
-                          vals_v, rhs_v, dv, apv)
+        momentum_rows(vt, np.ascontiguousarray(self.u.T), np.ascontiguousarray(self.p.T),
+                      *args_v, o.alpha_u, scheme, simplec, *self._tables_v, vals_v, rhs_v, dv,
+                      apv)
         l1_v = stencil_residual(vals_v, self._mat_v.cols, vt_flat, rhs_v, res_vv)
         res_v = l1_v / (float(np.sum(apv)) * uscale)
         self._du[...] = du.reshape(nx + 1, ny)
@@ -382,10 +395,10 @@ class GasSolver:
         self._check("v-momentum", res_v, res_vv, (ny + 1, nx), "v-face", it, dt,
                     transposed=True)
         if self.momentum_solver == "gauss_seidel":
-            sgs_solve(vals_u, self._mat_u.cols, u_flat, rhs_u, l1_u, o.momentum_rtol,
-                      o.momentum_max_sweeps)
-            sgs_solve(vals_v, self._mat_v.cols, vt_flat, rhs_v, l1_v, o.momentum_rtol,
-                      o.momentum_max_sweeps)
+            momentum_sweeps(self._mat_u, vals_u, u_flat, rhs_u, l1_u, o.momentum_rtol,
+                            o.momentum_max_sweeps)
+            momentum_sweeps(self._mat_v, vals_v, vt_flat, rhs_v, l1_v, o.momentum_rtol,
+                            o.momentum_max_sweeps)
         else:
             u_flat[:] = solve_momentum(self._mat_u.fill(vals_u), res_uv, u_flat,
                                        self.momentum_solver, o.momentum_rtol)

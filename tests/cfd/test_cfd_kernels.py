@@ -17,7 +17,14 @@ from cfddem.cfd import (
     SolverOptions,
     VelocityInlet,
 )
-from cfddem.cfd.momentum import VANLEER, assemble_momentum, van_leer_excess
+from cfddem.cfd.momentum import (
+    N_STATIC,
+    VANLEER,
+    assemble_momentum,
+    momentum_rows,
+    momentum_static,
+    van_leer_excess,
+)
 
 
 def kernel_args(rng, per_a=False):
@@ -44,6 +51,36 @@ def test_momentum_kernel_equals_py_func(per_a):
     assemble_momentum.py_func(*args, *outs[1])
     for a, b in zip(*outs):
         assert np.allclose(a, b, rtol=1e-13, atol=1e-15)
+
+
+BC_SETS = {"inlet-outlet a, wall-slip b": [2, 3, 0, 1], "periodic a": [4, 4, 0, 0],
+           "outlets a, inlet-outlet b": [3, 3, 2, 3], "wall-slip a, periodic b": [0, 1, 4, 4]}
+
+
+@pytest.mark.parametrize("bcs", list(BC_SETS))
+@pytest.mark.parametrize("scheme", [0, VANLEER])
+@pytest.mark.parametrize("simplec", [False, True])
+def test_split_assembly_equals_the_one_pass_kernel(bcs, scheme, simplec):
+    """momentum_static (per step) + momentum_rows (per iteration) give the rows of the
+    one-pass reference kernel assemble_momentum, for every boundary kind."""
+    args = list(kernel_args(np.random.default_rng(7), per_a=bcs == "periodic a"))
+    args[6] = np.array(BC_SETS[bcs])
+    args[-2], args[-1] = scheme, simplec
+    (q, w, q_old, eps, eps_old, p, bc, qn_lo, qn_hi, qt_lo, qt_hi, p_lo, p_hi, da, db, depth,
+     rho, mu, inv_dt, alpha, g_a, beta, src) = args[:23]
+    n = q.size
+    ref = tuple(np.zeros((n, 5)) if k == 0 else np.zeros(n) for k in range(4))
+    assemble_momentum(*args, *ref)
+    na1, nb = q.shape
+    tables = (np.zeros(n, np.int64), np.zeros(n, np.int64), np.zeros((n, N_STATIC)),
+              np.zeros((na1, nb)), np.zeros((na1 - 1, nb + 1)))
+    momentum_static(eps, eps_old, q_old, bc, qn_lo, qn_hi, qt_lo, qt_hi, da, db, depth, rho,
+                    mu, inv_dt, g_a, beta, src, *tables)
+    out = tuple(np.zeros_like(a) for a in ref)
+    momentum_rows(q, w, p, qt_lo, qt_hi, p_lo, p_hi, bc[0] == 4, bc[2] == 4, alpha, scheme,
+                  simplec, *tables, *out)
+    for a, b in zip(ref, out):
+        assert np.allclose(a, b, rtol=1e-12, atol=1e-14 * np.abs(a).max())
 
 
 def test_van_leer_face_value_is_bounded_and_second_order():
