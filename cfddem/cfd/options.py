@@ -112,7 +112,7 @@ class SolverOptions:
     pressure_refresh_every: int = 200
     momentum_solver: str = "gauss_seidel"
     momentum_rtol: float = 0.1
-    momentum_max_sweeps: int = 20
+    momentum_max_sweeps: int = 3
     divergence_limit: float = 1e4
 
     def __post_init__(self):

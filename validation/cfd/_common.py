@@ -44,13 +44,20 @@ def write_json(name: str, data: dict) -> Path:
 
 
 def run_cavity(re: float, n: int, scheme: str = "vanleer", algorithm: str = "simplec",
-               tol: float = 1e-8, max_iter: int = 40000) -> dict:
-    """Steady lid-driven cavity (unit square, U = 1, rho = 1, mu = 1/Re) and its Ghia errors."""
+               tol: float = 1e-8, max_iter: int = 40000, alpha_u: float | None = None,
+               **options) -> dict:
+    """Steady lid-driven cavity (unit square, U = 1, rho = 1, mu = 1/Re) and its Ghia errors.
+
+    ``alpha_u`` replaces the algorithm's default momentum relaxation (SIMPLE 0.7, SIMPLEC
+    0.8); further keyword arguments go to :class:`SolverOptions`.
+    """
     grid = Grid(n, n, 1.0, 1.0, 1.0)
     bcs = Boundaries(NoSlipWall(), NoSlipWall(), NoSlipWall(), NoSlipWall(velocity=1.0))
     relax = {"simple": (0.7, 0.3), "simplec": (0.8, 1.0)}[algorithm]
+    if alpha_u is not None:
+        relax = (alpha_u, relax[1])
     opts = SolverOptions(algorithm=algorithm, convection=scheme, alpha_u=relax[0],
-                         alpha_p=relax[1], max_iter=max_iter, tol=tol)
+                         alpha_p=relax[1], max_iter=max_iter, tol=tol, **options)
     solver = GasSolver(grid, Fluid(rho=1.0, mu=1.0 / re), bcs, opts)
     t0 = time.perf_counter()
     info = solver.step(math.inf)
@@ -64,6 +71,8 @@ def run_cavity(re: float, n: int, scheme: str = "vanleer", algorithm: str = "sim
     keep_v[SUSPECT_POINTS.get(int(re), {}).get("v", [])] = False
     return {"re": re, "n": n, "scheme": scheme, "algorithm": algorithm,
             "alpha_u": relax[0], "alpha_p": relax[1], "tol": tol,
+            "pressure_solver": solver.pressure_solver.method,
+            "momentum_solver": opts.momentum_solver,
             "iterations": info.iterations, "converged": info.converged,
             "continuity": info.continuity, "wall_seconds": wall,
             "seconds_per_iteration": wall / info.iterations,
