@@ -317,12 +317,20 @@ def momentum_static(eps, eps_old, q_old, bc, qn_lo, qn_hi, qt_lo, qt_hi, da, db,
 
 @njit(cache=True)
 def momentum_rows(q, w, p, qt_lo, qt_hi, p_lo, p_hi, per_a, per_b, alpha, scheme, simplec,
-                  kind, flags, stat, ga, gb, vals, rhs, d, ap0):
+                  kind, flags, stat, ga, gb, ea, eb, vals, rhs, d, ap0):
     """Rows of :func:`assemble_momentum` from the current ``q, w, p`` and the step's
     :func:`momentum_static` tables (the same arithmetic; only the fluxes, the deferred
-    correction, the pressure force and the relaxation are recomputed per iteration)."""
+    correction, the pressure force and the relaxation are recomputed per iteration).
+
+    ``ea`` (``(na+1, nb)``), ``eb`` (``(na+1, nb+1)``) scratch: the van Leer correction
+    ``F (q^TVD - q^UD)`` of every face between two q-nodes, computed once per face
+    (``ea[m, j]``: between nodes m and m+1 along a; ``eb[i, jf]``: between nodes jf-1 and jf
+    along b) and then taken by the two control volumes that share it.
+    """
     na1, nb = q.shape
     na = na1 - 1
+    if scheme == VANLEER:
+        _face_corrections(q, w, ga, gb, flags, kind, per_a, per_b, ea, eb)
     for i in range(na1):
         for j in range(nb):
             r = i * nb + j
@@ -381,8 +389,16 @@ def momentum_rows(q, w, p, qt_lo, qt_hi, p_lo, p_hi, per_a, per_b, alpha, scheme
             p_plus = p[ie, j] if has_e else p_hi
             b += stat[r, 8] * (p_minus - p_plus)
             if scheme == VANLEER:
-                b -= _dc_a(q, i, j, fe, fw, iw, ie, na, per_a)
-                b -= _dc_b(q, i, j, fn, fs, nb, per_b)
+                dc = 0.0
+                if has_e:
+                    dc += ea[i, j]
+                if has_w:
+                    dc -= ea[im, j]
+                if per_b or j + 1 <= nb - 1:
+                    dc += eb[i, j + 1]
+                if per_b or j >= 1:
+                    dc -= eb[i, j]
+                b -= dc
             ap_r = ap / alpha
             b += (1.0 - alpha) * ap_r * q[i, j]
             vals[r, 0] = ap_r
@@ -394,6 +410,53 @@ def momentum_rows(q, w, p, qt_lo, qt_hi, p_lo, p_hi, per_a, per_b, alpha, scheme
             ap0[r] = ap
             denom = ap_r - (aw + ae + as_ + an) if simplec else ap_r
             d[r] = stat[r, 8] / denom
+
+
+@njit(cache=True)
+def _face_corrections(q, w, ga, gb, flags, kind, per_a, per_b, ea, eb):
+    """Face values of the deferred correction for :func:`momentum_rows` (same operands as
+    :func:`_dc_a` / :func:`_dc_b`, so the same results)."""
+    na1, nb = q.shape
+    na = na1 - 1
+    for m in range(na):
+        mp = (m + 1) % na if per_a else m + 1
+        for j in range(nb):
+            f = 0.5 * (ga[m, j] * q[m, j] + ga[mp, j] * q[mp, j])
+            if per_a:
+                ex = van_leer_excess(f, q[(m - 1) % na, j], q[m, j], q[mp, j],
+                                     q[(m + 2) % na, j], True, True)
+            else:
+                ok_p = m - 1 >= 0
+                ok_n = m + 2 <= na
+                ex = van_leer_excess(f, q[m - 1, j] if ok_p else 0.0, q[m, j], q[mp, j],
+                                     q[m + 2, j] if ok_n else 0.0, ok_p, ok_n)
+            ea[m, j] = f * ex
+    for i in range(na1):
+        fl = flags[i * nb]
+        if kind[i * nb] != ROW_FREE:
+            continue
+        has_w = (fl & HAS_W) != 0
+        has_e = (fl & HAS_E) != 0
+        iw = na - 1 if (per_a and i == 0) else i - 1
+        # b-face jf lies between the q-nodes jf - 1 and jf (modulo nb when periodic: faces 0
+        # and nb are then the same face, kept apart as the two CVs' own fluxes see it)
+        jf_lo = 0 if per_b else 1
+        jf_hi = nb if per_b else nb - 1
+        for jf in range(jf_lo, jf_hi + 1):
+            f = 0.0
+            if has_w:
+                f += gb[iw, jf] * w[iw, jf]
+            if has_e:
+                f += gb[i, jf] * w[i, jf]
+            if per_b:
+                ex = van_leer_excess(f, q[i, (jf - 2) % nb], q[i, (jf - 1) % nb],
+                                     q[i, jf % nb], q[i, (jf + 1) % nb], True, True)
+            else:
+                ok_p = jf - 2 >= 0
+                ok_n = jf + 1 <= nb - 1
+                ex = van_leer_excess(f, q[i, jf - 2] if ok_p else 0.0, q[i, jf - 1], q[i, jf],
+                                     q[i, jf + 1] if ok_n else 0.0, ok_p, ok_n)
+            eb[i, jf] = f * ex
 
 
 @njit(cache=True)

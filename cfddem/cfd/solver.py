@@ -152,10 +152,12 @@ class GasSolver:
 
     @staticmethod
     def _tables(n1, n2):
-        """kind, flags, stat, ga, gb of :func:`~cfddem.cfd.momentum.momentum_static`."""
+        """kind, flags, stat, ga, gb of :func:`~cfddem.cfd.momentum.momentum_static` and the
+        face-correction scratch ea, eb of :func:`~cfddem.cfd.momentum.momentum_rows`."""
         n = n1 * n2
         return (np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64),
-                np.zeros((n, N_STATIC)), np.zeros((n1, n2)), np.zeros((n1 - 1, n2 + 1)))
+                np.zeros((n, N_STATIC)), np.zeros((n1, n2)), np.zeros((n1 - 1, n2 + 1)),
+                np.zeros((n1, n2)), np.zeros((n1, n2 + 1)))
 
     def _field(self, a, name, shape=None):
         shape = shape or (self.grid.nx, self.grid.ny)
@@ -305,12 +307,12 @@ class GasSolver:
         tu, tv = self._tables_u, self._tables_v
         momentum_static(eps_new, e_tr, u_tr, self._bc_u, normal["west"], normal["east"],
                         tang["south"], tang["north"], g.dx, g.dy, g.depth, f.rho, f.mu, inv_dt,
-                        f.gravity[0], beta_u, src_u, *tu)
+                        f.gravity[0], beta_u, src_u, *tu[:5])
         momentum_static(np.ascontiguousarray(eps_new.T), np.ascontiguousarray(e_tr.T),
                         np.ascontiguousarray(v_tr.T), self._bc_v, normal["south"],
                         normal["north"], tang["west"], tang["east"], g.dy, g.dx, g.depth,
                         f.rho, f.mu, inv_dt, f.gravity[1], np.ascontiguousarray(beta_v.T),
-                        np.ascontiguousarray(src_v.T), *tv)
+                        np.ascontiguousarray(src_v.T), *tv[:5])
         args_u = (tang["south"], tang["north"], pout[0], pout[1], self._per, False)
         args_v = (tang["west"], tang["east"], pout[2], pout[3], False, self._per)
         areas = (g.dx * g.depth, g.dy * g.depth, g.cell_volume)

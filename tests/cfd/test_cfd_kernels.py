@@ -77,8 +77,9 @@ def test_split_assembly_equals_the_one_pass_kernel(bcs, scheme, simplec):
     momentum_static(eps, eps_old, q_old, bc, qn_lo, qn_hi, qt_lo, qt_hi, da, db, depth, rho,
                     mu, inv_dt, g_a, beta, src, *tables)
     out = tuple(np.zeros_like(a) for a in ref)
+    scratch = (np.zeros((na1, nb)), np.zeros((na1, nb + 1)))
     momentum_rows(q, w, p, qt_lo, qt_hi, p_lo, p_hi, bc[0] == 4, bc[2] == 4, alpha, scheme,
-                  simplec, *tables, *out)
+                  simplec, *tables, *scratch, *out)
     for a, b in zip(ref, out):
         assert np.allclose(a, b, rtol=1e-12, atol=1e-14 * np.abs(a).max())
 
