@@ -10,10 +10,13 @@ CONVECTION_SCHEMES = ("upwind", "vanleer")
 PRESSURE_SOLVERS = ("auto", "direct", "amg")
 MOMENTUM_SOLVERS = ("gauss_seidel", "bicgstab", "direct")
 
-# Measured crossover (validation/cfd/pressure_scaling.py, see validation/cfd/README.md): splu
-# (factorised for every new matrix) against AMG-CG with the hierarchy built once per 50 solves
-# break even at about 2.1e3 unknowns; above it AMG wins (4x at 1.6e4, 8x at 2.6e5).
-DIRECT_PRESSURE_MAX_CELLS = 2048
+# The SIMPLE loop keeps the pressure-correction matrix (and so its splu factors) over many
+# solves, so what counts is the cost of one solve with given factors against one AMG solve to
+# pressure_rtol: splu's triangular solves stay cheaper up to 1e5 cells (validation/cfd/README.md:
+# 101,250 cells 52 ms against 79-134 ms for pyamg to 0.05, loaded machine;
+# validation/cfd/step_cost.json for the whole step). Above this AMG: splu's fill grows like N^1.2
+# and its factorisation at each matrix refresh costs about 2x an AMG setup.
+DIRECT_PRESSURE_MAX_CELLS = 120_000
 
 
 @dataclass
@@ -68,8 +71,9 @@ class SolverOptions:
         to the reference flux) must be below this, -; the last pressure-correction solve
         is tightened to reach it.
     pressure_solver : str
-        ``"direct"`` (scipy splu), ``"amg"`` (pyamg smoothed-aggregation preconditioned CG)
-        or ``"auto"`` (direct up to ``DIRECT_PRESSURE_MAX_CELLS`` cells, else amg).
+        ``"direct"`` (scipy splu), ``"amg"`` (pyamg smoothed aggregation: V-cycles, CG
+        around them for tight tolerances) or ``"auto"`` (direct up to
+        ``DIRECT_PRESSURE_MAX_CELLS`` cells, else amg).
     pressure_rtol : float
         Relative tolerance of the AMG pressure-correction solve inside the SIMPLE
         iterations, - (the outer iterations converge the pressure; the step's last

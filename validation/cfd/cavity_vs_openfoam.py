@@ -11,14 +11,18 @@ to relTol 0.05, symGaussSeidel U to relTol 0.1, stop when its normalised initial
 of p, Ux, Uy are all < 1e-6. Without simpleFoam on the PATH only our figures are printed.
 Ours: ``cavity.py``'s set-up (van Leer, SIMPLEC, our normalised residuals < 1e-8, the
 pressure-correction matrix kept with its splu factors while its coefficients move < 20 %,
-symmetric Gauss-Seidel momentum sweeps), with the same momentum relaxation 0.9 as the
-OpenFOAM run (the converged solution does not depend on it; cavity.py's 0.8 needs ~1.9x the
-iterations).
+symmetric Gauss-Seidel momentum sweeps) in two settings (the converged solution does not
+depend on either):
 
-The runs alternate (ours, OpenFOAM, ours, ...) ``REPEATS`` times; medians of the wall times
-(ours: the steady solve; OpenFOAM: the solver process alone, as the harness reports it).
-Pass (stated before running): our median wall time at most 0.5 x OpenFOAM's, and our max
-deviation from Ghia et al. (1982) within 0.01, as cavity.py requires at Re 100.
+- ``like_for_like``: OpenFOAM's relaxation 0.9, our default of at most 3 sweeps;
+- ``more_sweeps``: relaxation 0.95 and up to 6 sweeps: fewer outer iterations than OpenFOAM
+  (1,098 against 1,174), each dearer; in our runs not faster than ``like_for_like``.
+
+The runs alternate (like-for-like, more sweeps, OpenFOAM, like-for-like, ...) ``REPEATS``
+times; medians of the wall times (ours: the steady solve; OpenFOAM: the solver process alone,
+as the harness reports it). Pass (stated before running): the like-for-like median wall time
+at most 0.5 x OpenFOAM's, and our max deviation from Ghia et al. (1982) within 0.01, as
+cavity.py requires at Re 100.
 The machine is shared with other engineers' jobs: both codes' timings are loaded, which is
 why they are taken alternately and the load average is recorded with each run.
 """
@@ -38,7 +42,9 @@ from _common import run_cavity, write_json
 HARNESS = os.environ.get("OPENFOAM_CAVITY", "/work/shared/bench/run_openfoam_cavity.sh")
 RE, N = 100, 128
 REPEATS = 3
-ALPHA_U = 0.9
+CONFIGS = {"like_for_like": {"alpha_u": 0.9},
+           "more_sweeps": {"alpha_u": 0.95, "momentum_max_sweeps": 6}}
+HEADLINE = "like_for_like"
 RATIO_TARGET = 0.5
 GHIA_TOL = 0.01
 KEEP = ("iterations", "converged", "wall_seconds", "seconds_per_iteration", "max_dev",
@@ -46,9 +52,10 @@ KEEP = ("iterations", "converged", "wall_seconds", "seconds_per_iteration", "max
         "alpha_u", "tol")
 
 
-def ours() -> dict:
-    r = run_cavity(RE, N, "vanleer", "simplec", alpha_u=ALPHA_U)
+def ours(config: str) -> dict:
+    r = run_cavity(RE, N, "vanleer", "simplec", **CONFIGS[config])
     out = {k: r[k] for k in KEEP}
+    out["options"] = CONFIGS[config]
     out["loadavg_1m"] = os.getloadavg()[0]
     return out
 
@@ -66,41 +73,49 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     have_of = shutil.which("simpleFoam") is not None and os.path.exists(HARNESS)
     run_cavity(RE, 16)   # numba JIT / cache load, not timed
-    runs_ours, runs_of = [], []
+    runs = {c: [] for c in CONFIGS}
+    runs_of = []
     for k in range(a.repeats):
-        runs_ours.append(ours())
-        print(f"ours     run {k + 1}: {runs_ours[-1]['wall_seconds']:7.2f} s, "
-              f"{runs_ours[-1]['iterations']} it, max dev {runs_ours[-1]['max_dev']:.4f}, "
-              f"load {runs_ours[-1]['loadavg_1m']:.2f}", flush=True)
+        for c in CONFIGS:
+            r = ours(c)
+            runs[c].append(r)
+            print(f"ours {c:13s} run {k + 1}: {r['wall_seconds']:7.2f} s, {r['iterations']} it, "
+                  f"max dev {r['max_dev']:.4f}, load {r['loadavg_1m']:.2f}", flush=True)
         if have_of and not a.ours_only:
             runs_of.append(openfoam())
-            print(f"OpenFOAM run {k + 1}: {runs_of[-1]['wall_s']:7.2f} s, "
+            print(f"OpenFOAM           run {k + 1}: {runs_of[-1]['wall_s']:7.2f} s, "
                   f"{runs_of[-1]['iterations']} it, max dev "
                   f"{max(runs_of[-1]['max_dev_u_ghia'], runs_of[-1]['max_dev_v_ghia']):.4f}, "
                   f"load {runs_of[-1]['loadavg_1m_at_start']:.2f}", flush=True)
-    t_ours = statistics.median(r["wall_seconds"] for r in runs_ours)
-    dev = max(r["max_dev"] for r in runs_ours)
+    med = {c: statistics.median(r["wall_seconds"] for r in runs[c]) for c in CONFIGS}
+    dev = max(r["max_dev"] for c in CONFIGS for r in runs[c])
     out = {"case": f"lid-driven cavity Re {RE}, {N}^2", "repeats": a.repeats,
-           "ours": {"median_wall_s": t_ours, "runs": runs_ours},
+           "ours": {c: {"median_wall_s": med[c], "iterations": runs[c][0]["iterations"],
+                        "runs": runs[c]} for c in CONFIGS},
            "checks": [{"check": f"ours within {GHIA_TOL} of Ghia", "value": dev,
                        "pass": dev <= GHIA_TOL}],
            "note": "shared 2-core machine, other engineers' jobs running: loaded timings, "
                    "taken alternately"}
-    print(f"ours:     median {t_ours:.2f} s ({runs_ours[0]['iterations']} SIMPLEC iterations, "
-          f"{t_ours / runs_ours[0]['iterations'] * 1e3:.2f} ms each), max dev from Ghia "
-          f"{dev:.4f}")
+    for c in CONFIGS:
+        print(f"ours {c:13s}: median {med[c]:6.2f} s ({runs[c][0]['iterations']} SIMPLEC "
+              f"iterations, {med[c] / runs[c][0]['iterations'] * 1e3:.2f} ms each)")
+    print(f"ours: max deviation from Ghia {dev:.4f}")
     if runs_of:
         t_of = statistics.median(r["wall_s"] for r in runs_of)
         dev_of = max(max(r["max_dev_u_ghia"], r["max_dev_v_ghia"]) for r in runs_of)
-        ratio = t_ours / t_of
-        out["openfoam"] = {"median_wall_s": t_of, "runs": runs_of}
-        out["ratio_ours_over_openfoam"] = ratio
-        out["checks"].append({"check": f"ours / OpenFOAM wall time <= {RATIO_TARGET}",
-                              "value": ratio, "pass": ratio <= RATIO_TARGET})
-        print(f"OpenFOAM: median {t_of:.2f} s ({runs_of[0]['iterations']} iterations, "
+        out["openfoam"] = {"median_wall_s": t_of, "iterations": runs_of[0]["iterations"],
+                           "max_dev": dev_of, "runs": runs_of}
+        out["ratio_ours_over_openfoam"] = {c: med[c] / t_of for c in CONFIGS}
+        out["ratio_per_run_pair"] = {c: [r["wall_seconds"] / o["wall_s"]
+                                         for r, o in zip(runs[c], runs_of)] for c in CONFIGS}
+        out["checks"].append({"check": f"{HEADLINE} / OpenFOAM wall time <= {RATIO_TARGET}",
+                              "value": med[HEADLINE] / t_of,
+                              "pass": med[HEADLINE] / t_of <= RATIO_TARGET})
+        print(f"OpenFOAM          : median {t_of:6.2f} s ({runs_of[0]['iterations']} iterations, "
               f"{t_of / runs_of[0]['iterations'] * 1e3:.2f} ms each), max dev from Ghia "
               f"{dev_of:.4f}")
-        print(f"ratio ours / OpenFOAM: {ratio:.3f} (target <= {RATIO_TARGET})")
+        for c in CONFIGS:
+            print(f"ratio ours ({c}) / OpenFOAM: {med[c] / t_of:.3f}")
     else:
         print("simpleFoam not found: OpenFOAM not run (apt-get install openfoam)")
     out["pass"] = all(c["pass"] for c in out["checks"])

@@ -171,8 +171,6 @@ def main(argv=None) -> int:
     for k in tiles:
         cells = k * k * cfg["domain"]["nx"] * cfg["domain"]["ny"]
         for method in ("auto", "direct", "amg"):
-            if method == "direct" and cells > 3e4:
-                continue  # splu fill grows like N^1.2: measured up to 28,800 cells
             reps = [replay(rec, cfg, k, method, STEPS[k]) for _ in range(REPEATS)]
             med = statistics.median(r["median_s"] for r in reps)
             row = {"tiles": k, "cells": cells, "pressure_solver": method,
