@@ -44,11 +44,15 @@ Arrays (numpy float64, indexed ``[i, j]``, i along x):
 
 Settings live in :class:`Fluid` and :class:`SolverOptions` (dataclasses, SI units, documented
 defaults: SIMPLEC, alpha_u 0.8, alpha_p 1, van Leer, implicit Euler (``time_scheme="bdf2"``
-for second order), pressure by splu up to 2048 cells and pyamg-CG above, tol 1e-6,
-mass_tol 1e-8). Validation and measured numbers: ``validation/cfd/README.md``. Modules: ``grid`` (mesh), ``boundary`` (conditions), ``momentum`` (numba
-assembly kernel, upwind + van Leer deferred correction), ``pressure`` (continuity and the
-pressure-correction equation), ``linear`` (fixed-pattern CSR, pyamg / splu / BiCGStab),
-``solver`` (SIMPLE/SIMPLEC loop), ``ghia`` (cavity reference data).
+for second order), pressure by splu up to 120,000 cells and pyamg above, the
+pressure-correction matrix with its factors kept while its coefficients move < 20 %,
+momentum by symmetric Gauss-Seidel sweeps, tol 1e-6, mass_tol 1e-8). Validation and
+measured numbers: ``validation/cfd/README.md``. Modules: ``grid`` (mesh), ``boundary``
+(conditions), ``momentum`` (numba assembly kernels: per step and per iteration, upwind + van
+Leer deferred correction), ``pressure`` (continuity and the pressure-correction equation,
+numpy reference forms and numba kernels), ``linear`` (fixed-pattern CSR, Gauss-Seidel
+sweeps, pyamg / splu / BiCGStab), ``solver`` (SIMPLE/SIMPLEC loop), ``ghia`` (cavity
+reference data).
 """
 
 from .boundary import (

@@ -6,7 +6,8 @@ The matrix is the solver's own pressure-correction operator (``cfddem.cfd.pressu
 n x n grid with walls on three sides and an outlet on the fourth (Dirichlet p' = 0), uniform
 d. Direct: scipy splu (MMD on A^T + A), factorisation + solve, redone for every matrix as the
 SIMPLE loop must. AMG: pyamg smoothed aggregation + CG to rtol 1e-8; setup and solve timed
-apart; the SIMPLE loop pays the setup once per ``amg_rebuild_every`` (50) solves. Medians of
+apart; the SIMPLE loop pays a setup (or a factorisation) only when it refreshes its kept
+pressure matrix (``SolverOptions.pressure_refresh_tol``), not per solve. Medians of
 repeats; exponents fitted by least squares on log t = a + b log N for N >= 1e4.
 """
 
