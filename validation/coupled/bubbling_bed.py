@@ -12,7 +12,7 @@ Averaging window, fixed before running from the inputs alone: the statistics sta
 three bed-expansion times, the time the excess gas U - u_mf takes to sweep the settled bed
 height H_0 (bed height of the initial state, Wen & Yu u_mf). The first of them lifts the bed
 as a slug, the second lets it fall back (the start-up eruption), the third is margin. For
-the shipped case (H_0 ~ 26 mm, U = 0.9 m/s, u_mf = 0.546 m/s): 0.05 + 3 x 0.074 = 0.27 s.
+the shipped case (H_0 = 27.0 mm, U = 0.9 m/s, u_mf = 0.546 m/s): 0.05 + 3 x 0.076 = 0.28 s.
 The earlier fixed 0.15 s was ramp + 1.4 expansion times: the window then began inside the
 eruption, whose pressure dip pulled the mean 12.5 % below the bed weight.
 
@@ -276,7 +276,10 @@ def main(argv=None) -> int:
            "pass_coupling_overhead": bool(summary["coupling_over_dem"] < 0.2),
            "pass_dp_mean": bool(abs(dp_mean / w - 1) < 0.1),
            "command": "python validation/coupled/bubbling_bed.py"
-                      + "".join(f" --set {o}" for o in args.overrides)}
+                      f" --end-time {cfg['run']['end_time']:g}"
+                      f" --frame-every {cfg['output']['vtk_every']['time']:g}"
+                      + "".join(f" --set {o}" for o in args.overrides)
+                      + (f" --t-start {args.t_start:g}" if args.t_start is not None else "")}
     (HERE / "bubbling_bed.json").write_text(json.dumps(res, indent=1) + "\n")
     print(json.dumps(res))
     return 0 if res["pass_coupling_overhead"] and res["pass_dp_mean"] else 1
