@@ -48,8 +48,8 @@ class SolverOptions:
         ``"simple"`` (d = eps A / a_P) or ``"simplec"`` (d = eps A / (a_P - sum a_nb)).
         Default SIMPLEC with alpha_u = 0.8, alpha_p = 1: in our stability map
         (validation/cfd/stability.json) it converged at every lid CFL up to 16 with the
-        fewest outer iterations of the transient settings tried, and needs 216 steady
-        iterations against 316 for the classic SIMPLE 0.7 / 0.3.
+        fewest outer iterations of the transient settings tried, and needs 231 steady
+        iterations against 322 for the classic SIMPLE 0.7 / 0.3.
     time_scheme : str
         ``"euler"`` (implicit Euler, first order) or ``"bdf2"`` (second-order backward
         differences for momentum and the d(eps)/dt of continuity; the first step and any
