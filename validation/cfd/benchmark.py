@@ -7,7 +7,8 @@ BiCGStab momentum, pressure by ``auto``) at 64^2, 256^2 and 1024^2. The first st
 JIT, AMG setup) is excluded; then ``STEPS`` steps with a fixed number of outer iterations are
 timed (median per iteration). Pressure solves per second: the solver's own pressure
 correction matrix of the last iteration, solved again with the solver's PressureSolver
-(hierarchy reused, as in the loop) and, where affordable, by splu.
+(factors / hierarchy kept, as in the loop: to ``pressure_rtol`` for AMG) and, where
+affordable, by splu including its factorisation.
 """
 
 from __future__ import annotations
@@ -49,11 +50,11 @@ def bench(n, steps, iters):
     b = -imbalance(grid, s.u + 1e-3 * np.random.default_rng(0).normal(size=s.u.shape), s.v, eu,
                    ev, np.zeros((n, n))).ravel()
     b -= b.mean()
-    s.pressure_solver.solve(a, b)    # build or reuse
+    s.pressure_solver.solve(a, b)    # factorise / build for this matrix
     reps = 5
     t0 = time.perf_counter()
     for _ in range(reps):
-        s.pressure_solver.solve(a, b)
+        s.pressure_solver.solve(a, b, same_matrix=True)   # as the loop does with a kept matrix
     psolve = (time.perf_counter() - t0) / reps
     row = {"n": n, "cells": n * n, "pressure_solver": s.pressure_solver.method,
            "seconds_per_iteration": sec_it, "seconds_per_iteration_per_cell": sec_it / n**2,
