@@ -18,6 +18,7 @@ from scipy.stats import norm
 from .theory import PairSetting, critical_stokes, restitution_curve
 
 CI_LEVEL = 0.95
+STEP_WIDTH_MAX = 1.0  # ln St: a fitted capture step wider than a factor e is no step
 
 
 def log_bins(st: np.ndarray, per_decade: int = 4) -> np.ndarray:
@@ -79,11 +80,13 @@ def fit_escape_stokes(frame: pd.DataFrame, n_boot: int = 200, seed: int = 0) -> 
     ln St: P(capture | St) = 1 / (1 + exp((ln St - ln St_e) / w)); the uncertainty is the
     spread of ``n_boot`` bootstrap refits (percentile interval at ``CI_LEVEL``).
 
-    Returns {'st_e', 'width', 'ci_lo', 'ci_hi', 'n'} (NaN where the data hold no step)."""
+    Returns {'st_e', 'width', 'ci_lo', 'ci_hi', 'n', 'step'}: ``step`` is False (and the
+    fitted St_e* meaningless) when the fitted width exceeds ``STEP_WIDTH_MAX`` in ln St, i.e.
+    when capture does not switch within a factor e of St; NaN where the data hold no step."""
     x = np.log(frame["st"].to_numpy())
     y = (frame["outcome"] == "captured").to_numpy().astype(float)
     nan = {"st_e": math.nan, "width": math.nan, "ci_lo": math.nan, "ci_hi": math.nan,
-           "n": int(x.size)}
+           "n": int(x.size), "step": False}
     if x.size < 10 or y.min() == y.max():
         return nan
 
@@ -105,8 +108,9 @@ def fit_escape_stokes(frame: pd.DataFrame, n_boot: int = 200, seed: int = 0) -> 
             boots.append(fit(x[k], y[k])[0])
     a = (1 - CI_LEVEL) / 2
     lo, hi = np.quantile(boots, [a, 1 - a]) if boots else (math.nan, math.nan)
-    return {"st_e": float(math.exp(p[0])), "width": float(math.exp(p[1])),
-            "ci_lo": float(math.exp(lo)), "ci_hi": float(math.exp(hi)), "n": int(x.size)}
+    width = float(math.exp(p[1]))
+    return {"st_e": float(math.exp(p[0])), "width": width, "ci_lo": float(math.exp(lo)),
+            "ci_hi": float(math.exp(hi)), "n": int(x.size), "step": width <= STEP_WIDTH_MAX}
 
 
 def with_theory(frame: pd.DataFrame, setting: PairSetting, n_grid: int = 60) -> pd.DataFrame:

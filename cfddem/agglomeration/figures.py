@@ -36,7 +36,8 @@ def bed_vs_pair_figure(path: str | Path, clean_events: pd.DataFrame, setting: Pa
         ax_e.plot(grid, restitution_curve(setting, grid), color="C3", label="isolated pair")
         p = binned_probability(ev.assign(cap=ev["outcome"] == "captured"), edges, "cap")
         p = p[p["n"] > 0]
-        ax_p.errorbar(p["st_mid"], p["p"], yerr=[p["p"] - p["ci_lo"], p["ci_hi"] - p["p"]],
+        ax_p.errorbar(p["st_mid"], p["p"], yerr=[np.maximum(p["p"] - p["ci_lo"], 0),
+                                                 np.maximum(p["ci_hi"] - p["p"], 0)],
                       fmt="o", color="C0", capsize=3, label="bed (95 % CI)")
         ax_p.step(grid, (grid < crit["st_e"]).astype(float), where="post", color="C3",
                   label=f"isolated pair: St_e* = {crit['st_e']:.3g}")

@@ -77,14 +77,21 @@ def load(out: Path):
     return cfg, ph, read_parts(out / "passages"), pd.read_csv(out / "agglomerates.csv")
 
 
-def e_figure(path, ev, setting, rows):
+def e_figure(path, ev, pairs, setting, rows, rows_all):
+    """e against St: clean passages and all approaching pair passages (third bodies in
+    range), each binned, over the theory."""
     fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
-    ax.scatter(ev["st"], ev["e"], s=4, alpha=0.2, color="0.5", label="clean bed passages")
-    r = rows[rows["n"] > 0]
-    ax.errorbar(r["st_mid"], r["e_median"], yerr=[r["e_median"] - r["e_q25"],
-                                                  r["e_q75"] - r["e_median"]], fmt="o",
-                capsize=3, label="bed: median, IQR")
-    grid = np.geomspace(ev["st"].min(), ev["st"].max(), 80)
+    ax.scatter(pairs["st"], pairs["e"], s=3, alpha=0.1, color="0.6",
+               label="all approaching pair passages")
+    ax.scatter(ev["st"], ev["e"], s=5, alpha=0.4, color="C1", label="clean passages")
+    for r, label, colour in ((rows_all, "all: median, IQR", "C2"),
+                             (rows, "clean: median, IQR", "C0")):
+        r = r[r["n"] > 0]
+        ax.errorbar(r["st_mid"], r["e_median"], yerr=[r["e_median"] - r["e_q25"],
+                                                      r["e_q75"] - r["e_median"]], fmt="o",
+                    capsize=3, color=colour, label=label)
+    st = pairs["st"][pairs["st"] > 0]
+    grid = np.geomspace(max(st.min(), 1e-2), st.max(), 80)
     ax.plot(grid, restitution_curve(setting, grid), color="C3", label="isolated pair (exact)")
     ax.set_xscale("log")
     ax.set_xlabel("St = m_eff |v_in| / (12 pi mu r_eff^2)")
@@ -94,18 +101,21 @@ def e_figure(path, ev, setting, rows):
     plt.close(fig)
 
 
-def capture_figure(path, cap, touch, crit, fit):
+def capture_figure(path, cap, touch, cap_all, crit, fit, fit_all):
     fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
-    for tab, label, colour in ((cap, "captured", "C0"), (touch, "no contact", "C2")):
+    for tab, label, colour in ((cap, "captured, clean", "C0"), (touch, "no contact, clean", "C2"),
+                               (cap_all, "captured, all pairs", "C1")):
         t = tab[tab["n"] > 0]
-        ax.errorbar(t["st_mid"], t["p"], yerr=[t["p"] - t["ci_lo"], t["ci_hi"] - t["p"]],
+        ax.errorbar(t["st_mid"], t["p"], yerr=[np.maximum(t["p"] - t["ci_lo"], 0),
+                                               np.maximum(t["ci_hi"] - t["p"], 0)],
                     fmt="o", capsize=3, color=colour, label=f"bed: P({label})")
     ax.axvline(crit["st_e"], color="C0", ls="--", label=f"theory St_e* = {crit['st_e']:.3g}")
     if crit["st_c"] > 0:
         ax.axvline(crit["st_c"], color="C2", ls="--", label=f"theory St_c* = {crit['st_c']:.3g}")
-    if np.isfinite(fit["st_e"]):
-        ax.axvspan(fit["ci_lo"], fit["ci_hi"], color="C0", alpha=0.15,
-                   label=f"fitted St_e* = {fit['st_e']:.3g}")
+    for f, colour, label in ((fit, "C0", "clean"), (fit_all, "C1", "all pairs")):
+        if np.isfinite(f["st_e"]):
+            ax.axvspan(f["ci_lo"], f["ci_hi"], color=colour, alpha=0.15,
+                       label=f"fitted St_e* ({label}) = {f['st_e']:.3g}")
     ax.set_xscale("log")
     ax.set_xlabel("St")
     ax.set_ylabel("probability")
@@ -158,8 +168,13 @@ def main(argv=None) -> int:
     cap = binned_probability(ev.assign(cap=ev["outcome"] == "captured"), edges, "cap")
     touch = binned_probability(ev.assign(nc=~ev["touched"]), edges, "nc")
     fit = fit_escape_stokes(ev)
-    e_figure(out / "e_vs_st.png", ev, setting, rows)
-    capture_figure(out / "capture_vs_st.png", cap, touch, crit, fit)
+    fit_all = fit_escape_stokes(pairs)  # the bed's own St_e*, third bodies and all
+    cap_all = binned_probability(pairs.assign(cap=pairs["outcome"] == "captured"),
+                                 log_bins(pairs["st"]) if len(pairs) else edges, "cap")
+    edges_all = log_bins(pairs["st"]) if len(pairs) else edges
+    rows_all = binned_restitution(pairs, edges_all)
+    e_figure(out / "e_vs_st.png", ev, pairs, setting, rows, rows_all)
+    capture_figure(out / "capture_vs_st.png", cap, touch, cap_all, crit, fit, fit_all)
     if aggl_control is not None:
         agglomerate_figure(out / "agglomerates.png", aggl, aggl_control)
     theory = with_theory(pairs, setting)
@@ -181,7 +196,13 @@ def main(argv=None) -> int:
         "case": str(args.case), "theory": crit, "passages": int(len(frame)),
         "approaching_pair_passages": int(len(pairs)), "clean": int(len(ev)),
         "restitution_bins": rows.assign(e_theory=e_at_mid).to_dict(orient="records"),
+        "restitution_bins_all_pairs": rows_all.assign(
+            e_theory=restitution_curve(setting, rows_all["st_mid"].to_numpy())
+        ).to_dict(orient="records"),
+        "third_bodies_of_approaching_pairs": pairs["third"].describe().to_dict(),
         "capture_bins": cap.to_dict(orient="records"),
+        "capture_bins_all_pairs": cap_all.to_dict(orient="records"),
+        "st_e_fitted_all_pairs": fit_all,
         "no_contact_bins": touch.to_dict(orient="records"),
         "by_solids_fraction": by_phi.astype({"phi_bin": str}).to_dict(orient="records"),
         "by_third_bodies": by_third.to_dict(orient="records"),
@@ -191,7 +212,8 @@ def main(argv=None) -> int:
             float(aggl_control["fraction_agglomerated"].iloc[-1])},
         "checks": checks}
     (out / "results.json").write_text(json.dumps(results, indent=2, default=float) + "\n")
-    print(json.dumps({"theory": crit, "clean": len(ev), "checks": checks}, indent=2,
+    print(json.dumps({"theory": crit, "clean": len(ev), "approaching_pairs": len(pairs),
+                      "st_e_fitted_all_pairs": fit_all, "checks": checks}, indent=2,
                      default=float))
     return 0 if all(c["pass"] for c in checks.values()) else 1
 
