@@ -94,7 +94,8 @@ def contact_interaction(dx, dy, dz, d2, rsum, r_eff, m_eff, vrx, vry, vrz, wrx, 
         Gap at which the solid contact engages [m] (0 when dry).
     hamaker, z0 : float
         Hamaker constant [J] (0: no adhesion) and vdW floor [m]: the attraction at the gap
-        enters the Coulomb limit of the solid contact (:func:`solid_contact`).
+        (held at its h_min value in contact, see :mod:`cfddem.dem.near`) enters the Coulomb
+        limit of the solid contact (:func:`solid_contact`).
     sx, sy, sz : float
         Tangential spring elongation from the history [m].
 
@@ -115,7 +116,7 @@ def contact_interaction(dx, dy, dz, d2, rsum, r_eff, m_eff, vrx, vry, vrz, wrx, 
     delta = h_min - h
     if delta <= 0.0:
         return enx, eny, enz, h, vn, delta, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-    f_adh = vdw_force(h, r_eff, hamaker, z0) if hamaker > 0.0 else 0.0
+    f_adh = vdw_force(max(h, h_min), r_eff, hamaker, z0) if hamaker > 0.0 else 0.0
     fn, _f_el, ftx, fty, ftz, sx, sy, sz, mrx, mry, mrz = solid_contact(
         normal, tangential, rolling, pp, row, delta, r_eff, m_eff, enx, eny, enz, vn, vrx,
         vry, vrz, wrx, wry, wrz, wlx, wly, wlz, sx, sy, sz, dt, f_adh)

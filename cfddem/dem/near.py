@@ -8,7 +8,11 @@ Range. Lubrication acts for h_min <= h < h0 with h0 = ``h0_over_r`` x r_cut (r_c
 min(R1, R2), the lubrication-area radius: the default 1 is the paper's h0 = R, and R for a
 sphere and a wall, as in :mod:`cfddem.pair.scene`). Below h_min (the roughness-set minimum gap) the solid contact
 carries the load and lubrication is off (the laws are applied in h_min <= h < h0 only, as the
-isolated-pair theory assumes). Van der Waals (eq. 17, A > 0) acts for h < h0, floored at z0.
+isolated-pair theory assumes). Van der Waals (eq. 17, A > 0) acts for h < h0 at the gap
+max(h, h_min) (and floored at z0): in contact the asperities hold the mean surfaces at the
+roughness gap h_min, so the attraction stays at its h_min value however far the (softened)
+contact overlaps, as in the isolated-pair theory, which stops the approach at h_min; the Bond
+number F_vdW(h_min) / (m g) is then the adhesion the contact feels.
 
 Time integration of the lubrication force (``SCHEME_IDS``):
 
@@ -222,7 +226,7 @@ def near_contact_normal(ids, ncp, table, h, vn, r_eff, r_cut, m_eff, dt, f_other
         hist[hrow, H_STATE] = 2.0
     f = 0.0
     if ncp[NC_HAMAKER] > 0.0 and h < h0:
-        f -= vdw_force(h, r_eff, ncp[NC_HAMAKER], ncp[NC_Z0])
+        f -= vdw_force(max(h, h_min), r_eff, ncp[NC_HAMAKER], ncp[NC_Z0])
     law = ids[M_LAW]
     if law == 0:
         return f

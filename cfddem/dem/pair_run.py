@@ -147,11 +147,12 @@ def _gap(dem: DEMSystem) -> float:
 
 def vdw_work(built: dict, h: float) -> float:
     """W(h) = int_h^h0 F_vdw dh [J]: the work to separate the pair from gap h to h0 against
-    eq. (17) (force constant at its z0 value below z0, as in ``vdw_force``)."""
-    geo, mdl, h0 = built["geometry"], built["model"], built["h0"]
+    eq. (17) (force constant at its h_min value below h_min, as the DEM applies it:
+    :mod:`cfddem.dem.near`; h_min >= z0)."""
+    geo, mdl, h0, h_min = built["geometry"], built["model"], built["h0"], built["h_min"]
     a, z0 = mdl.hamaker, mdl.z0
-    return vdw_energy(h, geo.r_eff, a, z0) - vdw_energy(h0, geo.r_eff, a, z0) \
-        + vdw_force(z0, geo.r_eff, a, z0) * max(z0 - h, 0.0)
+    return vdw_energy(max(h, h_min), geo.r_eff, a, z0) - vdw_energy(h0, geo.r_eff, a, z0) \
+        + vdw_force(h_min, geo.r_eff, a, z0) * max(h_min - h, 0.0)
 
 
 def mechanical_energy(dem: DEMSystem, built: dict, vn: float, gap: float) -> float:
