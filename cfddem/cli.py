@@ -18,7 +18,7 @@ import sys
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from .config import ConfigError
-from .errors import SimulationStopped
+from .errors import Interrupted, SimulationStopped
 
 COMMANDS = {
     "run": "run a case directory (case.toml): writes its output folder",
@@ -50,6 +50,13 @@ def main(argv: list[str] | None = None) -> int:
     except SimulationStopped as exc:
         print(f"cfddem {args.command}: stopped: {exc}", file=sys.stderr)
         return 1
+    except Interrupted as exc:  # SIGINT / SIGTERM: 130 / 143
+        print(f"cfddem {args.command}: {exc}", file=sys.stderr)
+        return exc.exit_code
+    except OSError as exc:  # a full disk, a folder that cannot be written, ...
+        where = f": {exc.filename}" if exc.filename else ""
+        print(f"cfddem {args.command}: error: {exc.strerror or exc}{where}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

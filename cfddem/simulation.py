@@ -24,7 +24,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from tqdm import tqdm
 
-from .errors import SimulationStopped
+from . import signals
+from .errors import Interrupted, NumericalFailure, SimulationStopped
 from .io.schedule import Schedule
 
 
@@ -130,29 +131,49 @@ class Simulation:
             tm.steps_timed += 1
 
     def run(self, progress: bool = True) -> dict:
-        """Run to ``end_time``; returns the run figures. Raises :class:`SimulationStopped`."""
+        """Run to ``end_time``; returns the run figures. Raises :class:`SimulationStopped`
+        (a :class:`NumericalFailure`) or :class:`Interrupted` (SIGINT / SIGTERM, polled after
+        every CFD step: the writers run once more first, so the outputs end at that step)."""
         n_steps = max(1, math.ceil(self.end_time / self.dt - 1e-9))
-        self._write()
+        self.n_steps = n_steps
+        if self.step == 0:
+            self._write()
         wall0 = _time.perf_counter()
         bar = tqdm(total=n_steps * self.dt, unit="s(sim)", disable=not progress,
                    bar_format="{l_bar}{bar}| t = {n:.4g}/{total:.4g} s [{elapsed}<{remaining}"
                               "{postfix}]")
+        bar.update(self.step * self.dt)
+        step0 = self.step
         try:
-            while self.step < n_steps:
-                self.advance()
-                self._write()
-                bar.update(self.dt)
-                if self.step % 10 == 0:
-                    el = _time.perf_counter() - wall0
-                    bar.set_postfix_str(f"{self.step / el:.1f} steps/s", refresh=False)
-        except (RuntimeError, FloatingPointError) as exc:  # DivergenceError, DEMFailure, ...
+            with signals.deferred():
+                while self.step < n_steps:
+                    self.advance()
+                    self._write()
+                    bar.update(self.dt)
+                    if self.step % 10 == 0:
+                        el = _time.perf_counter() - wall0
+                        bar.set_postfix_str(f"{(self.step - step0) / el:.1f} steps/s",
+                                            refresh=False)
+                    if signals.pending() is not None:
+                        raise Interrupted(signals.pending(), self.where())
+        except NumericalFailure as exc:  # DivergenceError, DEMFailure, NonFiniteDrag
             bar.close()
             self._write(final=True)
             raise SimulationStopped(f"unstable at t = {self.t:.6g} s (CFD step {self.step}): "
                                     f"{exc}") from exc
+        except Interrupted:
+            bar.close()
+            self._write(final=True)
+            raise
         bar.close()
         self._write(final=True)
         return self.figures(_time.perf_counter() - wall0)
+
+    def where(self) -> str:
+        """Where the run is: simulated time and CFD step (of the total)."""
+        total = getattr(self, "n_steps", None)
+        return (f"at t = {self.t:.6g} s (CFD step {self.step}"
+                + (f" of {total}" if total else "") + ")")
 
     def figures(self, wall: float) -> dict:
         """Run figures and timings (warm-up steps excluded from the rates)."""

@@ -26,6 +26,7 @@ from ..io.records import MonitorLog, write_json
 from ..io.snapshot import bed_snapshot
 from ..io.vtk import VtkSeries, grid_mesh, particle_mesh
 from ..physics.constants import G
+from ..errors import Interrupted
 from ..simulation import Simulation, SimulationStopped
 from . import build
 from .initial import initial_bed
@@ -184,11 +185,14 @@ def run(case_dir, config: dict, out_dir) -> dict:
         parts, gas_series = VtkSeries(out, "particles"), VtkSeries(out, "gas")
         sim.add_writer("vtk", scheds["vtk"], lambda s: (parts.write(s.t, _particle_mesh(s)),
                                                         gas_series.write(s.t, _gas_mesh(s, grid))))
-    status, message = "completed", ""
+    status, message, interrupted = "completed", "", None
     try:
         figures = sim.run(progress=cfg["run"]["progress"])
     except SimulationStopped as exc:
         status, message = "unstable", str(exc)
+        figures = sim.figures(time.perf_counter() - t_start)
+    except Interrupted as exc:
+        status, message, interrupted = "interrupted", str(exc), exc
         figures = sim.figures(time.perf_counter() - t_start)
     summary = {"title": cfg["case"]["title"], "status": status, "message": message,
                "settle_or_load_s": settle_s, **figures,
@@ -202,6 +206,9 @@ def run(case_dir, config: dict, out_dir) -> dict:
                                                grid_mesh=_gas_mesh(sim, grid),
                                                color_by=st.v[:, 2]).name)
     write_json(out / "summary.json", summary)
+    if interrupted is not None:
+        raise Interrupted(interrupted.signum, f"{interrupted.where}; outputs up to there are "
+                          f"in {out} (summary.json status 'interrupted')")
     if status != "completed":
         log(f"STOPPED: {message}")
         raise SimulationStopped(f"{message} (outputs up to the stop are in {out})")

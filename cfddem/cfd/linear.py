@@ -119,5 +119,7 @@ class PressureSolver:
             x, info = spla.cg(a, b, x0=x, rtol=self.rtol, atol=atol,
                               M=ml.aspreconditioner(cycle="V"), maxiter=500)
             if info != 0:
-                raise RuntimeError(f"AMG-CG pressure solve did not converge (info={info})")
+                from .solver import DivergenceError
+
+                raise DivergenceError(f"AMG-CG pressure solve did not converge (info={info})")
         return x

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import NumericalFailure
 from .boundary import INLET, OUTLET, Boundaries
 from .grid import Grid
 from .linear import PressureSolver, StencilMatrix, solve_momentum
@@ -15,7 +16,7 @@ from .options import DIRECT_PRESSURE_MAX_CELLS, Fluid, SolverOptions
 from .pressure import correct_velocities, correction_rows, face_eps, imbalance
 
 
-class DivergenceError(RuntimeError):
+class DivergenceError(NumericalFailure):
     """The SIMPLE iterations diverged; the message names the equation, where and what to change."""
 
 
@@ -368,7 +369,7 @@ class GasSolver:
             div = imbalance(g, self.u, self.v, eu, ev, deps_dt)
             cont = float(np.sum(np.abs(div)) / ref)
             if cont > o.mass_tol:
-                raise RuntimeError(
+                raise DivergenceError(
                     f"continuity residual {cont:.3e} above SolverOptions.mass_tol = "
                     f"{o.mass_tol:g} after the final projection (step {self.n_steps + 1}); "
                     "use pressure_solver='direct' or lower pressure_rtol")

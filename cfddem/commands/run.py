@@ -1,9 +1,23 @@
-"""``cfddem run CASE [--out DIR] [--set key=value ...]``."""
+"""``cfddem run CASE [--out DIR] [--set key=value ...] [--restart [CHECKPOINT]]``.
+
+The output folder is locked for the run (a second run into it is refused, naming the other
+process) and cleared of an earlier run's outputs (said on screen; ``cfddem.io.outdir``).
+SIGINT / SIGTERM stop the run cleanly at the next CFD step (``cfddem.signals``). Whatever
+stops the run, ``summary.json`` says how: ``completed``, ``unstable``, ``interrupted`` or
+``failed``.
+"""
 
 from __future__ import annotations
 
+import inspect
+import sys
 from pathlib import Path
 
+from .. import signals
+from ..config import ConfigError
+from ..errors import Interrupted
+from ..io.outdir import OutputLock, clear_previous
+from ..io.records import write_json
 from ..scenes import load_case
 
 
@@ -12,10 +26,55 @@ def add_arguments(p):
     p.add_argument("--out", default=None, help="output folder (default: CASE/output)")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a case key, e.g. --set run.end_time=0.05 (repeatable)")
+    p.add_argument("--restart", nargs="?", const="latest", default=None, metavar="CHECKPOINT",
+                   help="continue from a checkpoint (default: the latest in the output folder)")
+
+
+def _summary_status(out: Path, status: str, message: str) -> None:
+    """Mark the summary of a run that ended without writing its own."""
+    import json
+
+    path = out / "summary.json"
+    try:
+        old = json.loads(path.read_text()) if path.is_file() else {}
+    except (OSError, ValueError):
+        old = {}
+    if old.get("status") in (None, "running"):
+        try:
+            write_json(path, {**old, "status": status, "message": message})
+        except OSError:
+            pass  # the disk may be what failed; the CLI line still says why
 
 
 def main(args) -> int:
     case_dir, _, scene, config = load_case(args.case, args.overrides)
+    if args.restart is not None and "restart" not in inspect.signature(scene.run).parameters:
+        raise ConfigError(f"--restart: the {config['case']['scene']!r} scene writes no "
+                          "checkpoints (allowed only for scene = 'bed')")
     out_dir = Path(args.out) if args.out else case_dir / "output"
-    scene.run(case_dir, config, out_dir)
+    previous = signals.install()
+    try:
+        with OutputLock(out_dir):
+            if args.restart is None:
+                n = clear_previous(out_dir)
+                if n:
+                    print(f"output: {out_dir} held an earlier run: cleared its {n} output "
+                          "file(s)", file=sys.stderr)
+            write_json(out_dir / "summary.json", {"status": "running",
+                                                  "case": str(case_dir)})
+            try:
+                if args.restart is not None:
+                    scene.run(case_dir, config, out_dir, restart=args.restart)
+                else:
+                    scene.run(case_dir, config, out_dir)
+            except Interrupted as exc:
+                if not exc.where:
+                    exc.where = f"during set-up, before the first CFD step; nothing in {out_dir}"
+                _summary_status(out_dir, "interrupted", str(exc))
+                raise
+            except BaseException as exc:  # ConfigError, OSError, ...: the CLI reports it
+                _summary_status(out_dir, "failed", f"{type(exc).__name__}: {exc}")
+                raise
+    finally:
+        signals.restore(previous)
     return 0

@@ -21,5 +21,10 @@ def read_case_toml(case: str | Path) -> tuple[Path, dict]:
             table = tomllib.load(f)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: not valid TOML: {exc}") from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"{path}: not UTF-8 text (byte {exc.start}); a case.toml must be "
+                          "UTF-8 TOML") from None
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot be read ({exc.strerror})") from None
     return path.parent, table
 

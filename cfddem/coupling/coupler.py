@@ -35,11 +35,16 @@ import warnings
 
 import numpy as np
 
+from ..errors import NumericalFailure
 from ..physics.drag import DRAG_LAWS
 from .forces import drag_coefficients, fluid_forces
 from .kernel import CELL, XFACE, YFACE, gather, locate, sphere_subpoints, spread, spread2
 
 VOID_FRACTION_METHODS = ("centroid", "divided")
+
+
+class NonFiniteDrag(NumericalFailure, FloatingPointError):
+    """beta_p is not finite at some particle (an unstable gas step)."""
 
 
 class Coupler:
@@ -173,7 +178,7 @@ class Coupler:
                           self.ay, self.az, self.radius, self.rho_f, self.mu, beta_p)
         if not np.all(np.isfinite(beta_p)):
             bad = int(np.argmax(~np.isfinite(beta_p)))
-            raise FloatingPointError(f"drag coefficient not finite at particle row {bad} "
+            raise NonFiniteDrag(f"drag coefficient not finite at particle row {bad} "
                                      f"(eps {self.eps_p[bad]:.3g}): the run is unstable; "
                                      "reduce the CFD time step (run.dt_cfd)")
         self.beta_p = beta_p

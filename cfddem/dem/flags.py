@@ -10,13 +10,15 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from ..errors import NumericalFailure
+
 FLAG_OK = 0
 FLAG_NAN = 1
 FLAG_OVERLAP = 2
 FLAG_LEFT_DOMAIN = 3
 
 
-class DEMFailure(RuntimeError):
+class DEMFailure(NumericalFailure):
     """The DEM stopped: the message names the particle, the step and the setting to change."""
 
 
@@ -44,14 +46,14 @@ def check_flags(flags, fvals, pid, step: int, dt: float, max_overlap: float) -> 
     partner = f"particle {int(pid[j])}" if j >= 0 else (f"wall {-2 - j}" if j <= -2 else "")
     where = f"particle {i}" + (f" (with {partner})" if partner else "") + f" at step {step}"
     if code == FLAG_NAN:
-        msg = (f"non-finite force on {where}; reduce the time step dem.dt (now {dt:.3g} s) "
-               "or check the material constants")
+        msg = (f"non-finite force on {where}; reduce the time step contact.dt_dem (now "
+               f"{dt:.3g} s) or check the material constants")
     elif code == FLAG_OVERLAP:
-        msg = (f"overlap {fvals[0]:.3g} x radius exceeds dem.max_overlap = {max_overlap:g} on "
-               f"{where}; reduce dem.dt (now {dt:.3g} s), raise the stiffness (young) or the "
-               "allowed dem.max_overlap")
+        msg = (f"overlap {fvals[0]:.3g} x radius exceeds contact.max_overlap = {max_overlap:g} "
+               f"on {where}; reduce contact.dt_dem (now {dt:.3g} s), raise the stiffness "
+               "(particles.young) or the allowed contact.max_overlap")
     elif code == FLAG_LEFT_DOMAIN:
-        msg = (f"{where} left the domain (through a wall or the box); reduce dem.dt "
+        msg = (f"{where} left the domain (through a wall or the box); reduce contact.dt_dem "
                f"(now {dt:.3g} s) or enlarge the domain box")
     else:
         msg = f"unknown DEM failure code {code} on {where}"

@@ -126,6 +126,6 @@ def auto_time_step(model, radius, mass, v_char: float, law_table=None,
 def check_user_time_step(dt: float, dt_auto: float, reason: str) -> None:
     """Warn, naming both values, if a user-set dt exceeds the automatic one."""
     if dt > dt_auto * (1.0 + 1e-12):
-        warnings.warn(f"dem.dt = {dt:.4g} s is larger than the automatic time step "
+        warnings.warn(f"contact.dt_dem = {dt:.4g} s is larger than the automatic time step "
                       f"{dt_auto:.4g} s (limited by {reason}); results may be inaccurate "
                       "or unstable", stacklevel=3)

@@ -4,30 +4,53 @@ configuration."""
 from __future__ import annotations
 
 import csv
+import io
 import json
 from pathlib import Path
 
 import numpy as np
 
+from .atomic import append_line, write_text
+
 
 class MonitorLog:
-    """Appends one row per call to a CSV file with a fixed header (the file is closed after
-    every row, so it is complete whenever the run stops)."""
+    """Appends one row per call to a CSV file with a fixed header (each row is one ``write`` on
+    an append-only descriptor, closed after every row, so the file ends at a complete row
+    whenever the run stops, even by SIGKILL).
 
-    def __init__(self, path: str | Path, columns: list[str]):
+    ``resume_rows`` (restart): keep the header and the first ``resume_rows`` data rows of an
+    existing file and append after them, so a restarted run's file equals the uninterrupted
+    run's."""
+
+    def __init__(self, path: str | Path, columns: list[str], resume_rows: int | None = None):
         self.path = Path(path)
         self.columns = list(columns)
-        with open(self.path, "w", newline="") as f:
-            csv.writer(f).writerow(self.columns)
+        self.rows = 0
+        if resume_rows is not None and self.path.is_file():
+            lines = self.path.read_text().splitlines(keepends=True)
+            if lines and lines[0].rstrip("\r\n") == ",".join(self.columns) \
+                    and len(lines) - 1 >= resume_rows:
+                write_text(self.path, "".join(lines[:1 + resume_rows]))
+                self.rows = resume_rows
+                return
+            raise ValueError(f"{self.path}: has {max(len(lines) - 1, 0)} rows, fewer than the "
+                             f"{resume_rows} the checkpoint expects (or another header)")
+        write_text(self.path, _csv_line(self.columns))
 
     def write(self, row: dict) -> None:
         """Append ``row`` (a dict holding every column)."""
         missing = set(self.columns) - set(row)
         if missing:
             raise KeyError(f"monitors row lacks {sorted(missing)}")
-        with open(self.path, "a", newline="") as f:
-            csv.writer(f).writerow([f"{row[c]:.10g}" if isinstance(row[c], float) else row[c]
-                                    for c in self.columns])
+        append_line(self.path, _csv_line([f"{row[c]:.10g}" if isinstance(row[c], float)
+                                          else row[c] for c in self.columns]))
+        self.rows += 1
+
+
+def _csv_line(values) -> str:
+    buf = io.StringIO()
+    csv.writer(buf, lineterminator="\n").writerow(values)
+    return buf.getvalue()
 
 
 def read_monitors(path: str | Path) -> dict[str, np.ndarray]:
@@ -52,7 +75,6 @@ def _plain(obj):
 
 
 def write_json(path: str | Path, data: dict) -> Path:
-    """Write ``data`` (numpy scalars and arrays converted) as indented JSON."""
-    path = Path(path)
-    path.write_text(json.dumps(_plain(data), indent=2, sort_keys=False) + "\n")
-    return path
+    """Write ``data`` (numpy scalars and arrays converted) as indented JSON, atomically
+    (written aside and renamed: a reader never sees a half-written file)."""
+    return write_text(path, json.dumps(_plain(data), indent=2, sort_keys=False) + "\n")

@@ -1,7 +1,8 @@
 """VTK time series written with meshio, each indexed by a ParaView ``.pvd`` collection.
 
 A :class:`VtkSeries` writes ``<name>_<NNNNNN>.vtu`` files and rewrites ``<name>.pvd`` after
-every file (so the collection is valid even if the run stops): ParaView opens the ``.pvd`` as
+every file; both are written aside and renamed (:mod:`cfddem.io.atomic`), so after a stop at
+any moment, even SIGKILL, the collection parses and lists only complete files: ParaView opens the ``.pvd`` as
 one animated dataset whose time values are the simulated times.
 """
 
@@ -13,6 +14,8 @@ from pathlib import Path
 import meshio
 import numpy as np
 
+from .atomic import atomic_path
+
 
 def write_pvd(path: Path, entries: list[tuple[float, str]]) -> None:
     """Write a ParaView collection file listing ``(time, relative file name)`` entries."""
@@ -21,7 +24,8 @@ def write_pvd(path: Path, entries: list[tuple[float, str]]) -> None:
     for t, name in entries:
         ET.SubElement(coll, "DataSet", timestep=repr(float(t)), group="", part="0", file=name)
     ET.indent(root)
-    ET.ElementTree(root).write(path, encoding="utf-8", xml_declaration=True)
+    with atomic_path(path) as tmp:
+        ET.ElementTree(root).write(tmp, encoding="utf-8", xml_declaration=True)
 
 
 class VtkSeries:
@@ -33,6 +37,17 @@ class VtkSeries:
         self.name = name
         self.entries: list[tuple[float, str]] = []
 
+    def resume(self, n_entries: int) -> None:
+        """Restart: keep the first ``n_entries`` files listed in the existing ``.pvd`` (those
+        written up to the checkpoint), so the next file continues the numbering."""
+        root = ET.parse(self.pvd).getroot()
+        sets = root.find("Collection").findall("DataSet")
+        if len(sets) < n_entries:
+            raise ValueError(f"{self.pvd}: lists {len(sets)} files, fewer than the "
+                             f"{n_entries} the checkpoint expects")
+        self.entries = [(float(d.get("timestep")), d.get("file")) for d in sets[:n_entries]]
+        write_pvd(self.pvd, self.entries)
+
     @property
     def pvd(self) -> Path:
         return self.dir / f"{self.name}.pvd"
@@ -40,7 +55,8 @@ class VtkSeries:
     def write(self, t: float, mesh: meshio.Mesh) -> Path:
         """Write ``mesh`` as the series' next file at simulated time ``t`` [s]."""
         fname = f"{self.name}_{len(self.entries):06d}.vtu"
-        mesh.write(self.dir / fname, file_format="vtu", binary=True)
+        with atomic_path(self.dir / fname) as tmp:
+            mesh.write(tmp, file_format="vtu", binary=True)
         self.entries.append((t, fname))
         write_pvd(self.pvd, self.entries)
         return self.dir / fname
