@@ -1,6 +1,13 @@
 """The initial bed: particles inserted on a loose jittered lattice and settled under gravity by
-the DEM (no gas), saved to a ``.npz`` file and reused while the keys that shape it are
-unchanged (their hash is stored in the file)."""
+the DEM (no gas), and reused while the keys that shape it are unchanged (their hash is stored
+in the file).
+
+Where a settled bed comes from, in order: the case's ``bed.file`` (shipped beside case.toml;
+only *read*, never written: the case folders stay as shipped) if its hash matches; else the
+user cache ``<cache>/beds/<hash>.npz`` (:func:`cfddem.cachedir.cache_dir`; set
+``CFDDEM_CACHE_DIR`` to move it); else the bed is settled and (with ``bed.cache``) saved to
+that cache, written aside and renamed, so concurrent workers settling the same bed each
+rename a complete file and a reader never sees a partial one."""
 
 from __future__ import annotations
 
@@ -11,7 +18,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..cachedir import cache_dir
 from ..config import ConfigError
+from ..io.atomic import atomic_path
 from ..dem import DEMSystem, ParticleState
 from .build import depth as cell_depth
 
@@ -106,13 +115,18 @@ def initial_bed(case_dir: Path, cfg: dict, n: int, rho_p: float, make_dem,
         return ParticleState.spheres(pos, 0.5 * dia, rho_p)
     path = Path(case_dir) / cfg["bed"]["file"]
     key = bed_hash(cfg)
-    if cfg["bed"]["cache"] and path.is_file():
-        data = np.load(path)
-        if str(data["hash"]) == key:
-            log(f"initial bed: reusing {path} (settled earlier, same particle/domain/contact "
-                "keys)")
-            return ParticleState.spheres(data["x"], data["radius"], rho_p)
-        log(f"initial bed: {path} was made with other keys; settling a new bed")
+    cached = bed_cache_path(key)
+    if cfg["bed"]["cache"]:
+        for src, shipped in ((path, True), (cached, False)):
+            if not src.is_file():
+                continue
+            bed = load_bed(src, n, key, shipped)
+            if bed is not None:
+                log(f"initial bed: reusing {src} (settled earlier, same particle/domain/"
+                    "contact keys)")
+                return ParticleState.spheres(bed[0], bed[1], rho_p)
+            if shipped:
+                log(f"initial bed: {path} was made with other keys; settling a new bed")
     pos = insertion_lattice(cfg, n, dom["width"], cell_depth(cfg), dom["height"],
                             float(dia.max()), planar)
     state = ParticleState.spheres(pos, 0.5 * dia, rho_p)
@@ -121,6 +135,50 @@ def initial_bed(case_dir: Path, cfg: dict, n: int, rho_p: float, make_dem,
     st = dem.state
     x, radius = st.in_id_order("x"), st.in_id_order("radius")
     if cfg["bed"]["cache"]:
-        np.savez(path, x=x, radius=radius, hash=np.array(key))
-        log(f"initial bed: saved to {path}")
+        try:
+            save_bed(cached, x, radius, key)
+            log(f"initial bed: saved to the cache {cached}")
+        except OSError as exc:  # a read-only or full cache costs a re-settle next time only
+            log(f"initial bed: not cached ({exc.strerror}: {cached})")
     return ParticleState.spheres(x, radius, rho_p)
+
+
+def bed_cache_path(key: str) -> Path:
+    """The user-cache file of the settled bed with hash ``key``."""
+    return cache_dir("beds", f"{key}.npz")
+
+
+def save_bed(path: Path, x: np.ndarray, radius: np.ndarray, key: str) -> Path:
+    """Save a settled bed atomically (temporary sibling, then ``os.replace``)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with atomic_path(path) as tmp:
+        with open(tmp, "wb") as f:
+            np.savez(f, x=x, radius=radius, hash=np.array(key))
+    return path
+
+
+def load_bed(path: Path, n: int, key: str, shipped: bool):
+    """``(x, radius)`` of a bed file whose hash is ``key``, or None (another hash, or a
+    damaged cache file). A damaged shipped file or one with non-finite or wrong-shaped data
+    is a ConfigError naming ``bed.file``."""
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            if str(data["hash"]) != key:
+                return None
+            x, radius = np.array(data["x"], dtype=np.float64), np.array(data["radius"],
+                                                                         dtype=np.float64)
+    except Exception as exc:  # zipfile, pickle, key or format errors: all mean "unreadable"
+        if not shipped:
+            return None
+        raise ConfigError(f"bed.file = {str(path)!r}: not a readable settled-bed file "
+                          f"({type(exc).__name__}); restore it, or point bed.file at another "
+                          "file name to settle a new bed") from None
+    ok = (x.shape == (n, 3) and radius.shape == (n,) and np.all(np.isfinite(x))
+          and np.all(np.isfinite(radius)) and np.all(radius > 0.0))
+    if not ok:
+        if not shipped:
+            return None
+        raise ConfigError(f"bed.file = {str(path)!r}: positions or radii are not finite, not "
+                          f"positive or not {n} particles; restore it, or point bed.file at "
+                          "another file name to settle a new bed")
+    return x, radius

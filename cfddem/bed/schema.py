@@ -74,10 +74,11 @@ SCHEMA = {
                            lo=0.0, lo_open=True),
         "insert_fill": Key(0.35, "-", "solid fraction of the loose insertion lattice", lo=0.01,
                            hi=0.5),
-        "cache": Key(True, "", "save the settled bed and reuse it while the particle, "
-                     "domain and contact keys are unchanged", type=bool),
-        "file": Key("initial_bed.npz", "", "settled-bed file, relative to the case directory",
-                    type=str),
+        "cache": Key(True, "", "reuse a settled bed (bed.file, else the user cache) while "
+                     "the particle, domain and contact keys are unchanged, and save a newly "
+                     "settled one to the user cache ($CFDDEM_CACHE_DIR)", type=bool),
+        "file": Key("initial_bed.npz", "", "shipped settled-bed file, relative to the case "
+                    "directory (read if its hash matches, never written)", type=str),
     },
     "contact": {
         "normal": Key("hertz", "", "normal contact law", type=str, choices=tuple(NORMAL_IDS)),
