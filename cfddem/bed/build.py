@@ -26,6 +26,7 @@ from ..physics.single_sphere import (
 )
 
 COUPLING_AXES = (0, 2, 1)
+MAX_PARTICLES = 10_000_000  # the upper bound of particles.count
 STOKES_LUBRICATION_LIMIT = 1000.0  # Zhang et al. (2005), Fig. 12: negligible above St ~ 1000
 EPS_MF_NOMINAL = 0.4  # voidage used only for the u_mf estimate printed by ``describe``
 # one layer of spheres (diameter d) in hexagonal order in a slab d thick: disc area fraction
@@ -64,7 +65,12 @@ def particle_count(cfg: dict, rho_p: float) -> int:
         return int(p["count"])
     d, sd = p["diameter"], p["diameter_sd"]
     mean_d3 = d ** 3 + 3.0 * d * sd ** 2  # E[d^3] of a normal distribution (truncation aside)
-    return max(1, round(p["bed_mass"] / (rho_p * math.pi / 6.0 * mean_d3)))
+    n = max(1, round(p["bed_mass"] / (rho_p * math.pi / 6.0 * mean_d3)))
+    if n > MAX_PARTICLES:
+        raise ConfigError(f"particles.bed_mass = {p['bed_mass']:g} kg makes {n} particles of "
+                          f"particles.diameter = {d:g} m; allowed: at most {MAX_PARTICLES} "
+                          "(the bound of particles.count)")
+    return n
 
 
 def physics(cfg: dict) -> Physics:
@@ -150,6 +156,9 @@ def inlet_profile(cfg: dict):
             pts = np.array(prof, dtype=float)
         except (TypeError, ValueError):
             raise ConfigError("inlet.profile: expected a list of [time, velocity] pairs") from None
+        if pts.ndim == 2 and not np.all(np.isfinite(pts)):
+            raise ConfigError(f"inlet.profile = {prof!r}: not finite (nan or inf); allowed: "
+                              "[time s, velocity m/s] pairs of finite numbers")
         if pts.ndim != 2 or pts.shape[1] != 2 or np.any(np.diff(pts[:, 0]) <= 0) \
                 or np.any(pts[:, 1] < 0):
             raise ConfigError("inlet.profile: expected [time s, velocity m/s] pairs with "

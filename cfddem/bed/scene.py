@@ -26,10 +26,11 @@ from ..io.records import MonitorLog, write_json
 from ..io.snapshot import bed_snapshot
 from ..io.vtk import VtkSeries, grid_mesh, particle_mesh
 from ..physics.constants import G
-from ..errors import Interrupted
+from ..errors import Interrupted, NumericalFailure
 from ..simulation import Simulation, SimulationStopped
 from . import build
 from .initial import initial_bed
+from .preflight import preflight
 from .monitors import bed_height, max_overlap, pressure_drop
 from .schema import SCHEMA
 
@@ -44,7 +45,7 @@ def describe(config: dict) -> list[str]:
     """The active physics of a resolved configuration, each line saying why it is on or off."""
     ph = build.check(config)
     c = config["coupling"]
-    lines = list(ph.reasons)
+    lines = list(ph.reasons) + preflight(config, ph)
     lines.append(build.describe_inlet(config, ph))
     lines.append(f"grid: {config['domain']['nx']} x {config['domain']['ny']} cells of "
                  f"{config['domain']['width'] / config['domain']['nx']:.3g} x "
@@ -160,6 +161,10 @@ def run(case_dir, config: dict, out_dir) -> dict:
         inlet["U"] = u_of_t(t)
         u_sup = np.where(jet, jet_of_t(t), inlet["U"])
         inlet["v"] = u_sup / eps[:, 0]  # superficial -> interstitial at the distributor
+        if not np.all(np.isfinite(inlet["v"])):
+            raise NumericalFailure(f"inlet velocity not finite at t = {t:.6g} s (superficial "
+                                   f"{inlet['U']!r} m/s): check inlet.velocity, inlet.profile "
+                                   "and inlet.jet_velocity")
 
     gas = _gas(cfg, ph, grid, inlet)
     gas.eps = coupler.locate(dem.state.x, dem.state.radius)

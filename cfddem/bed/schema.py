@@ -31,9 +31,11 @@ SCHEMA = {
     "gas": {
         "fluid": Key("air_300K", "", "gas preset (physics.materials)", type=str,
                      choices=tuple(FLUIDS)),
-        "rho": Key(None, "kg/m^3", "override the preset density", lo=0.0, lo_open=True,
+        "rho": Key(None, "kg/m^3", "override the preset density (any gas: 1e-3 to 100)",
+                   lo=1e-3, hi=100.0,
                    nullable=True),
-        "mu": Key(None, "Pa s", "override the preset viscosity", lo=0.0, lo_open=True,
+        "mu": Key(None, "Pa s", "override the preset viscosity (any gas: 1e-6 to 1e-3)",
+                  lo=1e-6, hi=1e-3,
                   nullable=True),
         "l0": Key(None, "m", "override the preset mean free path (slip laws)", lo=0.0,
                   nullable=True),
@@ -41,14 +43,15 @@ SCHEMA = {
     "particles": {
         "material": Key("glass_beads", "", "particle preset (physics.materials, Table 1)",
                         type=str, choices=tuple(MATERIALS)),
-        "rho_p": Key(None, "kg/m^3", "override the preset density", lo=0.0, lo_open=True,
+        "rho_p": Key(None, "kg/m^3", "override the preset density (any solid: 10 to 1e5)",
+                     lo=10.0, hi=1e5,
                      nullable=True),
         "young": Key(None, "Pa", "override Young's modulus (a softer solid shortens the DEM "
                      "run; it changes contact times, not the fluid forces)", lo=0.0,
                      lo_open=True, nullable=True),
         "poisson": Key(None, "-", "override Poisson's ratio", lo=0.0, hi=0.5, hi_open=True,
                        nullable=True),
-        "diameter": Key(5e-4, "m", "mean particle diameter", lo=0.0, lo_open=True),
+        "diameter": Key(5e-4, "m", "mean particle diameter", lo=1e-7, hi=0.1),
         "diameter_sd": Key(0.0, "m", "standard deviation of a normal size distribution, "
                            "truncated at +-2 sd (0: monodisperse)", lo=0.0),
         "count": Key(None, "-", "number of particles (give count or bed_mass)", type=int,
@@ -57,9 +60,9 @@ SCHEMA = {
                         lo_open=True, nullable=True),
         "restitution": Key(0.9, "-", "normal coefficient of restitution (particle and wall)",
                            lo=0.0, lo_open=True, hi=1.0),
-        "friction": Key(0.3, "-", "Coulomb friction coefficient", lo=0.0),
+        "friction": Key(0.3, "-", "Coulomb friction coefficient", lo=0.0, hi=10.0),
         "rolling_friction": Key(0.0, "-", "rolling friction coefficient (needs "
-                                "contact.rolling = 'cdt')", lo=0.0),
+                                "contact.rolling = 'cdt')", lo=0.0, hi=1.0),
         "seed": Key(1, "-", "random seed of sizes and insertion", type=int, lo=0),
     },
     "bed": {
@@ -132,7 +135,7 @@ SCHEMA = {
                             "the profile)", lo=0.0),
     },
     "run": {
-        "end_time": Key(0.5, "s", "simulated time", lo=0.0, lo_open=True),
+        "end_time": Key(0.5, "s", "simulated time", lo=0.0, lo_open=True, hi=1e4),
         "dt_cfd": Key(2e-4, "s", "gas (coupling) time step", lo=0.0, lo_open=True, hi=0.01),
         "progress": Key(True, "", "progress bar (simulated time, steps/s, ETA)", type=bool),
         "gas_max_iter": Key(30, "-", "SIMPLE iterations per gas step", type=int, lo=1,

@@ -42,12 +42,12 @@ SCHEMA = {
     },
     "particle": {
         "material": Key("fcc", "", "Table 1 preset", type=str, choices=tuple(MATERIALS)),
-        "diameter": Key(50e-6, "m", "diameter of particle 1", lo=0.0, lo_open=True),
+        "diameter": Key(50e-6, "m", "diameter of particle 1", lo=1e-8, hi=0.1),
         "diameter2": Key(None, "m", "diameter of particle 2 (default: same as particle 1)",
                          lo=0.0, lo_open=True, nullable=True),
         "wall": Key(False, "", "particle 2 is a plane wall (sphere-plane collision)", type=bool),
-        "rho_p": Key(None, "kg/m^3", "particle density (default: preset)", lo=0.0,
-                     lo_open=True, nullable=True),
+        "rho_p": Key(None, "kg/m^3", "particle density (default: preset)", lo=10.0,
+                     hi=1e5, nullable=True),
         "hamaker": Key(None, "J", "Hamaker constant (default: preset; 0 = no vdW)", lo=0.0,
                        nullable=True),
         "roughness_over_r": Key(None, "-", "roughness h_r / R (default: preset)", lo=0.0,
@@ -251,7 +251,12 @@ def run(case_dir, config: dict, out_dir) -> dict:
     if config["output"]["figure"]:
         write_figure(summary, out / "pair_fig9.png")
     ex = summary["exact"]
-    print(f"pair: St = {summary['st']:.4g}, Case {summary['regime']['case']}, law "
-          f"{summary['law']}: St_c* = {ex['st_c']:.4g}, St_e* = {ex['st_e']:.4g}, "
-          f"e = {ex['e']:.5f} ({ex['stage']}); wrote {out / 'pair.json'}")
+
+    def num(v, spec):  # None marks a value that does not exist (summary "notes")
+        return "none" if v is None else format(v, spec)
+
+    print(f"pair: St = {num(summary['st'], '.4g')}, Case {summary['regime']['case']}, law "
+          f"{summary['law']}: St_c* = {num(ex['st_c'], '.4g')}, St_e* = "
+          f"{num(ex['st_e'], '.4g')}, e = {num(ex['e'], '.5f')} ({ex['stage']}); wrote "
+          f"{out / 'pair.json'}")
     return summary

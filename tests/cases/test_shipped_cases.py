@@ -70,7 +70,9 @@ def test_bad_keys_are_errors_naming_the_key():
 def test_central_jet_covers_the_cells_inside_its_width():
     from cfddem.bed.build import jet_faces
 
+    # (domain.height raised: 2500 particles need 0.105 m of insertion lattice in 0.027 m)
     scene, cfg = load(CASES / "bubbling_bed", ["domain.nx=9", "domain.width=0.027",
+                                                "domain.height=0.12",
                                                 "inlet.jet_width=0.004",
                                                 "inlet.jet_velocity=3.0"])
     assert jet_faces(cfg).tolist() == [False] * 4 + [True] + [False] * 4  # cells 3 mm wide
