@@ -135,6 +135,10 @@ def preflight(cfg: dict, ph) -> list[str]:
     if cfg["bed"]["method"] == "settle" or cfg["bed"]["place_height"] is None:
         insertion_lattice(cfg, n, dom["width"], thick, dom["height"], d_max,
                           dom["mode"] == "2d")
+    ph_top = cfg["bed"]["place_height"]
+    if ph_top is not None and ph_top + 0.5 * d_max > dom["height"]:
+        raise ConfigError(f"bed.place_height = {ph_top:g} m puts particles above "
+                          f"domain.height = {dom['height']:g} m")
     # --- DEM step and sub-steps
     r = np.array([0.5 * d_min, 0.5 * d_max])
     mass = ph.rho_p * 4.0 / 3.0 * math.pi * r ** 3

@@ -17,11 +17,12 @@ SCHEMA = {
         "title": Key("", "", "free-text title written into the outputs", type=str),
     },
     "domain": {
-        "width": Key(0.04, "m", "bed width (grid x)", lo=0.0, lo_open=True),
+        "width": Key(0.04, "m", "bed width (grid x)", lo=0.0, lo_open=True, hi=100.0),
         "height": Key(0.12, "m", "column height (grid y, gravity along -y)", lo=0.0,
-                      lo_open=True),
+                      lo_open=True, hi=100.0),
         "depth": Key(0.004, "m", "thickness between the front and back walls (pseudo-3D); "
-                     "ignored in 2d mode (one particle layer)", lo=0.0, lo_open=True),
+                     "ignored in 2d mode (one particle layer)", lo=0.0, lo_open=True,
+                     hi=100.0),
         "nx": Key(16, "-", "gas cells across", type=int, lo=3, hi=2000),
         "ny": Key(48, "-", "gas cells up", type=int, lo=3, hi=4000),
         "mode": Key("pseudo3d", "", "pseudo3d: DEM 3D between front/back walls, CFD 2D with "
@@ -37,7 +38,7 @@ SCHEMA = {
         "mu": Key(None, "Pa s", "override the preset viscosity (any gas: 1e-6 to 1e-3)",
                   lo=1e-6, hi=1e-3,
                   nullable=True),
-        "l0": Key(None, "m", "override the preset mean free path (slip laws)", lo=0.0,
+        "l0": Key(None, "m", "override the preset mean free path (slip laws)", lo=0.0, hi=1e-3,
                   nullable=True),
     },
     "particles": {
@@ -63,7 +64,8 @@ SCHEMA = {
         "friction": Key(0.3, "-", "Coulomb friction coefficient", lo=0.0, hi=10.0),
         "rolling_friction": Key(0.0, "-", "rolling friction coefficient (needs "
                                 "contact.rolling = 'cdt')", lo=0.0, hi=1.0),
-        "seed": Key(1, "-", "random seed of sizes and insertion", type=int, lo=0),
+        "seed": Key(1, "-", "random seed of sizes and insertion", type=int, lo=0,
+                    hi=2**63 - 1),
     },
     "bed": {
         "method": Key("settle", "", "settle: insert on a loose lattice and settle under gravity "
@@ -74,7 +76,7 @@ SCHEMA = {
                             "method = 'place' (default: the lattice from the floor)", lo=0.0,
                             lo_open=True, nullable=True),
         "settle_time": Key(0.3, "s", "DEM settling time of the inserted particles (no gas)",
-                           lo=0.0, lo_open=True),
+                           lo=0.0, lo_open=True, hi=100.0),
         "insert_fill": Key(0.35, "-", "solid fraction of the loose insertion lattice", lo=0.01,
                            hi=0.5),
         "cache": Key(True, "", "reuse a settled bed (bed.file, else the user cache) while "
@@ -102,9 +104,9 @@ SCHEMA = {
                       lo_open=True, nullable=True),
         "skin": Key(None, "m", "Verlet-list skin (default: the DEM's 0.4 x largest radius; "
                     "a wide skin suits a few fast particles in a large box)", lo=0.0,
-                    lo_open=True, nullable=True),
+                    lo_open=True, hi=1.0, nullable=True),
         "impact_velocity": Key(1.0, "m/s", "impact speed used for the Hertz contact-time "
-                               "limit of the DEM step", lo=0.0, lo_open=True),
+                               "limit of the DEM step", lo=0.0, lo_open=True, hi=100.0),
     },
     "coupling": {
         "drag": Key("gidaspow", "", "drag closure", type=str, choices=tuple(DRAG_LAWS)),
@@ -124,15 +126,15 @@ SCHEMA = {
     },
     "inlet": {
         "velocity": Key(0.0, "m/s", "superficial gas velocity through the distributor",
-                        lo=0.0),
-        "ramp_time": Key(0.0, "s", "linear ramp from 0 to velocity", lo=0.0),
+                        lo=0.0, hi=100.0),
+        "ramp_time": Key(0.0, "s", "linear ramp from 0 to velocity", lo=0.0, hi=1e4),
         "profile": Key([], "[s, m/s]", "piecewise-linear [time, superficial velocity] pairs; "
                        "replaces velocity and ramp_time when given", type=list),
         "jet_width": Key(0.0, "m", "width of a central jet in the distributor (0: none); it "
-                         "covers the gas cells whose centres lie inside it", lo=0.0),
+                         "covers the gas cells whose centres lie inside it", lo=0.0, hi=100.0),
         "jet_velocity": Key(0.0, "m/s", "superficial gas velocity through the jet, ramped over "
                             "ramp_time (the rest of the distributor keeps inlet.velocity or "
-                            "the profile)", lo=0.0),
+                            "the profile)", lo=0.0, hi=1000.0),
     },
     "run": {
         "end_time": Key(0.5, "s", "simulated time", lo=0.0, lo_open=True, hi=1e4),
@@ -140,7 +142,8 @@ SCHEMA = {
         "progress": Key(True, "", "progress bar (simulated time, steps/s, ETA)", type=bool),
         "gas_max_iter": Key(30, "-", "SIMPLE iterations per gas step", type=int, lo=1,
                             hi=1000),
-        "gas_tol": Key(1e-5, "-", "SIMPLE convergence tolerance", lo=0.0, lo_open=True),
+        "gas_tol": Key(1e-5, "-", "SIMPLE convergence tolerance", lo=0.0, lo_open=True,
+                       hi=0.1),
     },
     "output": {
         "vtk": Key(True, "", "write the VTK series (particles, gas) with .pvd files",
