@@ -27,7 +27,6 @@ The isolated-pair scene through the DEM: :func:`cfddem.dem.pair_run.simulate_pai
 (``cfddem pair --dem``).
 """
 
-from . import _cache  # noqa: F401  (must precede every kernel definition)
 from .flags import DEMFailure
 from .model import ContactModel, NearContact, SolidMaterial
 from .state import ParticleState
