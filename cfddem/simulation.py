@@ -77,6 +77,9 @@ class Simulation:
     last_info: object = None
     fluid_force: np.ndarray | None = None
     gas_iterations: int = 0
+    checkpoint: Callable | None = None
+    checkpoint_schedule: Schedule | None = None
+    last_checkpoint: object = None
 
     def add_writer(self, name: str, schedule: Schedule, fn: Callable) -> None:
         """Call ``fn(sim)`` whenever ``schedule`` is due, and once more at the end."""
@@ -89,6 +92,10 @@ class Simulation:
             if last != self.step and (sched.due(self.step, self.t, self.dt) or final):
                 fn(self)
                 w[3] = self.step
+        # the checkpoint comes after the writers, so it records their files of this step
+        if (self.checkpoint is not None and not final
+                and self.checkpoint_schedule.due(self.step, self.t, self.dt)):
+            self.last_checkpoint = self.checkpoint(self)
         self.timers.output += _time.perf_counter() - t0
 
     def advance(self) -> None:
@@ -163,11 +170,53 @@ class Simulation:
                                     f"{exc}") from exc
         except Interrupted:
             bar.close()
+            # checkpoint first, so that it records the writers as on schedule; the final
+            # writes after it (a restart trims them off again)
+            if self.checkpoint is not None:
+                self.last_checkpoint = self.checkpoint(self)
             self._write(final=True)
             raise
         bar.close()
         self._write(final=True)
+        if self.checkpoint is not None:
+            self.last_checkpoint = self.checkpoint(self)
         return self.figures(_time.perf_counter() - wall0)
+
+    def state_dict(self) -> dict:
+        """Everything that evolves, for an exact restart: the clock, the step, the per-run
+        counters, the last fluid force, each writer's last step and schedule, and the state
+        of the gas, the DEM and the coupler (their ``state_dict``). Timers are left out (wall
+        time is not part of the result)."""
+        info = self.last_info
+        return {"t": self.t, "step": self.step, "gas_iterations": self.gas_iterations,
+                "fluid_force": None if self.fluid_force is None else self.fluid_force.copy(),
+                "last_info": None if info is None else dict(vars(info)),
+                "writers": {w[0]: {"last": w[3], "schedule": w[1].state_dict()}
+                            for w in self.writers},
+                "checkpoint_schedule": None if self.checkpoint_schedule is None
+                else self.checkpoint_schedule.state_dict(),
+                "gas": self.gas.state_dict(), "dem": self.dem.state_dict(),
+                "coupler": self.coupler.state_dict()}
+
+    def load_state_dict(self, d: dict) -> None:
+        """Restore :meth:`state_dict` into a simulation built from the same configuration
+        (the writers added, with the same names)."""
+        import types
+
+        self.t, self.step = float(d["t"]), int(d["step"])
+        self.gas_iterations = int(d["gas_iterations"])
+        self.fluid_force = None if d["fluid_force"] is None else np.array(d["fluid_force"])
+        self.last_info = None if d["last_info"] is None else \
+            types.SimpleNamespace(**d["last_info"])
+        for w in self.writers:
+            saved = d["writers"][w[0]]
+            w[3] = int(saved["last"])
+            w[1].load_state_dict(saved["schedule"])
+        if self.checkpoint_schedule is not None and d["checkpoint_schedule"] is not None:
+            self.checkpoint_schedule.load_state_dict(d["checkpoint_schedule"])
+        self.gas.load_state_dict(d["gas"])
+        self.dem.load_state_dict(d["dem"])
+        self.coupler.load_state_dict(d["coupler"])
 
     def where(self) -> str:
         """Where the run is: simulated time and CFD step (of the total)."""

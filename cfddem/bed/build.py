@@ -213,7 +213,9 @@ def schedules(cfg: dict) -> dict[str, Schedule]:
     """The output schedules (validated: a bad table is a ConfigError naming the key)."""
     o = cfg["output"]
     return {"vtk": Schedule.from_table("output.vtk_every", o["vtk_every"]),
-            "monitors": Schedule.from_table("output.monitors_every", o["monitors_every"])}
+            "monitors": Schedule.from_table("output.monitors_every", o["monitors_every"]),
+            "checkpoint": Schedule.from_table("output.checkpoint_every",
+                                              o["checkpoint_every"])}
 
 
 def check(cfg: dict) -> Physics:

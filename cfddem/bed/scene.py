@@ -21,7 +21,8 @@ from ..cfd.options import Fluid, SolverOptions
 from ..cfd.solver import GasSolver
 from ..coupling.coupler import Coupler
 from ..coupling.substeps import dem_substeps
-from ..dem import ContactModel, DEMSystem, NearContact, SolidMaterial, Walls
+from ..dem import ContactModel, DEMSystem, NearContact, ParticleState, SolidMaterial, Walls
+from ..io import checkpoint
 from ..io.records import MonitorLog, write_json
 from ..io.snapshot import bed_snapshot
 from ..io.vtk import VtkSeries, grid_mesh, particle_mesh
@@ -121,8 +122,10 @@ def _particle_mesh(sim):
     return mesh
 
 
-def run(case_dir, config: dict, out_dir) -> dict:
-    """Run the case; returns the summary (also written to ``summary.json``)."""
+def run(case_dir, config: dict, out_dir, restart: str | None = None) -> dict:
+    """Run the case; returns the summary (also written to ``summary.json``). ``restart``:
+    continue from a checkpoint (a path, or ``latest`` in ``out_dir``; ``cfddem.io.checkpoint``)
+    so that the outputs equal those of the uninterrupted run."""
     cfg = config
     ph = build.check(cfg)
     scheds = build.schedules(cfg)
@@ -130,6 +133,10 @@ def run(case_dir, config: dict, out_dir) -> dict:
     jet_of_t, jet = build.jet_profile(cfg), build.jet_faces(cfg)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    ck = None
+    if restart is not None:
+        ck_path = checkpoint.find_checkpoint(out, restart)
+        ck = checkpoint.load_checkpoint(ck_path, cfg)
     write_json(out / "config.resolved.json", cfg)
     t_start = time.perf_counter()
 
@@ -140,7 +147,13 @@ def run(case_dir, config: dict, out_dir) -> dict:
         log("  " + line)
     make_dem = _dem_factory(cfg, ph)
     t0 = time.perf_counter()
-    state = initial_bed(Path(case_dir), cfg, ph.n, ph.rho_p, make_dem, log=log)
+    if ck is None:
+        state = initial_bed(Path(case_dir), cfg, ph.n, ph.rho_p, make_dem, log=log)
+    else:  # the particles as they were; every evolving array is restored below
+        saved = ck["state"]["dem"]["state"]
+        state = ParticleState.spheres(saved["x"], saved["radius"], ph.rho_p)
+        log(f"restart: from {ck_path} (t = {ck['state']['t']:.6g} s, CFD step "
+            f"{ck['state']['step']})")
     settle_s = time.perf_counter() - t0
     dem = make_dem(state)
     dt = cfg["run"]["dt_cfd"]
@@ -171,7 +184,8 @@ def run(case_dir, config: dict, out_dir) -> dict:
     sim = Simulation(gas, dem, coupler, dt, n_sub, cfg["run"]["end_time"], set_inlet=set_inlet)
     w_area = grid.lx * grid.depth
     weight = float(np.sum(dem.state.mass) * G * (1.0 - ph.rho_f / ph.rho_p)) / w_area
-    monitors = MonitorLog(out / "monitors.csv", MONITOR_COLUMNS)
+    monitors = MonitorLog(out / "monitors.csv", MONITOR_COLUMNS,
+                          resume_rows=ck["extras"]["monitor_rows"] if ck else None)
 
     def write_monitors(s):
         info = s.last_info
@@ -188,8 +202,21 @@ def run(case_dir, config: dict, out_dir) -> dict:
     sim.add_writer("monitors", scheds["monitors"], write_monitors)
     if cfg["output"]["vtk"]:
         parts, gas_series = VtkSeries(out, "particles"), VtkSeries(out, "gas")
+        if ck:
+            parts.resume(ck["extras"]["vtk_entries"][0])
+            gas_series.resume(ck["extras"]["vtk_entries"][1])
         sim.add_writer("vtk", scheds["vtk"], lambda s: (parts.write(s.t, _particle_mesh(s)),
                                                         gas_series.write(s.t, _gas_mesh(s, grid))))
+
+    def save_checkpoint(s):
+        vtk = [len(parts.entries), len(gas_series.entries)] if cfg["output"]["vtk"] else [0, 0]
+        return checkpoint.save_checkpoint(out, s.step, s.state_dict(),
+                                          {"monitor_rows": monitors.rows, "vtk_entries": vtk},
+                                          cfg)
+
+    sim.checkpoint, sim.checkpoint_schedule = save_checkpoint, scheds["checkpoint"]
+    if ck:
+        sim.load_state_dict(ck["state"])
     status, message, interrupted = "completed", "", None
     try:
         figures = sim.run(progress=cfg["run"]["progress"])
@@ -212,8 +239,9 @@ def run(case_dir, config: dict, out_dir) -> dict:
                                                color_by=st.v[:, 2]).name)
     write_json(out / "summary.json", summary)
     if interrupted is not None:
-        raise Interrupted(interrupted.signum, f"{interrupted.where}; outputs up to there are "
-                          f"in {out} (summary.json status 'interrupted')")
+        raise Interrupted(interrupted.signum, f"{interrupted.where}; checkpoint "
+                          f"{sim.last_checkpoint}; outputs up to there are in {out} "
+                          "(summary.json status 'interrupted'); continue with --restart")
     if status != "completed":
         log(f"STOPPED: {message}")
         raise SimulationStopped(f"{message} (outputs up to the stop are in {out})")

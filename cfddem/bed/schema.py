@@ -151,6 +151,9 @@ SCHEMA = {
         "vtk_every": Key({"time": 0.01}, "", "VTK schedule: {time = s} or {steps = n}",
                          type=dict),
         "monitors_every": Key({"steps": 5}, "", "monitors.csv schedule", type=dict),
+        "checkpoint_every": Key({"time": 0.05}, "", "checkpoint schedule (checkpoint_<step>.npz, "
+                                "the last two kept; also at a clean stop and at the end; "
+                                "cfddem run --restart continues from one)", type=dict),
         "snapshot": Key(True, "", "PNG snapshot of the final bed (pyvista, off-screen)",
                         type=bool),
     },

@@ -90,8 +90,7 @@ class PressureSolver:
         stale = (self._ml is None or self._uses >= self.rebuild_every
                  or np.max(np.abs(diag - self._diag) / self._diag) > self.rebuild_tol)
         if stale:
-            self._ml = pyamg.smoothed_aggregation_solver(a.copy(), symmetry="symmetric",
-                                                         max_coarse=500)
+            self._ml = _sa_hierarchy(a.copy())
             self._diag = diag.copy()
             self._uses = 0
             self.n_builds += 1
@@ -123,3 +122,30 @@ class PressureSolver:
 
                 raise DivergenceError(f"AMG-CG pressure solve did not converge (info={info})")
         return x
+
+    def state_dict(self) -> dict:
+        """The reuse state of the AMG hierarchy (the matrix it was built from, its diagonal,
+        the uses since), for an exact restart: :meth:`load_state_dict` rebuilds the same
+        hierarchy from the same matrix (smoothed aggregation is deterministic)."""
+        if self._ml is None:
+            return {"n_builds": self.n_builds}
+        a = self._ml.levels[0].A.tocsr()
+        return {"n_builds": self.n_builds, "uses": self._uses, "diag": self._diag.copy(),
+                "a_data": a.data.copy(), "a_indices": a.indices.copy(),
+                "a_indptr": a.indptr.copy(), "a_shape": np.array(a.shape)}
+
+    def load_state_dict(self, d: dict) -> None:
+        self.n_builds = int(d["n_builds"])
+        if "a_data" not in d:
+            self._ml, self._diag, self._uses = None, None, 0
+            return
+        a = sp.csr_matrix((d["a_data"], d["a_indices"], d["a_indptr"]),
+                          shape=tuple(int(x) for x in d["a_shape"]))
+        self._ml = _sa_hierarchy(a)
+        self._diag = np.array(d["diag"])
+        self._uses = int(d["uses"])
+
+
+def _sa_hierarchy(a: sp.csr_matrix):
+    """The smoothed-aggregation hierarchy of the pressure matrix ``a`` (a copy it may keep)."""
+    return pyamg.smoothed_aggregation_solver(a, symmetry="symmetric", max_coarse=500)

@@ -405,6 +405,29 @@ class GasSolver:
         v_tr = (2.0 * ev0 * v_old - 0.5 * evm * vm) / evt
         return e_tr, u_tr, v_tr, (3.0 * eps_new - 4.0 * eps_old + em) / (2.0 * dt)
 
+    # ------------------------------------------------------------------ checkpoint
+    def state_dict(self) -> dict:
+        """Everything that evolves, for an exact restart (copies): the fields, the time, the
+        previous time level (BDF2), the last step's exchange fields (used by
+        :meth:`pressure_gradient`) and the AMG reuse state."""
+        return {"u": self.u.copy(), "v": self.v.copy(), "p": self.p.copy(),
+                "eps": self.eps.copy(), "t": self.t, "n_steps": self.n_steps,
+                "older": None if self._older is None else
+                [np.array(x) for x in self._older],
+                "exchange": [np.array(x) for x in self._exchange],
+                "pressure_solver": self.pressure_solver.state_dict()}
+
+    def load_state_dict(self, d: dict) -> None:
+        """Restore :meth:`state_dict` into a solver built from the same configuration."""
+        self.u[...], self.v[...], self.p[...] = d["u"], d["v"], d["p"]
+        self.eps = np.array(d["eps"])
+        self.t, self.n_steps = float(d["t"]), int(d["n_steps"])
+        old = d["older"]
+        self._older = None if old is None else (np.array(old[0]), np.array(old[1]),
+                                                np.array(old[2]), float(old[3]))
+        self._exchange = tuple(np.array(x) for x in d["exchange"])
+        self.pressure_solver.load_state_dict(d["pressure_solver"])
+
     # ------------------------------------------------------------------ divergence
     def _check(self, eq, res, vec, shape, kind, it, dt, transposed=False):
         lim = self.options.divergence_limit

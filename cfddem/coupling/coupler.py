@@ -37,6 +37,7 @@ import numpy as np
 
 from ..errors import NumericalFailure
 from ..physics.drag import DRAG_LAWS
+from ..statedict import generic_state, load_generic_state
 from .forces import drag_coefficients, fluid_forces
 from .kernel import CELL, XFACE, YFACE, gather, locate, sphere_subpoints, spread, spread2
 
@@ -211,3 +212,13 @@ class Coupler:
         fluid_forces(self.beta_p, ug, vg, self.gather(XFACE, dpdx), self.gather(YFACE, dpdy),
                      self.vel, self.ax, self.ay, self.az, self.radius, drag, total)
         return total, drag
+
+    # ------------------------------------------------------------------ checkpoint
+    def state_dict(self) -> dict:
+        """The coupler's arrays and numbers (:mod:`cfddem.statedict` rule): the void fraction,
+        the particle-side records of the last step (beta_p, gas velocity at the particles,
+        ...), n_clipped. The sub-point indices are recomputed by :meth:`locate`."""
+        return generic_state(self)
+
+    def load_state_dict(self, d: dict) -> None:
+        load_generic_state(self, d)

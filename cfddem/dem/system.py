@@ -5,6 +5,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
+from ..statedict import generic_state, load_generic_state
 from .flags import check_flags, new_flags
 from .interaction import H_EVENT, H_STATE, H_VIN, H_VOUT, N_HIST
 from .kernels import pair_forces, run_steps, walls_kick_drift
@@ -234,3 +235,19 @@ class DEMSystem:
         h = nl.hist[slots]
         return np.column_stack([pid[owner], pid[nl.nbr[slots]], h[:, H_VIN],
                                 h[:, H_STATE] == 2.0])
+
+    # ------------------------------------------------------------------ checkpoint
+    STATE_CHILDREN = ("state", "nlist")
+
+    def state_dict(self) -> dict:
+        """Everything that evolves, for an exact restart (copies). GENERIC, so arrays added
+        later are checkpointed without edits here: every attribute of the system, of its
+        ``state`` (ParticleState) and of its ``nlist`` (NeighbourList) that is a numpy array,
+        a number, a string or a list of arrays (:mod:`cfddem.statedict`), e.g. positions,
+        velocities, contact and wall history, near-contact passage state, the neighbour
+        list, the reference positions of the skin test, step, time, builds, dt."""
+        return generic_state(self, self.STATE_CHILDREN)
+
+    def load_state_dict(self, d: dict) -> None:
+        """Restore :meth:`state_dict` into a system built from the same configuration."""
+        load_generic_state(self, d, self.STATE_CHILDREN)

@@ -45,3 +45,10 @@ class Schedule:
             self._next = (math.floor(t / self.time + 1e-9) + 1) * self.time
             return True
         return False
+
+    def state_dict(self) -> dict:
+        """The next firing time (the only state), for a restart."""
+        return {"next": self._next}
+
+    def load_state_dict(self, d: dict) -> None:
+        self._next = float(d["next"])

@@ -1,0 +1,101 @@
+"""Exact restart (issue 12): a short bed_2d run interrupted (a SIGINT seen after CFD step 7)
+and continued with ``--restart`` gives the same monitors.csv bytes, the same VTK frames and
+the same final state, array by array with ==, as the uninterrupted run; a checkpoint of
+another case is refused."""
+
+import json
+import signal
+from pathlib import Path
+
+import meshio
+import numpy as np
+import pytest
+
+import cfddem.signals
+from cfddem.config import ConfigError
+from cfddem.errors import Interrupted
+from cfddem.io.checkpoint import list_checkpoints, load_checkpoint
+from cfddem.scenes import load_case
+from cfddem.statedict import decode  # noqa: F401  (the encoding under test)
+
+CASE = Path(__file__).parents[1] / "cases" / "bed_2d"
+SETS = ["run.end_time=2.4e-3", "run.progress=false", "output.snapshot=false",
+        "output.monitors_every={steps = 1}", "output.vtk_every={steps = 3}",
+        "output.checkpoint_every={steps = 4}"]
+TIMERS = {"wall_s", "warmup_s", "output_s", "dem_s", "cfd_s", "coupling_s",
+          "coupling_over_dem", "sim_seconds_per_wall_hour", "settle_or_load_s", "message"}
+
+
+def _run(out, monkeypatch=None, stop_after=None, restart=None):
+    case_dir, _, scene, cfg = load_case(CASE, SETS)
+    if stop_after is not None:
+        calls = {"n": 0}
+
+        def pending():
+            calls["n"] += 1
+            return signal.SIGINT if calls["n"] >= stop_after else None
+
+        monkeypatch.setattr(cfddem.signals, "pending", pending)
+    if restart is None:
+        return scene.run(case_dir, cfg, out)
+    return scene.run(case_dir, cfg, out, restart=restart)
+
+
+def _final_state(out):
+    return load_checkpoint(list_checkpoints(out)[-1], load_case(CASE, SETS)[3])["state"]
+
+
+def _assert_equal(a, b, path=""):
+    if isinstance(a, dict):
+        assert set(a) == set(b), path
+        for k in a:
+            _assert_equal(a[k], b[k], f"{path}/{k}")
+    elif isinstance(a, (list, tuple)):
+        assert len(a) == len(b), path
+        for i, (x, y) in enumerate(zip(a, b)):
+            _assert_equal(x, y, f"{path}#{i}")
+    elif isinstance(a, np.ndarray):
+        assert a.dtype == b.dtype and a.shape == b.shape, path
+        assert np.array_equal(a, b, equal_nan=True), path
+    else:
+        assert a == b or (a != a and b != b), (path, a, b)
+
+
+def test_interrupted_and_restarted_run_equals_the_uninterrupted_one(tmp_path, monkeypatch):
+    full, split = tmp_path / "full", tmp_path / "split"
+    s_full = _run(full)
+    with pytest.raises(Interrupted):
+        _run(split, monkeypatch, stop_after=7)
+    monkeypatch.undo()
+    assert json.loads((split / "summary.json").read_text())["status"] == "interrupted"
+    assert [p.name for p in list_checkpoints(split)] == ["checkpoint_000000004.npz",
+                                                         "checkpoint_000000007.npz"]
+    s_split = _run(split, restart="latest")
+    # monitors, byte for byte
+    assert (split / "monitors.csv").read_bytes() == (full / "monitors.csv").read_bytes()
+    # VTK: the same frames, the same arrays
+    for series in ("particles", "gas"):
+        assert (split / f"{series}.pvd").read_bytes() == (full / f"{series}.pvd").read_bytes()
+        frames = sorted(p.name for p in full.glob(f"{series}_*.vtu"))
+        assert frames == sorted(p.name for p in split.glob(f"{series}_*.vtu")) and frames
+        for name in frames:
+            a, b = meshio.read(full / name), meshio.read(split / name)
+            assert np.array_equal(a.points, b.points), name
+            for k in a.point_data:
+                assert np.array_equal(a.point_data[k], b.point_data[k]), (name, k)
+            for k in a.cell_data:
+                assert np.array_equal(a.cell_data[k][0], b.cell_data[k][0]), (name, k)
+    # the final state: every array of DEM (contact history included), gas, coupler, clock
+    _assert_equal(_final_state(full), _final_state(split))
+    # the summary, timers aside
+    a = {k: v for k, v in s_full.items() if k not in TIMERS}
+    b = {k: v for k, v in s_split.items() if k not in TIMERS}
+    assert a == b
+
+
+def test_checkpoint_of_another_case_is_refused(tmp_path):
+    out = tmp_path / "o"
+    _run(out)
+    case_dir, _, scene, cfg = load_case(CASE, SETS + ["particles.friction=0.5"])
+    with pytest.raises(ConfigError, match="another case or configuration.*particles.friction"):
+        scene.run(case_dir, cfg, out, restart="latest")
