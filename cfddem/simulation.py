@@ -144,7 +144,8 @@ class Simulation:
         n_steps = max(1, math.ceil(self.end_time / self.dt - 1e-9))
         self.n_steps = n_steps
         if self.step == 0:
-            self._write()
+            with signals.deferred():  # a signal here is taken after the first step
+                self._write()
         wall0 = _time.perf_counter()
         bar = tqdm(total=n_steps * self.dt, unit="s(sim)", disable=not progress,
                    bar_format="{l_bar}{bar}| t = {n:.4g}/{total:.4g} s [{elapsed}<{remaining}"

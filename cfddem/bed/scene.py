@@ -239,7 +239,7 @@ def run(case_dir, config: dict, out_dir, restart: str | None = None) -> dict:
                                                color_by=st.v[:, 2]).name)
     write_json(out / "summary.json", summary)
     if interrupted is not None:
-        raise Interrupted(interrupted.signum, f"{interrupted.where}; checkpoint "
+        raise Interrupted(interrupted.signum, f"{interrupted.where or sim.where()}; checkpoint "
                           f"{sim.last_checkpoint}; outputs up to there are in {out} "
                           "(summary.json status 'interrupted'); continue with --restart")
     if status != "completed":

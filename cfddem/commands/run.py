@@ -30,6 +30,15 @@ def add_arguments(p):
                    help="continue from a checkpoint (default: the latest in the output folder)")
 
 
+def _read_status(out: Path):
+    import json
+
+    try:
+        return json.loads((out / "summary.json").read_text()).get("status")
+    except (OSError, ValueError):
+        return None
+
+
 def _summary_status(out: Path, status: str, message: str) -> None:
     """Mark the summary of a run that ended without writing its own."""
     import json
@@ -60,6 +69,9 @@ def main(args) -> int:
                 if n:
                     print(f"output: {out_dir} held an earlier run: cleared its {n} output "
                           "file(s)", file=sys.stderr)
+            else:
+                for tmp in out_dir.glob(".*.tmp"):  # writes cut off by a kill
+                    tmp.unlink(missing_ok=True)
             write_json(out_dir / "summary.json", {"status": "running",
                                                   "case": str(case_dir)})
             try:
@@ -69,7 +81,9 @@ def main(args) -> int:
                     scene.run(case_dir, config, out_dir)
             except Interrupted as exc:
                 if not exc.where:
-                    exc.where = f"during set-up, before the first CFD step; nothing in {out_dir}"
+                    done = _read_status(out_dir) in ("completed", "unstable")
+                    exc.where = (f"after the run ended (its outputs in {out_dir} are complete)"
+                                 if done else "during set-up, before the first CFD step")
                 _summary_status(out_dir, "interrupted", str(exc))
                 raise
             except BaseException as exc:  # ConfigError, OSError, ...: the CLI reports it
