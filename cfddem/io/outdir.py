@@ -22,7 +22,8 @@ LOCK_NAME = ".cfddem.lock"
 # every file a run writes into its output folder (glob patterns)
 RUN_OUTPUTS = ("config.resolved.json", "summary.json", "monitors.csv", "*.pvd",
                "*_[0-9][0-9][0-9][0-9][0-9][0-9].vtu", "bed.png", "pair.json",
-               "pair_fig9.png", "checkpoint_*.npz", ".*.tmp")
+               "pair_fig9.png", "checkpoint_*.npz", ".*.tmp", "agglomerate*.csv",
+               "passages.png", "passages/part-*.parquet", "passages/.*.tmp")
 
 
 class OutputLock:

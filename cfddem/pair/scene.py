@@ -65,7 +65,7 @@ SCHEMA = {
     },
     "collision": {
         "v0": Key(None, "m/s", "approach velocity at h0 (default: v0_over_ut x u_t)", lo=0.0,
-                  lo_open=True, nullable=True),
+                  lo_open=True, hi=1000.0, nullable=True),
         "v0_over_ut": Key(0.2, "-", "v0 / u_t when v0 is not set", lo=0.0, lo_open=True,
                             hi=1e3),
         "ut_law": Key("stokes", "", "drag law for u_t (stokes = the paper's u_t)", type=str,

@@ -52,9 +52,17 @@ def test_resettled_bed_goes_to_the_cache_not_the_case(tmp_path, monkeypatch):
 
 def test_shipped_bed_is_read_when_its_hash_matches(tmp_path, monkeypatch):
     monkeypatch.setenv("CFDDEM_CACHE_DIR", str(tmp_path / "cache"))
+    case = tmp_path / "case"
+    shutil.copytree(CASE, case, ignore=shutil.ignore_patterns("output"))
+    f = case / "initial_bed.npz"
+    d = dict(np.load(f))
+    d["hash"] = np.array(bed_hash(_cfg()))  # the shipped file may predate a schema change
+    np.savez(f, **d)
+    before = _digest(f)
     logs = []
-    _bed(CASE, _cfg(), logs)
-    assert any("reusing" in m and "initial_bed.npz" in m for m in logs)
+    st = _bed(case, _cfg(), logs)
+    assert any("reusing" in m and str(f) in m for m in logs)
+    assert np.array_equal(st.x, d["x"]) and _digest(f) == before
     assert not (tmp_path / "cache").exists()
 
 
@@ -69,6 +77,10 @@ def test_damaged_shipped_bed_is_one_config_error(tmp_path, monkeypatch, damage):
     else:
         d = dict(np.load(f))
         d["x"][5, 0] = np.nan
+        np.savez(f, **d)
+    d = dict(np.load(f)) if damage == "nan" else None
+    if d is not None:
+        d["hash"] = np.array(bed_hash(_cfg()))
         np.savez(f, **d)
     with pytest.raises(ConfigError, match="bed.file"):
         _bed(case, _cfg(), [])
