@@ -2,8 +2,8 @@
 
 A :class:`VtkSeries` writes ``<name>_<NNNNNN>.vtu`` files and rewrites ``<name>.pvd`` after
 every file; both are written aside and renamed (:mod:`cfddem.io.atomic`), so after a stop at
-any moment, even SIGKILL, the collection parses and lists only complete files: ParaView opens the ``.pvd`` as
-one animated dataset whose time values are the simulated times.
+any moment, even SIGKILL, the collection parses and lists only complete files: ParaView opens
+the ``.pvd`` as one animated dataset whose time values are the simulated times.
 """
 
 from __future__ import annotations

@@ -59,7 +59,8 @@ def test_second_lock_is_refused_naming_the_pid(tmp_path):
         env={**os.environ, "PYTHONPATH": str(ROOT)})
     try:
         assert holder.stdout.readline().strip() == "locked"
-        with pytest.raises(ConfigError, match=rf"in use by another cfddem run \(pid {holder.pid}\)"):
+        msg = rf"in use by another cfddem run \(pid {holder.pid}\)"
+        with pytest.raises(ConfigError, match=msg):
             OutputLock(tmp_path).acquire()
     finally:
         holder.kill()

@@ -131,7 +131,8 @@ def main():
         results.append(res)
         print(json.dumps({k: v for k, v in res.items() if k != "stderr_tail"}), flush=True)
     summary = {
-        "case": "bed_2d " + " ".join(SETS + [f"run.end_time={END_TIME}"]), "reference_run_s": t_run, "kills": a.kills,
+        "case": "bed_2d " + " ".join(SETS + [f"run.end_time={END_TIME}"]),
+        "reference_run_s": t_run, "kills": a.kills,
         "seed": a.seed,
         "killed_mid_run": sum(not r["finished_before_kill"] for r in results),
         "folders_with_unparsable_files": sum(bool(r["problems"]) for r in results),
