@@ -45,7 +45,14 @@ def _final_state(out):
     return load_checkpoint(list_checkpoints(out)[-1], load_case(CASE, SETS)[3])["state"]
 
 
+# cost counters, like timers: a restarted direct pressure solver refactors its (same) matrix
+# once more (the LU factors are not checkpointed), which changes no result
+COST_COUNTERS = {"/gas/pressure_solver/n_builds"}
+
+
 def _assert_equal(a, b, path=""):
+    if path in COST_COUNTERS:
+        return
     if isinstance(a, dict):
         assert set(a) == set(b), path
         for k in a:
