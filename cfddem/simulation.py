@@ -24,7 +24,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from tqdm import tqdm
 
-from .errors import SimulationStopped
+from . import signals
+from .errors import Interrupted, NumericalFailure, SimulationStopped
 from .io.schedule import Schedule
 
 
@@ -76,6 +77,9 @@ class Simulation:
     last_info: object = None
     fluid_force: np.ndarray | None = None
     gas_iterations: int = 0
+    checkpoint: Callable | None = None
+    checkpoint_schedule: Schedule | None = None
+    last_checkpoint: object = None
 
     def add_writer(self, name: str, schedule: Schedule, fn: Callable) -> None:
         """Call ``fn(sim)`` whenever ``schedule`` is due, and once more at the end."""
@@ -88,6 +92,10 @@ class Simulation:
             if last != self.step and (sched.due(self.step, self.t, self.dt) or final):
                 fn(self)
                 w[3] = self.step
+        # the checkpoint comes after the writers, so it records their files of this step
+        if (self.checkpoint is not None and not final
+                and self.checkpoint_schedule.due(self.step, self.t, self.dt)):
+            self.last_checkpoint = self.checkpoint(self)
         self.timers.output += _time.perf_counter() - t0
 
     def advance(self) -> None:
@@ -131,29 +139,92 @@ class Simulation:
             tm.steps_timed += 1
 
     def run(self, progress: bool = True) -> dict:
-        """Run to ``end_time``; returns the run figures. Raises :class:`SimulationStopped`."""
+        """Run to ``end_time``; returns the run figures. Raises :class:`SimulationStopped`
+        (a :class:`NumericalFailure`) or :class:`Interrupted` (SIGINT / SIGTERM, polled after
+        every CFD step: the writers run once more first, so the outputs end at that step)."""
         n_steps = max(1, math.ceil(self.end_time / self.dt - 1e-9))
-        self._write()
+        self.n_steps = n_steps
+        if self.step == 0:
+            with signals.deferred():  # a signal here is taken after the first step
+                self._write()
         wall0 = _time.perf_counter()
         bar = tqdm(total=n_steps * self.dt, unit="s(sim)", disable=not progress,
                    bar_format="{l_bar}{bar}| t = {n:.4g}/{total:.4g} s [{elapsed}<{remaining}"
                               "{postfix}]")
+        bar.update(self.step * self.dt)
+        step0 = self.step
         try:
-            while self.step < n_steps:
-                self.advance()
-                self._write()
-                bar.update(self.dt)
-                if self.step % 10 == 0:
-                    el = _time.perf_counter() - wall0
-                    bar.set_postfix_str(f"{self.step / el:.1f} steps/s", refresh=False)
-        except (RuntimeError, FloatingPointError) as exc:  # DivergenceError, DEMFailure, ...
+            with signals.deferred():
+                while self.step < n_steps:
+                    self.advance()
+                    self._write()
+                    bar.update(self.dt)
+                    if self.step % 10 == 0:
+                        el = _time.perf_counter() - wall0
+                        bar.set_postfix_str(f"{(self.step - step0) / el:.1f} steps/s",
+                                            refresh=False)
+                    if signals.pending() is not None:
+                        raise Interrupted(signals.pending(), self.where())
+        except NumericalFailure as exc:  # DivergenceError, DEMFailure, NonFiniteDrag
             bar.close()
             self._write(final=True)
             raise SimulationStopped(f"unstable at t = {self.t:.6g} s (CFD step {self.step}): "
                                     f"{exc}") from exc
+        except Interrupted:
+            bar.close()
+            # checkpoint first, so that it records the writers as on schedule; the final
+            # writes after it (a restart trims them off again)
+            if self.checkpoint is not None:
+                self.last_checkpoint = self.checkpoint(self)
+            self._write(final=True)
+            raise
         bar.close()
         self._write(final=True)
+        if self.checkpoint is not None:
+            self.last_checkpoint = self.checkpoint(self)
         return self.figures(_time.perf_counter() - wall0)
+
+    def state_dict(self) -> dict:
+        """Everything that evolves, for an exact restart: the clock, the step, the per-run
+        counters, the last fluid force, each writer's last step and schedule, and the state
+        of the gas, the DEM and the coupler (their ``state_dict``). Timers are left out (wall
+        time is not part of the result)."""
+        info = self.last_info
+        return {"t": self.t, "step": self.step, "gas_iterations": self.gas_iterations,
+                "fluid_force": None if self.fluid_force is None else self.fluid_force.copy(),
+                "last_info": None if info is None else dict(vars(info)),
+                "writers": {w[0]: {"last": w[3], "schedule": w[1].state_dict()}
+                            for w in self.writers},
+                "checkpoint_schedule": None if self.checkpoint_schedule is None
+                else self.checkpoint_schedule.state_dict(),
+                "gas": self.gas.state_dict(), "dem": self.dem.state_dict(),
+                "coupler": self.coupler.state_dict()}
+
+    def load_state_dict(self, d: dict) -> None:
+        """Restore :meth:`state_dict` into a simulation built from the same configuration
+        (the writers added, with the same names)."""
+        import types
+
+        self.t, self.step = float(d["t"]), int(d["step"])
+        self.gas_iterations = int(d["gas_iterations"])
+        self.fluid_force = None if d["fluid_force"] is None else np.array(d["fluid_force"])
+        self.last_info = None if d["last_info"] is None else \
+            types.SimpleNamespace(**d["last_info"])
+        for w in self.writers:
+            saved = d["writers"][w[0]]
+            w[3] = int(saved["last"])
+            w[1].load_state_dict(saved["schedule"])
+        if self.checkpoint_schedule is not None and d["checkpoint_schedule"] is not None:
+            self.checkpoint_schedule.load_state_dict(d["checkpoint_schedule"])
+        self.gas.load_state_dict(d["gas"])
+        self.dem.load_state_dict(d["dem"])
+        self.coupler.load_state_dict(d["coupler"])
+
+    def where(self) -> str:
+        """Where the run is: simulated time and CFD step (of the total)."""
+        total = getattr(self, "n_steps", None)
+        return (f"at t = {self.t:.6g} s (CFD step {self.step}"
+                + (f" of {total}" if total else "") + ")")
 
     def figures(self, wall: float) -> dict:
         """Run figures and timings (warm-up steps excluded from the rates)."""

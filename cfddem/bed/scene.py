@@ -21,15 +21,19 @@ from ..cfd.options import Fluid, SolverOptions
 from ..cfd.solver import GasSolver
 from ..coupling.coupler import Coupler
 from ..coupling.substeps import dem_substeps
-from ..dem import ContactModel, DEMSystem, NearContact, SolidMaterial, Walls
 from ..agglomeration.recorder import BedRecorder
+from ..dem import ContactModel, DEMSystem, NearContact, ParticleState, SolidMaterial, Walls
+from ..io import checkpoint
 from ..io.records import MonitorLog, write_json
 from ..io.snapshot import bed_snapshot
 from ..io.vtk import VtkSeries, grid_mesh, particle_mesh
 from ..physics.constants import G
+from ..config import ConfigError
+from ..errors import Interrupted, NumericalFailure
 from ..simulation import Simulation, SimulationStopped
 from . import build
 from .initial import initial_bed
+from .preflight import preflight
 from .monitors import bed_height, max_overlap, pressure_drop
 from .schema import SCHEMA
 
@@ -44,7 +48,7 @@ def describe(config: dict) -> list[str]:
     """The active physics of a resolved configuration, each line saying why it is on or off."""
     ph = build.check(config)
     c = config["coupling"]
-    lines = list(ph.reasons)
+    lines = list(ph.reasons) + preflight(config, ph)
     lines.append(build.describe_inlet(config, ph))
     if build.recording(config, ph):
         gap = build.bond_gap(config, ph)
@@ -144,8 +148,10 @@ def _particle_mesh(sim, recorder=None):
     return mesh
 
 
-def run(case_dir, config: dict, out_dir) -> dict:
-    """Run the case; returns the summary (also written to ``summary.json``)."""
+def run(case_dir, config: dict, out_dir, restart: str | None = None) -> dict:
+    """Run the case; returns the summary (also written to ``summary.json``). ``restart``:
+    continue from a checkpoint (a path, or ``latest`` in ``out_dir``; ``cfddem.io.checkpoint``)
+    so that the outputs equal those of the uninterrupted run."""
     cfg = config
     ph = build.check(cfg)
     scheds = build.schedules(cfg)
@@ -153,6 +159,10 @@ def run(case_dir, config: dict, out_dir) -> dict:
     jet_of_t, jet = build.jet_profile(cfg), build.jet_faces(cfg)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    ck = None
+    if restart is not None:
+        ck_path = checkpoint.find_checkpoint(out, restart)
+        ck = checkpoint.load_checkpoint(ck_path, cfg)
     write_json(out / "config.resolved.json", cfg)
     t_start = time.perf_counter()
 
@@ -163,8 +173,15 @@ def run(case_dir, config: dict, out_dir) -> dict:
         log("  " + line)
     make_dem = _dem_factory(cfg, ph)
     t0 = time.perf_counter()
-    state = initial_bed(Path(case_dir), cfg, ph.n, ph.rho_p, make_dem, log=log,
-                        gap=ph.h_min if build.near_on(ph) or build.recording(cfg, ph) else 0.0)
+    if ck is None:
+        state = initial_bed(Path(case_dir), cfg, ph.n, ph.rho_p, make_dem, log=log,
+                            gap=ph.h_min if build.near_on(ph) or build.recording(cfg, ph)
+                            else 0.0)
+    else:  # the particles as they were; every evolving array is restored below
+        saved = ck["state"]["dem"]["state"]
+        state = ParticleState.spheres(saved["x"], saved["radius"], ph.rho_p)
+        log(f"restart: from {ck_path} (t = {ck['state']['t']:.6g} s, CFD step "
+            f"{ck['state']['step']})")
     settle_s = time.perf_counter() - t0
     dem = make_dem(state)
     dt = cfg["run"]["dt_cfd"]
@@ -185,13 +202,18 @@ def run(case_dir, config: dict, out_dir) -> dict:
         inlet["U"] = u_of_t(t)
         u_sup = np.where(jet, jet_of_t(t), inlet["U"])
         inlet["v"] = u_sup / eps[:, 0]  # superficial -> interstitial at the distributor
+        if not np.all(np.isfinite(inlet["v"])):
+            raise NumericalFailure(f"inlet velocity not finite at t = {t:.6g} s (superficial "
+                                   f"{inlet['U']!r} m/s): check inlet.velocity, inlet.profile "
+                                   "and inlet.jet_velocity")
 
     gas = _gas(cfg, ph, grid, inlet)
     gas.eps = coupler.locate(dem.state.x, dem.state.radius)
     sim = Simulation(gas, dem, coupler, dt, n_sub, cfg["run"]["end_time"], set_inlet=set_inlet)
     w_area = grid.lx * grid.depth
     weight = float(np.sum(dem.state.mass) * G * (1.0 - ph.rho_f / ph.rho_p)) / w_area
-    monitors = MonitorLog(out / "monitors.csv", MONITOR_COLUMNS)
+    monitors = MonitorLog(out / "monitors.csv", MONITOR_COLUMNS,
+                          resume_rows=ck["extras"]["monitor_rows"] if ck else None)
 
     def write_monitors(s):
         info = s.last_info
@@ -207,6 +229,10 @@ def run(case_dir, config: dict, out_dir) -> dict:
 
     sim.add_writer("monitors", scheds["monitors"], write_monitors)
     recorder = None
+    if dem.model.record and ck is not None:
+        raise ConfigError("--restart: not available while passages are recorded (the passage "
+                          "recorder keeps no checkpoint yet); set passages.record = false for a "
+                          "restartable run")
     if dem.model.record:
         recorder = BedRecorder(out, dem, build.pair_setting(cfg, ph),
                                cfg["agglomerates"]["persistence"])
@@ -214,14 +240,30 @@ def run(case_dir, config: dict, out_dir) -> dict:
         sim.add_writer("agglomerates", scheds["agglomerates"], recorder.sample_agglomerates)
     if cfg["output"]["vtk"]:
         parts, gas_series = VtkSeries(out, "particles"), VtkSeries(out, "gas")
+        if ck:
+            parts.resume(ck["extras"]["vtk_entries"][0])
+            gas_series.resume(ck["extras"]["vtk_entries"][1])
         sim.add_writer("vtk", scheds["vtk"],
                        lambda s: (parts.write(s.t, _particle_mesh(s, recorder)),
                                   gas_series.write(s.t, _gas_mesh(s, grid))))
-    status, message = "completed", ""
+
+    def save_checkpoint(s):
+        vtk = [len(parts.entries), len(gas_series.entries)] if cfg["output"]["vtk"] else [0, 0]
+        return checkpoint.save_checkpoint(out, s.step, s.state_dict(),
+                                          {"monitor_rows": monitors.rows, "vtk_entries": vtk},
+                                          cfg)
+
+    sim.checkpoint, sim.checkpoint_schedule = save_checkpoint, scheds["checkpoint"]
+    if ck:
+        sim.load_state_dict(ck["state"])
+    status, message, interrupted = "completed", "", None
     try:
         figures = sim.run(progress=cfg["run"]["progress"])
     except SimulationStopped as exc:
         status, message = "unstable", str(exc)
+        figures = sim.figures(time.perf_counter() - t_start)
+    except Interrupted as exc:
+        status, message, interrupted = "interrupted", str(exc), exc
         figures = sim.figures(time.perf_counter() - t_start)
     summary = {"title": cfg["case"]["title"], "status": status, "message": message,
                "settle_or_load_s": settle_s, **figures,
@@ -237,6 +279,10 @@ def run(case_dir, config: dict, out_dir) -> dict:
                                                grid_mesh=_gas_mesh(sim, grid),
                                                color_by=st.v[:, 2]).name)
     write_json(out / "summary.json", summary)
+    if interrupted is not None:
+        raise Interrupted(interrupted.signum, f"{interrupted.where or sim.where()}; checkpoint "
+                          f"{sim.last_checkpoint}; outputs up to there are in {out} "
+                          "(summary.json status 'interrupted'); continue with --restart")
     if status != "completed":
         log(f"STOPPED: {message}")
         raise SimulationStopped(f"{message} (outputs up to the stop are in {out})")

@@ -19,11 +19,12 @@ SCHEMA = {
         "title": Key("", "", "free-text title written into the outputs", type=str),
     },
     "domain": {
-        "width": Key(0.04, "m", "bed width (grid x)", lo=0.0, lo_open=True),
+        "width": Key(0.04, "m", "bed width (grid x)", lo=0.0, lo_open=True, hi=100.0),
         "height": Key(0.12, "m", "column height (grid y, gravity along -y)", lo=0.0,
-                      lo_open=True),
+                      lo_open=True, hi=100.0),
         "depth": Key(0.004, "m", "thickness between the front and back walls (pseudo-3D); "
-                     "ignored in 2d mode (one particle layer)", lo=0.0, lo_open=True),
+                     "ignored in 2d mode (one particle layer)", lo=0.0, lo_open=True,
+                     hi=100.0),
         "nx": Key(16, "-", "gas cells across", type=int, lo=3, hi=2000),
         "ny": Key(48, "-", "gas cells up", type=int, lo=3, hi=4000),
         "mode": Key("pseudo3d", "", "pseudo3d: DEM 3D between front/back walls, CFD 2D with "
@@ -33,24 +34,27 @@ SCHEMA = {
     "gas": {
         "fluid": Key("air_300K", "", "gas preset (physics.materials)", type=str,
                      choices=tuple(FLUIDS)),
-        "rho": Key(None, "kg/m^3", "override the preset density", lo=0.0, lo_open=True,
+        "rho": Key(None, "kg/m^3", "override the preset density (any gas: 1e-3 to 100)",
+                   lo=1e-3, hi=100.0,
                    nullable=True),
-        "mu": Key(None, "Pa s", "override the preset viscosity", lo=0.0, lo_open=True,
+        "mu": Key(None, "Pa s", "override the preset viscosity (any gas: 1e-6 to 1e-3)",
+                  lo=1e-6, hi=1e-3,
                   nullable=True),
-        "l0": Key(None, "m", "override the preset mean free path (slip laws)", lo=0.0,
+        "l0": Key(None, "m", "override the preset mean free path (slip laws)", lo=0.0, hi=1e-3,
                   nullable=True),
     },
     "particles": {
         "material": Key("glass_beads", "", "particle preset (physics.materials, Table 1)",
                         type=str, choices=tuple(MATERIALS)),
-        "rho_p": Key(None, "kg/m^3", "override the preset density", lo=0.0, lo_open=True,
+        "rho_p": Key(None, "kg/m^3", "override the preset density (any solid: 10 to 1e5)",
+                     lo=10.0, hi=1e5,
                      nullable=True),
         "young": Key(None, "Pa", "override Young's modulus (a softer solid shortens the DEM "
                      "run; it changes contact times, not the fluid forces)", lo=0.0,
                      lo_open=True, nullable=True),
         "poisson": Key(None, "-", "override Poisson's ratio", lo=0.0, hi=0.5, hi_open=True,
                        nullable=True),
-        "diameter": Key(5e-4, "m", "mean particle diameter", lo=0.0, lo_open=True),
+        "diameter": Key(5e-4, "m", "mean particle diameter", lo=1e-7, hi=0.1),
         "diameter_sd": Key(0.0, "m", "standard deviation of a normal size distribution, "
                            "truncated at +-2 sd (0: monodisperse)", lo=0.0),
         "count": Key(None, "-", "number of particles (give count or bed_mass)", type=int,
@@ -59,10 +63,11 @@ SCHEMA = {
                         lo_open=True, nullable=True),
         "restitution": Key(0.9, "-", "normal coefficient of restitution (particle and wall)",
                            lo=0.0, lo_open=True, hi=1.0),
-        "friction": Key(0.3, "-", "Coulomb friction coefficient", lo=0.0),
+        "friction": Key(0.3, "-", "Coulomb friction coefficient", lo=0.0, hi=10.0),
         "rolling_friction": Key(0.0, "-", "rolling friction coefficient (needs "
-                                "contact.rolling = 'cdt')", lo=0.0),
-        "seed": Key(1, "-", "random seed of sizes and insertion", type=int, lo=0),
+                                "contact.rolling = 'cdt')", lo=0.0, hi=1.0),
+        "seed": Key(1, "-", "random seed of sizes and insertion", type=int, lo=0,
+                    hi=2**63 - 1),
     },
     "bed": {
         "method": Key("settle", "", "settle: insert on a loose lattice and settle under gravity "
@@ -73,13 +78,14 @@ SCHEMA = {
                             "method = 'place' (default: the lattice from the floor)", lo=0.0,
                             lo_open=True, nullable=True),
         "settle_time": Key(0.3, "s", "DEM settling time of the inserted particles (no gas)",
-                           lo=0.0, lo_open=True),
+                           lo=0.0, lo_open=True, hi=100.0),
         "insert_fill": Key(0.35, "-", "solid fraction of the loose insertion lattice", lo=0.01,
                            hi=0.5),
-        "cache": Key(True, "", "save the settled bed and reuse it while the particle, "
-                     "domain and contact keys are unchanged", type=bool),
-        "file": Key("initial_bed.npz", "", "settled-bed file, relative to the case directory",
-                    type=str),
+        "cache": Key(True, "", "reuse a settled bed (bed.file, else the user cache) while "
+                     "the particle, domain and contact keys are unchanged, and save a newly "
+                     "settled one to the user cache ($CFDDEM_CACHE_DIR)", type=bool),
+        "file": Key("initial_bed.npz", "", "shipped settled-bed file, relative to the case "
+                    "directory (read if its hash matches, never written)", type=str),
     },
     "contact": {
         "normal": Key("hertz", "", "normal contact law", type=str, choices=tuple(NORMAL_IDS)),
@@ -92,9 +98,9 @@ SCHEMA = {
                       lo_open=True, nullable=True),
         "skin": Key(None, "m", "Verlet-list skin (default: the DEM's 0.4 x largest radius; "
                     "a wide skin suits a few fast particles in a large box)", lo=0.0,
-                    lo_open=True, nullable=True),
+                    lo_open=True, hi=1.0, nullable=True),
         "impact_velocity": Key(1.0, "m/s", "impact speed used for the Hertz contact-time "
-                               "limit of the DEM step", lo=0.0, lo_open=True),
+                               "limit of the DEM step", lo=0.0, lo_open=True, hi=100.0),
     },
     "near_contact": {
         "law": Key("auto", "", "lubrication law (physics.near_contact); 'auto' picks the "
@@ -123,7 +129,7 @@ SCHEMA = {
                                nullable=True),
         "v_collision_max": Key(None, "m/s", "fastest expected collision velocity (default: "
                                "the larger of u_t and the inlet velocities)", lo=0.0,
-                               lo_open=True, nullable=True),
+                               lo_open=True, hi=1000.0, nullable=True),
         "walls": Key(True, "", "near-contact forces between particles and walls too",
                      type=bool),
     },
@@ -135,7 +141,8 @@ SCHEMA = {
                       "(solid contact at h_min) and record, without near-contact forces",
                       type=bool, nullable=True),
         "capture_time": Key(0.02, "s", "a passage still inside the range this long after "
-                            "entry is recorded as captured", lo=0.0, lo_open=True),
+                            "entry is recorded as captured", lo=0.0, lo_open=True,
+                            hi=1e4),
         "write_every": Key({"time": 0.01}, "", "schedule of the passage writes: {time = s} "
                            "or {steps = n}", type=dict),
     },
@@ -144,7 +151,7 @@ SCHEMA = {
                                   "whose gap stays below it for agglomerates.persistence",
                                   lo=0.0, lo_open=True, hi=1e4),
         "persistence": Key(0.01, "s", "time a pair must stay within the bond gap to count "
-                           "as bonded", lo=0.0),
+                           "as bonded", lo=0.0, hi=1e4),
         "every": Key({"time": 0.005}, "", "schedule of the agglomerate samples "
                      "(agglomerates.csv, agglomerate_sizes.csv)", type=dict),
     },
@@ -166,23 +173,24 @@ SCHEMA = {
     },
     "inlet": {
         "velocity": Key(0.0, "m/s", "superficial gas velocity through the distributor",
-                        lo=0.0),
-        "ramp_time": Key(0.0, "s", "linear ramp from 0 to velocity", lo=0.0),
+                        lo=0.0, hi=100.0),
+        "ramp_time": Key(0.0, "s", "linear ramp from 0 to velocity", lo=0.0, hi=1e4),
         "profile": Key([], "[s, m/s]", "piecewise-linear [time, superficial velocity] pairs; "
                        "replaces velocity and ramp_time when given", type=list),
         "jet_width": Key(0.0, "m", "width of a central jet in the distributor (0: none); it "
-                         "covers the gas cells whose centres lie inside it", lo=0.0),
+                         "covers the gas cells whose centres lie inside it", lo=0.0, hi=100.0),
         "jet_velocity": Key(0.0, "m/s", "superficial gas velocity through the jet, ramped over "
                             "ramp_time (the rest of the distributor keeps inlet.velocity or "
-                            "the profile)", lo=0.0),
+                            "the profile)", lo=0.0, hi=1000.0),
     },
     "run": {
-        "end_time": Key(0.5, "s", "simulated time", lo=0.0, lo_open=True),
+        "end_time": Key(0.5, "s", "simulated time", lo=0.0, lo_open=True, hi=1e4),
         "dt_cfd": Key(2e-4, "s", "gas (coupling) time step", lo=0.0, lo_open=True, hi=0.01),
         "progress": Key(True, "", "progress bar (simulated time, steps/s, ETA)", type=bool),
         "gas_max_iter": Key(30, "-", "SIMPLE iterations per gas step", type=int, lo=1,
                             hi=1000),
-        "gas_tol": Key(1e-5, "-", "SIMPLE convergence tolerance", lo=0.0, lo_open=True),
+        "gas_tol": Key(1e-5, "-", "SIMPLE convergence tolerance", lo=0.0, lo_open=True,
+                       hi=0.1),
     },
     "output": {
         "vtk": Key(True, "", "write the VTK series (particles, gas) with .pvd files",
@@ -190,6 +198,9 @@ SCHEMA = {
         "vtk_every": Key({"time": 0.01}, "", "VTK schedule: {time = s} or {steps = n}",
                          type=dict),
         "monitors_every": Key({"steps": 5}, "", "monitors.csv schedule", type=dict),
+        "checkpoint_every": Key({"time": 0.05}, "", "checkpoint schedule (checkpoint_<step>.npz, "
+                                "the last two kept; also at a clean stop and at the end; "
+                                "cfddem run --restart continues from one)", type=dict),
         "snapshot": Key(True, "", "PNG snapshot of the final bed (pyvista, off-screen)",
                         type=bool),
     },

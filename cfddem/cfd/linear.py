@@ -284,7 +284,9 @@ class PressureSolver:
             x, info, its = self._cg(a, b, tol, self._ml, x0=x)
             self.last_iterations += its
             if info != 0:
-                raise RuntimeError(f"AMG-CG pressure solve did not converge (info={info})")
+                from .solver import DivergenceError
+
+                raise DivergenceError(f"AMG-CG pressure solve did not converge (info={info})")
         return x
 
     @staticmethod
@@ -297,3 +299,28 @@ class PressureSolver:
         x, info = spla.cg(a, b, x0=x0, rtol=tol, atol=0.0, M=ml.aspreconditioner(cycle="V"),
                           maxiter=500, callback=cb)
         return x, info, count[0]
+
+    def state_dict(self) -> dict:
+        """The reuse state (numbers, the diagonal, the matrix the AMG hierarchy was built
+        from), for an exact restart: :meth:`load_state_dict` rebuilds the same hierarchy from
+        the same matrix (smoothed aggregation is deterministic). The LU factors are not kept:
+        a solve promised ``same_matrix`` refactors the same matrix when they are missing."""
+        d = {k: v for k, v in vars(self).items()
+             if isinstance(v, (bool, int, float, str)) or isinstance(v, np.ndarray)}
+        if self._ml is not None:
+            a = self._ml.levels[0].A.tocsr()
+            d["amg_matrix"] = [a.data.copy(), a.indices.copy(), a.indptr.copy(),
+                               np.array(a.shape)]
+        return d
+
+    def load_state_dict(self, d: dict) -> None:
+        d = dict(d)
+        amg = d.pop("amg_matrix", None)
+        for k, v in d.items():
+            setattr(self, k, v.copy() if isinstance(v, np.ndarray) else v)
+        self._lu = None
+        self._ml = None
+        if amg is not None:
+            a = sp.csr_matrix((amg[0], amg[1], amg[2]), shape=tuple(int(x) for x in amg[3]))
+            self._ml = pyamg.smoothed_aggregation_solver(a, symmetry="symmetric",
+                                                         max_coarse=500)

@@ -7,6 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import NumericalFailure
+from ..statedict import generic_state, load_generic_state
 from .boundary import INLET, OUTLET, Boundaries
 from .grid import Grid
 from .linear import (
@@ -29,7 +31,7 @@ from .pressure import (
 )
 
 
-class DivergenceError(RuntimeError):
+class DivergenceError(NumericalFailure):
     """The SIMPLE iterations diverged; the message names the equation, where and what to change."""
 
 
@@ -484,7 +486,7 @@ class GasSolver:
         self.p += o.alpha_p * pc
         cont = imbalance_kernel(self.u, self.v, eu, ev, deps_dt, ax, ay, vol, div) / ref
         if cont > o.mass_tol:
-            raise RuntimeError(
+            raise DivergenceError(
                 f"continuity residual {cont:.3e} above SolverOptions.mass_tol = "
                 f"{o.mass_tol:g} after the final projection (step {self.n_steps + 1}); "
                 "use pressure_solver='direct' or lower pressure_rtol")
@@ -514,6 +516,31 @@ class GasSolver:
         u_tr = (2.0 * eu0 * u_old - 0.5 * eum * um) / eut
         v_tr = (2.0 * ev0 * v_old - 0.5 * evm * vm) / evt
         return e_tr, u_tr, v_tr, (3.0 * eps_new - 4.0 * eps_old + em) / (2.0 * dt)
+
+    # ------------------------------------------------------------------ checkpoint
+    def state_dict(self) -> dict:
+        """Everything that evolves, for an exact restart (copies). GENERIC, like the DEM's
+        (:mod:`cfddem.statedict`): every array, number and tuple of arrays attribute (fields,
+        time, step count, the last step's exchange fields, the pressure-refresh counters and
+        coefficients), plus the previous time level (BDF2), the values of the sparse
+        matrices kept between steps and the pressure solver's reuse state."""
+        d = generic_state(self)
+        d["older"] = None if self._older is None else [np.asarray(x) for x in self._older]
+        d["matrices"] = {k: m.matrix.data.copy() for k, m in vars(self).items()
+                         if isinstance(m, StencilMatrix)}
+        d["pressure_solver"] = self.pressure_solver.state_dict()
+        return d
+
+    def load_state_dict(self, d: dict) -> None:
+        """Restore :meth:`state_dict` into a solver built from the same configuration."""
+        d = dict(d)
+        old, mats, ps = d.pop("older"), d.pop("matrices"), d.pop("pressure_solver")
+        load_generic_state(self, d)
+        self._older = None if old is None else (np.array(old[0]), np.array(old[1]),
+                                                np.array(old[2]), float(old[3]))
+        for k, data in mats.items():
+            getattr(self, k).matrix.data[:] = data
+        self.pressure_solver.load_state_dict(ps)
 
     # ------------------------------------------------------------------ divergence
     def _check(self, eq, res, vec, shape, kind, it, dt, transposed=False):

@@ -18,6 +18,8 @@ class ConfigError(ValueError):
     """A bad input: the message names the key (dotted path) and what is allowed."""
 
 
+MAX_MAGNITUDE = 1e20  # a number beyond this in SI units is a slip, whatever the key
+
 _TYPE_NAMES = {float: "a number", int: "an integer", str: "a string", bool: "true/false",
                list: "a list", dict: "a table"}
 
@@ -85,6 +87,10 @@ class Key:
             value = float(value)
             if not math.isfinite(value):
                 raise ConfigError(f"{name} = {value!r}: not finite; allowed: {self.allowed()}")
+            if abs(value) > MAX_MAGNITUDE and self.hi is None:
+                raise ConfigError(f"{name} = {value!r}: absurdly large (no quantity of a case "
+                                  f"exceeds {MAX_MAGNITUDE:g} in SI units); allowed: "
+                                  f"{self.allowed()}")
         elif t is int:
             if isinstance(value, bool) or not isinstance(value, int):
                 raise ConfigError(f"{name} = {value!r}: wrong type; allowed: {self.allowed()}")

@@ -35,11 +35,17 @@ import warnings
 
 import numpy as np
 
+from ..errors import NumericalFailure
 from ..physics.drag import DRAG_LAWS
+from ..statedict import generic_state, load_generic_state
 from .forces import drag_coefficients, fluid_forces
 from .kernel import CELL, XFACE, YFACE, gather, locate, sphere_subpoints, spread, spread2
 
 VOID_FRACTION_METHODS = ("centroid", "divided")
+
+
+class NonFiniteDrag(NumericalFailure, FloatingPointError):
+    """beta_p is not finite at some particle (an unstable gas step)."""
 
 
 class Coupler:
@@ -173,7 +179,7 @@ class Coupler:
                           self.ay, self.az, self.radius, self.rho_f, self.mu, beta_p)
         if not np.all(np.isfinite(beta_p)):
             bad = int(np.argmax(~np.isfinite(beta_p)))
-            raise FloatingPointError(f"drag coefficient not finite at particle row {bad} "
+            raise NonFiniteDrag(f"drag coefficient not finite at particle row {bad} "
                                      f"(eps {self.eps_p[bad]:.3g}): the run is unstable; "
                                      "reduce the CFD time step (run.dt_cfd)")
         self.beta_p = beta_p
@@ -206,3 +212,13 @@ class Coupler:
         fluid_forces(self.beta_p, ug, vg, self.gather(XFACE, dpdx), self.gather(YFACE, dpdy),
                      self.vel, self.ax, self.ay, self.az, self.radius, drag, total)
         return total, drag
+
+    # ------------------------------------------------------------------ checkpoint
+    def state_dict(self) -> dict:
+        """The coupler's arrays and numbers (:mod:`cfddem.statedict` rule): the void fraction,
+        the particle-side records of the last step (beta_p, gas velocity at the particles,
+        ...), n_clipped. The sub-point indices are recomputed by :meth:`locate`."""
+        return generic_state(self)
+
+    def load_state_dict(self, d: dict) -> None:
+        load_generic_state(self, d)

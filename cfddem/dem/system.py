@@ -7,6 +7,7 @@ import time
 import numba
 import numpy as np
 
+from ..statedict import generic_state, load_generic_state
 from .flags import DEMFailure, check_flags, new_flags
 from .kernels import pair_forces, run_steps, walls_kick_drift
 from .layout import (
@@ -331,3 +332,19 @@ class DEMSystem:
     def set_solid_fraction(self, phi: np.ndarray) -> None:
         """Local solids fraction per particle (storage order) for the passage record."""
         self.rec_p[:, RP_PHI] = phi
+
+    # ------------------------------------------------------------------ checkpoint
+    STATE_CHILDREN = ("state", "nlist")
+
+    def state_dict(self) -> dict:
+        """Everything that evolves, for an exact restart (copies). GENERIC, so arrays added
+        later are checkpointed without edits here: every attribute of the system, of its
+        ``state`` (ParticleState) and of its ``nlist`` (NeighbourList) that is a numpy array,
+        a number, a string or a list of arrays (:mod:`cfddem.statedict`), e.g. positions,
+        velocities, contact and wall history, near-contact passage state, the neighbour
+        list, the reference positions of the skin test, step, time, builds, dt."""
+        return generic_state(self, self.STATE_CHILDREN)
+
+    def load_state_dict(self, d: dict) -> None:
+        """Restore :meth:`state_dict` into a system built from the same configuration."""
+        load_generic_state(self, d, self.STATE_CHILDREN)

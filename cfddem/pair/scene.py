@@ -46,29 +46,32 @@ SCHEMA = {
     },
     "particle": {
         "material": Key("fcc", "", "Table 1 preset", type=str, choices=tuple(MATERIALS)),
-        "diameter": Key(50e-6, "m", "diameter of particle 1", lo=0.0, lo_open=True),
+        "diameter": Key(50e-6, "m", "diameter of particle 1", lo=1e-8, hi=0.1),
         "diameter2": Key(None, "m", "diameter of particle 2 (default: same as particle 1)",
-                         lo=0.0, lo_open=True, nullable=True),
+                         lo=1e-8, hi=0.1, nullable=True),
         "wall": Key(False, "", "particle 2 is a plane wall (sphere-plane collision)", type=bool),
-        "rho_p": Key(None, "kg/m^3", "particle density (default: preset)", lo=0.0,
-                     lo_open=True, nullable=True),
-        "hamaker": Key(None, "J", "Hamaker constant (default: preset; 0 = no vdW)", lo=0.0,
-                       nullable=True),
+        "rho_p": Key(None, "kg/m^3", "particle density (default: preset)", lo=10.0,
+                     hi=1e5, nullable=True),
+        "hamaker": Key(None, "J", "Hamaker constant (default: preset; 0 = no vdW; solids "
+                       "in air are 1e-20 to 1e-18)", lo=0.0, hi=1e-17, nullable=True),
         "roughness_over_r": Key(None, "-", "roughness h_r / R (default: preset)", lo=0.0,
                                 lo_open=True, hi=1.0, hi_open=True, nullable=True),
     },
     "fluid": {
         "name": Key("air_300K", "", "Table 1 fluid preset", type=str, choices=tuple(FLUIDS)),
-        "mu": Key(None, "Pa s", "viscosity (default: preset)", lo=0.0, lo_open=True,
-                  nullable=True),
-        "rho_f": Key(None, "kg/m^3", "density (default: preset)", lo=0.0, nullable=True),
-        "l0": Key(None, "m", "mean free path (default: preset; 0 = continuum)", lo=0.0,
+        "mu": Key(None, "Pa s", "viscosity (default: preset; gases to viscous liquids: 1e-6 "
+                  "to 10)", lo=1e-6, hi=10.0, nullable=True),
+        "rho_f": Key(None, "kg/m^3", "density (default: preset)", lo=0.0, lo_open=True,
+                     hi=2e4,
+                     nullable=True),
+        "l0": Key(None, "m", "mean free path (default: preset; 0 = continuum)", lo=0.0, hi=1e-3,
                   nullable=True),
     },
     "collision": {
         "v0": Key(None, "m/s", "approach velocity at h0 (default: v0_over_ut x u_t)", lo=0.0,
-                  lo_open=True, nullable=True),
-        "v0_over_ut": Key(0.2, "-", "v0 / u_t when v0 is not set", lo=0.0, lo_open=True),
+                  lo_open=True, hi=1000.0, nullable=True),
+        "v0_over_ut": Key(0.2, "-", "v0 / u_t when v0 is not set", lo=0.0, lo_open=True,
+                            hi=1e3),
         "st": Key(None, "-", "Stokes number m_eff v0 / (12 pi mu r_eff^2) that sets v0 (eq. 20; "
                   "instead of v0 / v0_over_ut)", lo=0.0, lo_open=True, nullable=True),
         "ut_law": Key("stokes", "", "drag law for u_t (stokes = the paper's u_t)", type=str,
@@ -273,9 +276,13 @@ def run(case_dir, config: dict, out_dir) -> dict:
     if config["output"]["figure"]:
         write_figure(summary, out / "pair_fig9.png")
     ex = summary["exact"]
-    print(f"pair: St = {summary['st']:.4g}, Case {summary['regime']['case']}, law "
-          f"{summary['law']}: St_c* = {ex['st_c']:.4g}, St_e* = {ex['st_e']:.4g}, "
-          f"e = {ex['e']:.5f} ({ex['stage']})"
+
+    def num(v, spec):  # None marks a value that does not exist (summary "notes")
+        return "none" if v is None else format(v, spec)
+
+    print(f"pair: St = {num(summary['st'], '.4g')}, Case {summary['regime']['case']}, law "
+          f"{summary['law']}: St_c* = {num(ex['st_c'], '.4g')}, St_e* = "
+          f"{num(ex['st_e'], '.4g')}, e = {num(ex['e'], '.5f')} ({ex['stage']})"
           + (f", e_DEM = {summary['dem']['e_dem']}" if "dem" in summary else "")
           + f"; wrote {out / 'pair.json'}")
     return summary
