@@ -111,8 +111,9 @@ def physics(cfg: dict) -> Physics:
     reasons.append("pressure-gradient force (model A) with buoyancy through the gas "
                    "hydrostatic pressure: on")
     if cfg["domain"]["mode"] == "pseudo3d":
-        reasons.append(f"mode: pseudo-3D: DEM 3D between front/back walls {cfg['domain']['depth']:g}"
-                       " m apart, gas 2D with that depth (domain.mode = 'pseudo3d')")
+        reasons.append("mode: pseudo-3D: DEM 3D between front/back walls "
+                       f"{cfg['domain']['depth']:g} m apart, gas 2D with that depth "
+                       "(domain.mode = 'pseudo3d')")
     else:
         reasons.append("mode: 2D (domain.mode = '2d'): particles move in the x-up plane and "
                        "spin about the depth axis only; no front/back walls (no wall friction "

@@ -35,7 +35,7 @@ from ..physics.contact import (
     rolling_torque,
 )
 from ..physics.near_contact import vdw_force
-from .layout import H_STATE, H_SX, H_SY, H_SZ
+from .layout import H_SX, H_SY, H_SZ
 
 @njit(cache=True, error_model="numpy")
 def solid_contact(normal, tangential, rolling, pp, row, delta, r_eff, m_eff, enx, eny, enz, vn,

@@ -312,10 +312,10 @@ def walls_kick_drift(x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d, 
 
 
 @njit(cache=True, error_model="numpy")
-def walls_kick_drift_serial(x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d, wall_mat, whist,
-                     pp, n_mat, model_ids, ncp, nct, f_ext, has_ext, gx, gy, gz, tmask, rmask,
-                     dt, closing, kick, drift, x_ref, lo, hi, max_overlap, flags, fvals, time,
-                     rec_p, ebuf, ecount):
+def walls_kick_drift_serial(x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d, wall_mat,
+                            whist, pp, n_mat, model_ids, ncp, nct, f_ext, has_ext, gx, gy, gz,
+                            tmask, rmask, dt, closing, kick, drift, x_ref, lo, hi, max_overlap,
+                            flags, fvals, time, rec_p, ebuf, ecount):
     """:func:`walls_kick_drift` on one thread without a parallel region (the same arithmetic
     in the same order, so the same bits): for small systems, where launching a parallel
     region costs more than the work."""

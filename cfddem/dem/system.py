@@ -80,10 +80,10 @@ class DEMSystem:
         Overlap (from h_min) above this fraction of the smaller radius stops the run.
     threads : int or None
         Numba threads for the kernels. None (default): chosen from measured speed between one
-        thread and numba's current thread count (numba.get_num_threads()), chunk by chunk (:mod:`cfddem.dem.threads`), so a
-        loaded machine does not stall the run. Systems with fewer than
-        ``PARALLEL_MIN_PARTICLES`` particles always run on one thread, because waking a
-        second thread costs more than the work.
+        thread and numba's current thread count (``numba.get_num_threads()``), chunk by chunk
+        (:mod:`cfddem.dem.threads`), so a loaded machine does not stall the run. Systems with
+        fewer than ``PARALLEL_MIN_PARTICLES`` particles always run on one thread, because
+        waking a second thread costs more than the work.
     """
 
     PARALLEL_MIN_PARTICLES = 2000

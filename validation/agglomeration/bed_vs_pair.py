@@ -189,8 +189,8 @@ def main(argv=None) -> int:
                                 "inside": int((inside & full).sum()),
                                 "pass": bool(full.any() and (inside | ~full).all())},
         "st_e_inside_fit_interval": {"theory": crit["st_e"], "fitted": fit,
-                                     "pass": bool(np.isfinite(fit["st_e"])
-                                                  and fit["ci_lo"] <= crit["st_e"] <= fit["ci_hi"])},
+                                     "pass": bool(np.isfinite(fit["st_e"]) and fit["ci_lo"]
+                                                  <= crit["st_e"] <= fit["ci_hi"])},
     }
     results = {
         "case": str(args.case), "theory": crit, "passages": int(len(frame)),
