@@ -96,6 +96,7 @@ def e_figure(path, ev, pairs, setting, rows, rows_all):
     ax.set_xscale("log")
     ax.set_xlabel("St = m_eff |v_in| / (12 pi mu r_eff^2)")
     ax.set_ylabel("e at h0")
+    ax.set_ylim(-0.05, 3.0)  # a few pushed-apart pairs reach e ~ 50
     ax.legend(fontsize=8)
     fig.savefig(path, dpi=120)
     plt.close(fig)
