@@ -106,3 +106,43 @@ def test_checkpoint_of_another_case_is_refused(tmp_path):
     case_dir, _, scene, cfg = load_case(CASE, SETS + ["particles.friction=0.5"])
     with pytest.raises(ConfigError, match="another case or configuration.*particles.friction"):
         scene.run(case_dir, cfg, out, restart="latest")
+
+
+FCC = Path(__file__).parents[1] / "cases" / "fcc_bed"
+FCC_SETS = ["run.end_time=6e-4", "run.progress=false", "output.snapshot=false",
+            "output.vtk=false", "output.monitors_every={steps = 1}",
+            "output.checkpoint_every={steps = 2}", "passages.write_every={steps = 1}",
+            "passages.capture_time=2e-4", "agglomerates.every={steps = 1}",
+            "agglomerates.persistence=1e-4"]
+
+
+def test_restart_with_the_passage_record_equals_the_uninterrupted_run(tmp_path, monkeypatch):
+    """fcc_bed (near contact on, passages recorded): interrupted after CFD step 3 and
+    restarted, the passage table, the agglomerate samples and sizes equal the uninterrupted
+    run's."""
+    import pandas as pd
+
+    def run(out, stop_after=None, restart=None):
+        case_dir, _, scene, cfg = load_case(FCC, FCC_SETS)
+        if stop_after is not None:
+            calls = {"n": 0}
+
+            def pending():
+                calls["n"] += 1
+                return signal.SIGINT if calls["n"] >= stop_after else None
+
+            monkeypatch.setattr(cfddem.signals, "pending", pending)
+        return scene.run(case_dir, cfg, out, restart=restart)
+
+    full, split = tmp_path / "full", tmp_path / "split"
+    s_full = run(full)
+    with pytest.raises(Interrupted):
+        run(split, stop_after=3)
+    monkeypatch.undo()
+    s_split = run(split, restart="latest")
+    assert s_full["passages"] == s_split["passages"] > 0
+    a, b = pd.read_parquet(full / "passages"), pd.read_parquet(split / "passages")
+    pd.testing.assert_frame_equal(a, b)
+    for f in ("agglomerates.csv", "agglomerate_sizes.csv", "agglomerate_lifetimes.csv",
+              "monitors.csv"):
+        assert (full / f).read_bytes() == (split / f).read_bytes(), f

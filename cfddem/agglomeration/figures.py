@@ -44,7 +44,8 @@ def bed_vs_pair_figure(path: str | Path, clean_events: pd.DataFrame, setting: Pa
     for ax in (ax_e, ax_p):
         ax.set_xscale("log")
         ax.set_xlabel("St = m_eff |v_in| / (12 pi mu r_eff^2)")
-        ax.legend(fontsize=8)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=8)
     ax_e.set_ylabel("restitution e at h0")
     ax_p.set_ylabel("probability of capture")
     ax_e.set_ylim(-0.05, 1.05)

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ..io.atomic import write_text
 from ..io.records import MonitorLog
 from ..io.tables import ParquetParts, read_parts
 from .compare import fit_escape_stokes
@@ -37,9 +38,13 @@ class BedRecorder:
         The isolated pair with the bed's law and parameters (for the figure and summary).
     persistence : float
         Time a pair must stay within the bond gap to count as bonded [s].
+    resume : dict or None
+        :meth:`state_dict` of the run being restarted: the files are cut back to it and the
+        tracker goes on from it.
     """
 
-    def __init__(self, out: Path, dem, setting: PairSetting, persistence: float):
+    def __init__(self, out: Path, dem, setting: PairSetting, persistence: float,
+                 resume: dict | None = None):
         self.out = Path(out)
         self.setting = setting
         self.persistence = float(persistence)
@@ -47,12 +52,36 @@ class BedRecorder:
         self.radius = st.in_id_order("radius")
         self.mass = st.in_id_order("mass")
         self.mu = dem.model.near.mu
-        self.parts = ParquetParts(self.out / "passages")
+        r = resume or {}
+        self.parts = ParquetParts(self.out / "passages", r.get("parts", 0), r.get("rows", 0))
         self.tracker = AgglomerateTracker(self.mass)
-        self.samples = MonitorLog(self.out / "agglomerates.csv", SAMPLE_COLUMNS)
+        self.samples = MonitorLog(self.out / "agglomerates.csv", SAMPLE_COLUMNS,
+                                  resume_rows=r.get("samples"))
         self.sizes_path = self.out / "agglomerate_sizes.csv"
-        pd.DataFrame(columns=["time", "size", "count"]).to_csv(self.sizes_path, index=False)
-        self.last_sample: dict = {}
+        self.size_rows = r.get("sizes", 0)
+        if resume is None:
+            pd.DataFrame(columns=["time", "size", "count"]).to_csv(self.sizes_path, index=False)
+        else:
+            lines = self.sizes_path.read_text().splitlines(keepends=True)
+            write_text(self.sizes_path, "".join(lines[:1 + self.size_rows]))
+            t = self.tracker
+            t.ids = np.asarray(r["ids"], dtype=np.int64)
+            t._next_id, t._time = int(r["next_id"]), float(r["time"])
+            t.born = {int(k): float(v) for k, v in r["born"]}
+            t.died = {int(k): float(v) for k, v in r["died"]}
+            t.max_size = {int(k): int(v) for k, v in r["max_size"]}
+        self.last_sample: dict = dict(r.get("last_sample", {}))
+
+    def state_dict(self) -> dict:
+        """Everything a restart needs to go on writing the same files (for checkpoints)."""
+        t = self.tracker
+        return {"parts": self.parts.parts, "rows": self.parts.rows,
+                "samples": self.samples.rows, "sizes": self.size_rows, "ids": t.ids.copy(),
+                "next_id": t._next_id, "time": t._time,
+                "born": [[k, v] for k, v in t.born.items()],
+                "died": [[k, v] for k, v in t.died.items()],
+                "max_size": [[k, v] for k, v in t.max_size.items()],
+                "last_sample": dict(self.last_sample)}
 
     def write_passages(self, sim) -> None:
         """Writer: the passage events collected since the last call, as one Parquet part."""
@@ -63,6 +92,7 @@ class BedRecorder:
         row, sizes = self.tracker.sample(sim.dem.time, sim.dem.bonds(self.persistence))
         self.samples.write(row)
         sizes.to_csv(self.sizes_path, mode="a", header=False, index=False)
+        self.size_rows += len(sizes)
         self.last_sample = row
 
     def agglomerate_ids(self, dem) -> np.ndarray:

@@ -28,7 +28,6 @@ from ..io.records import MonitorLog, write_json
 from ..io.snapshot import bed_snapshot
 from ..io.vtk import VtkSeries, grid_mesh, particle_mesh
 from ..physics.constants import G
-from ..config import ConfigError
 from ..errors import Interrupted, NumericalFailure
 from ..simulation import Simulation, SimulationStopped
 from . import build
@@ -229,13 +228,10 @@ def run(case_dir, config: dict, out_dir, restart: str | None = None) -> dict:
 
     sim.add_writer("monitors", scheds["monitors"], write_monitors)
     recorder = None
-    if dem.model.record and ck is not None:
-        raise ConfigError("--restart: not available while passages are recorded (the passage "
-                          "recorder keeps no checkpoint yet); set passages.record = false for a "
-                          "restartable run")
     if dem.model.record:
         recorder = BedRecorder(out, dem, build.pair_setting(cfg, ph),
-                               cfg["agglomerates"]["persistence"])
+                               cfg["agglomerates"]["persistence"],
+                               resume=ck["extras"]["recorder"] if ck else None)
         sim.add_writer("passages", scheds["passages"], recorder.write_passages)
         sim.add_writer("agglomerates", scheds["agglomerates"], recorder.sample_agglomerates)
     if cfg["output"]["vtk"]:
@@ -249,9 +245,10 @@ def run(case_dir, config: dict, out_dir, restart: str | None = None) -> dict:
 
     def save_checkpoint(s):
         vtk = [len(parts.entries), len(gas_series.entries)] if cfg["output"]["vtk"] else [0, 0]
-        return checkpoint.save_checkpoint(out, s.step, s.state_dict(),
-                                          {"monitor_rows": monitors.rows, "vtk_entries": vtk},
-                                          cfg)
+        extras = {"monitor_rows": monitors.rows, "vtk_entries": vtk}
+        if recorder is not None:
+            extras["recorder"] = recorder.state_dict()
+        return checkpoint.save_checkpoint(out, s.step, s.state_dict(), extras, cfg)
 
     sim.checkpoint, sim.checkpoint_schedule = save_checkpoint, scheds["checkpoint"]
     if ck:

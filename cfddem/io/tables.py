@@ -18,15 +18,17 @@ import pyarrow.parquet as pq
 
 class ParquetParts:
     """A table written as numbered Parquet parts in ``folder`` (created; earlier parts of
-    this table are removed so that the folder holds one run)."""
+    this table are removed so that the folder holds one run). ``keep`` (restart): keep the
+    first ``keep`` parts, holding ``rows`` rows, remove the later ones and go on after them."""
 
-    def __init__(self, folder: str | Path):
+    def __init__(self, folder: str | Path, keep: int = 0, rows: int = 0):
         self.folder = Path(folder)
         self.folder.mkdir(parents=True, exist_ok=True)
         for old in self.folder.glob("part-*.parquet"):
-            old.unlink()
-        self.parts = 0
-        self.rows = 0
+            if int(old.stem.split("-")[1]) >= keep:
+                old.unlink()
+        self.parts = keep
+        self.rows = rows
 
     def write(self, frame: pd.DataFrame) -> None:
         """Append the rows of ``frame`` as one new part (nothing for an empty frame)."""
