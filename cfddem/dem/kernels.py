@@ -210,8 +210,9 @@ def particle_step(i, table, record, x, v, w, f, t, radius, mass, inertia, mat, w
                   wall_mat, whist, pp, n_mat, model_ids, ncp, f_ext, has_ext, gx, gy, gz, tmask,
                   rmask, dt, closing, kick, drift, x_ref, lo, hi, max_overlap, flags, fvals,
                   time, rec_p, ebuf, ecount):
-    """One particle's part of :func:`walls_kick_drift`; returns its squared displacement
-    since the last neighbour build (0 without drift)."""
+    """One particle's part of :func:`walls_kick_drift` (the same statements as its loop body,
+    which stays written out there: a call per particle in the parallel loop cost up to 2x);
+    returns its squared displacement since the last neighbour build (0 without drift)."""
     d2 = 0.0
     mi = mass[i]
     if closing:
@@ -303,11 +304,72 @@ def walls_kick_drift(x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d, 
     record = model_ids[M_RECORD]
     d2max = 0.0
     for i in prange(n):
-        d2max = max(d2max, particle_step(
-            i, table, record, x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d,
-            wall_mat, whist, pp, n_mat, model_ids, ncp, f_ext, has_ext, gx, gy, gz, tmask, rmask,
-            dt, closing, kick, drift, x_ref, lo, hi, max_overlap, flags, fvals, time, rec_p, ebuf,
-            ecount))
+        mi = mass[i]
+        if closing:
+            fx, fy, fz, tx, ty, tz = wall_contacts(
+                i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist, pp, n_mat,
+                model_ids, ncp, table, dt, max_overlap, flags, fvals, time, rec_p, ebuf,
+                ecount)
+            fx += f[i, 0]
+            fy += f[i, 1]
+            fz += f[i, 2]
+            tx += t[i, 0]
+            ty += t[i, 1]
+            tz += t[i, 2]
+            if not (math.isfinite(fx) and math.isfinite(fy) and math.isfinite(fz)
+                    and math.isfinite(tx) and math.isfinite(ty) and math.isfinite(tz)):
+                raise_flag(flags, fvals, FLAG_NAN, i, -1, fx + fy + fz)
+            f[i, 0] = fx
+            f[i, 1] = fy
+            f[i, 2] = fz
+            t[i, 0] = tx
+            t[i, 1] = ty
+            t[i, 2] = tz
+            a = 0.5 * dt * kick / mi
+            v[i, 0] += a * fx * tmask[0]
+            v[i, 1] += a * fy * tmask[1]
+            v[i, 2] += a * fz * tmask[2]
+            b = 0.5 * dt * kick / inertia[i]
+            w[i, 0] += b * tx * rmask[0]
+            w[i, 1] += b * ty * rmask[1]
+            w[i, 2] += b * tz * rmask[2]
+        if drift:
+            a = 0.5 * dt / mi
+            b = 0.5 * dt / inertia[i]
+            vx = v[i, 0] + a * f[i, 0] * tmask[0]
+            vy = v[i, 1] + a * f[i, 1] * tmask[1]
+            vz = v[i, 2] + a * f[i, 2] * tmask[2]
+            v[i, 0] = vx
+            v[i, 1] = vy
+            v[i, 2] = vz
+            w[i, 0] += b * t[i, 0] * rmask[0]
+            w[i, 1] += b * t[i, 1] * rmask[1]
+            w[i, 2] += b * t[i, 2] * rmask[2]
+            px = x[i, 0] + dt * vx
+            py = x[i, 1] + dt * vy
+            pz = x[i, 2] + dt * vz
+            x[i, 0] = px
+            x[i, 1] = py
+            x[i, 2] = pz
+            if not (lo[0] <= px <= hi[0] and lo[1] <= py <= hi[1] and lo[2] <= pz <= hi[2]):
+                raise_flag(flags, fvals, FLAG_LEFT_DOMAIN, i, -1, 0.0)
+            ex = px - x_ref[i, 0]
+            ey = py - x_ref[i, 1]
+            ez = pz - x_ref[i, 2]
+            d2max = max(d2max, ex * ex + ey * ey + ez * ez)
+            f[i, 0] = mi * gx
+            f[i, 1] = mi * gy
+            f[i, 2] = mi * gz
+            if has_ext:
+                f[i, 0] += f_ext[i, 0]
+                f[i, 1] += f_ext[i, 1]
+                f[i, 2] += f_ext[i, 2]
+            t[i, 0] = 0.0
+            t[i, 1] = 0.0
+            t[i, 2] = 0.0
+            if record != 0:
+                rec_p[i, RP_NEAR_PREV] = rec_p[i, RP_NEAR]
+                rec_p[i, RP_NEAR] = 0.0
     return d2max
 
 
