@@ -26,8 +26,8 @@ TIMERS = {"wall_s", "warmup_s", "output_s", "dem_s", "cfd_s", "coupling_s",
           "coupling_over_dem", "sim_seconds_per_wall_hour", "settle_or_load_s", "message"}
 
 
-def _run(out, monkeypatch=None, stop_after=None, restart=None):
-    case_dir, _, scene, cfg = load_case(CASE, SETS)
+def _run(out, monkeypatch=None, stop_after=None, restart=None, case=CASE, sets=SETS):
+    case_dir, _, scene, cfg = load_case(case, sets)
     if stop_after is not None:
         calls = {"n": 0}
 
@@ -123,16 +123,7 @@ def test_restart_with_the_passage_record_equals_the_uninterrupted_run(tmp_path, 
     import pandas as pd
 
     def run(out, stop_after=None, restart=None):
-        case_dir, _, scene, cfg = load_case(FCC, FCC_SETS)
-        if stop_after is not None:
-            calls = {"n": 0}
-
-            def pending():
-                calls["n"] += 1
-                return signal.SIGINT if calls["n"] >= stop_after else None
-
-            monkeypatch.setattr(cfddem.signals, "pending", pending)
-        return scene.run(case_dir, cfg, out, restart=restart)
+        return _run(out, monkeypatch, stop_after, restart, case=FCC, sets=FCC_SETS)
 
     full, split = tmp_path / "full", tmp_path / "split"
     s_full = run(full)
