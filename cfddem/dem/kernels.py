@@ -126,23 +126,6 @@ def pair_forces(x, v, w, f, t, radius, mass, mat, nl_start, nl_j, stripe_start, 
                             rec_p, ebuf, ecount)
 
 
-@njit(cache=True, error_model="numpy")
-def pair_forces_serial(x, v, w, f, t, radius, mass, mat, nl_start, nl_j, stripe_start, hist, pp,
-                n_mat, model_ids, ncp, nct, dt, max_overlap, flags, fvals, time, rec_p, ebuf,
-                ecount):
-    """:func:`pair_forces` on one thread without a parallel region, stripes in the same order
-    (the same bits)."""
-    n_stripes = stripe_start.shape[0] - 1
-    table = nct[0]
-    for parity in range(2):
-        for q in range((n_stripes - parity + 1) // 2):
-            k = 2 * q + parity
-            for i in range(stripe_start[k], stripe_start[k + 1]):
-                owner_pairs(i, x, v, w, f, t, radius, mass, mat, nl_start, nl_j, hist, pp,
-                            n_mat, model_ids, ncp, table, dt, max_overlap, flags, fvals, time,
-                            rec_p, ebuf, ecount)
-
-
 @njit(cache=True, error_model="numpy", inline="always")
 def wall_contacts(i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist, pp, n_mat,
                   model_ids, ncp, table, dt, max_overlap, flags, fvals, time, rec_p, ebuf,
@@ -203,84 +186,6 @@ def wall_contacts(i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist
         ty += -ri * (enz * ftx - enx * ftz) + mry
         tz += -ri * (enx * fty - eny * ftx) + mrz
     return fx, fy, fz, tx, ty, tz
-
-
-@njit(cache=True, error_model="numpy")
-def particle_step(i, table, record, x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d,
-                  wall_mat, whist, pp, n_mat, model_ids, ncp, f_ext, has_ext, gx, gy, gz, tmask,
-                  rmask, dt, closing, kick, drift, x_ref, lo, hi, max_overlap, flags, fvals,
-                  time, rec_p, ebuf, ecount):
-    """One particle's part of :func:`walls_kick_drift` (the same statements as its loop body,
-    which stays written out there: a call per particle in the parallel loop cost up to 2x);
-    returns its squared displacement since the last neighbour build (0 without drift)."""
-    d2 = 0.0
-    mi = mass[i]
-    if closing:
-        fx, fy, fz, tx, ty, tz = wall_contacts(
-            i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist, pp, n_mat,
-            model_ids, ncp, table, dt, max_overlap, flags, fvals, time, rec_p, ebuf,
-            ecount)
-        fx += f[i, 0]
-        fy += f[i, 1]
-        fz += f[i, 2]
-        tx += t[i, 0]
-        ty += t[i, 1]
-        tz += t[i, 2]
-        if not (math.isfinite(fx) and math.isfinite(fy) and math.isfinite(fz)
-                and math.isfinite(tx) and math.isfinite(ty) and math.isfinite(tz)):
-            raise_flag(flags, fvals, FLAG_NAN, i, -1, fx + fy + fz)
-        f[i, 0] = fx
-        f[i, 1] = fy
-        f[i, 2] = fz
-        t[i, 0] = tx
-        t[i, 1] = ty
-        t[i, 2] = tz
-        a = 0.5 * dt * kick / mi
-        v[i, 0] += a * fx * tmask[0]
-        v[i, 1] += a * fy * tmask[1]
-        v[i, 2] += a * fz * tmask[2]
-        b = 0.5 * dt * kick / inertia[i]
-        w[i, 0] += b * tx * rmask[0]
-        w[i, 1] += b * ty * rmask[1]
-        w[i, 2] += b * tz * rmask[2]
-    if drift:
-        a = 0.5 * dt / mi
-        b = 0.5 * dt / inertia[i]
-        vx = v[i, 0] + a * f[i, 0] * tmask[0]
-        vy = v[i, 1] + a * f[i, 1] * tmask[1]
-        vz = v[i, 2] + a * f[i, 2] * tmask[2]
-        v[i, 0] = vx
-        v[i, 1] = vy
-        v[i, 2] = vz
-        w[i, 0] += b * t[i, 0] * rmask[0]
-        w[i, 1] += b * t[i, 1] * rmask[1]
-        w[i, 2] += b * t[i, 2] * rmask[2]
-        px = x[i, 0] + dt * vx
-        py = x[i, 1] + dt * vy
-        pz = x[i, 2] + dt * vz
-        x[i, 0] = px
-        x[i, 1] = py
-        x[i, 2] = pz
-        if not (lo[0] <= px <= hi[0] and lo[1] <= py <= hi[1] and lo[2] <= pz <= hi[2]):
-            raise_flag(flags, fvals, FLAG_LEFT_DOMAIN, i, -1, 0.0)
-        ex = px - x_ref[i, 0]
-        ey = py - x_ref[i, 1]
-        ez = pz - x_ref[i, 2]
-        d2 = ex * ex + ey * ey + ez * ez
-        f[i, 0] = mi * gx
-        f[i, 1] = mi * gy
-        f[i, 2] = mi * gz
-        if has_ext:
-            f[i, 0] += f_ext[i, 0]
-            f[i, 1] += f_ext[i, 1]
-            f[i, 2] += f_ext[i, 2]
-        t[i, 0] = 0.0
-        t[i, 1] = 0.0
-        t[i, 2] = 0.0
-        if record != 0:
-            rec_p[i, RP_NEAR_PREV] = rec_p[i, RP_NEAR]
-            rec_p[i, RP_NEAR] = 0.0
-    return d2
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
@@ -373,32 +278,11 @@ def walls_kick_drift(x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d, 
     return d2max
 
 
-@njit(cache=True, error_model="numpy")
-def walls_kick_drift_serial(x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d, wall_mat,
-                            whist, pp, n_mat, model_ids, ncp, nct, f_ext, has_ext, gx, gy, gz,
-                            tmask, rmask, dt, closing, kick, drift, x_ref, lo, hi, max_overlap,
-                            flags, fvals, time, rec_p, ebuf, ecount):
-    """:func:`walls_kick_drift` on one thread without a parallel region (the same arithmetic
-    in the same order, so the same bits): for small systems, where launching a parallel
-    region costs more than the work."""
-    n = x.shape[0]
-    table = nct[1]
-    record = model_ids[M_RECORD]
-    d2max = 0.0
-    for i in range(n):
-        d2max = max(d2max, particle_step(
-            i, table, record, x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d,
-            wall_mat, whist, pp, n_mat, model_ids, ncp, f_ext, has_ext, gx, gy, gz, tmask, rmask,
-            dt, closing, kick, drift, x_ref, lo, hi, max_overlap, flags, fvals, time, rec_p, ebuf,
-            ecount))
-    return d2max
-
-
 @njit(cache=True)
 def run_steps(n_steps, x, v, w, f, t, radius, mass, inertia, mat, nl_start, nl_j,
               stripe_start, hist, wall_n, wall_d, wall_mat, whist, pp, n_mat, model_ids, ncp,
               nct, f_ext, has_ext, gx, gy, gz, tmask, rmask, dt, lo, hi, x_ref, half_skin2,
-              max_overlap, flags, fvals, step0, rec_p, ebuf, ecount, event_room, serial):
+              max_overlap, flags, fvals, step0, rec_p, ebuf, ecount, event_room):
     """Up to ``n_steps`` velocity-Verlet steps without returning to Python, from
     synchronised x, v and the total force ``f``, ``t`` at x, after ``step0`` steps (a float;
     the time of step k is k dt, whatever the chunks the run is cut into).
@@ -408,46 +292,23 @@ def run_steps(n_steps, x, v, w, f, t, radius, mass, inertia, mat, nl_start, nl_j
     left (the most one step can write; ``f``,
     ``t`` then hold the body forces only: the caller collects the events, rebuilds the list
     and completes that step with ``pair_forces`` and a closing ``walls_kick_drift``), or
-    when a kernel set a failure flag. ``serial``: use the single-thread twins of the two
-    kernels (no parallel-region launch per step; the same bits)."""
+    when a kernel set a failure flag."""
     full = ebuf.shape[1] - event_room
-    d2 = _walls(serial, x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d, wall_mat,
-                whist, pp, n_mat, model_ids, ncp, nct, f_ext, has_ext, gx, gy, gz, tmask, rmask,
-                dt, False, 1.0, True, x_ref, lo, hi, max_overlap, flags, fvals, step0 * dt,
-                rec_p, ebuf, ecount)
+    d2 = walls_kick_drift(x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d, wall_mat,
+                          whist, pp, n_mat, model_ids, ncp, nct, f_ext, has_ext, gx, gy, gz,
+                          tmask, rmask, dt, False, 1.0, True, x_ref, lo, hi, max_overlap,
+                          flags, fvals, step0 * dt, rec_p, ebuf, ecount)
     for k in range(n_steps):
         if flags[0] != 0:
             return k + 1, False
         if d2 > half_skin2 or ecount.max() > full:
             return k + 1, True
         t_k = (step0 + k + 1) * dt
-        if serial:
-            pair_forces_serial(x, v, w, f, t, radius, mass, mat, nl_start, nl_j, stripe_start,
-                               hist, pp, n_mat, model_ids, ncp, nct, dt, max_overlap, flags,
-                               fvals, t_k, rec_p, ebuf, ecount)
-        else:
-            pair_forces(x, v, w, f, t, radius, mass, mat, nl_start, nl_j, stripe_start, hist,
-                        pp, n_mat, model_ids, ncp, nct, dt, max_overlap, flags, fvals, t_k,
-                        rec_p, ebuf, ecount)
-        d2 = _walls(serial, x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d,
-                    wall_mat, whist, pp, n_mat, model_ids, ncp, nct, f_ext, has_ext, gx, gy, gz,
-                    tmask, rmask, dt, True, 1.0, k < n_steps - 1, x_ref, lo, hi, max_overlap,
-                    flags, fvals, t_k, rec_p, ebuf, ecount)
+        pair_forces(x, v, w, f, t, radius, mass, mat, nl_start, nl_j, stripe_start, hist, pp,
+                    n_mat, model_ids, ncp, nct, dt, max_overlap, flags, fvals, t_k, rec_p,
+                    ebuf, ecount)
+        d2 = walls_kick_drift(x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d,
+                              wall_mat, whist, pp, n_mat, model_ids, ncp, nct, f_ext, has_ext,
+                              gx, gy, gz, tmask, rmask, dt, True, 1.0, k < n_steps - 1, x_ref,
+                              lo, hi, max_overlap, flags, fvals, t_k, rec_p, ebuf, ecount)
     return n_steps, False
-
-
-@njit(cache=True)
-def _walls(serial, x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d, wall_mat, whist,
-           pp, n_mat, model_ids, ncp, nct, f_ext, has_ext, gx, gy, gz, tmask, rmask, dt,
-           closing, kick, drift, x_ref, lo, hi, max_overlap, flags, fvals, time, rec_p, ebuf,
-           ecount):
-    """:func:`walls_kick_drift` or its serial twin."""
-    if serial:
-        return walls_kick_drift_serial(
-            x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d, wall_mat, whist, pp,
-            n_mat, model_ids, ncp, nct, f_ext, has_ext, gx, gy, gz, tmask, rmask, dt, closing,
-            kick, drift, x_ref, lo, hi, max_overlap, flags, fvals, time, rec_p, ebuf, ecount)
-    return walls_kick_drift(
-        x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d, wall_mat, whist, pp, n_mat,
-        model_ids, ncp, nct, f_ext, has_ext, gx, gy, gz, tmask, rmask, dt, closing, kick, drift,
-        x_ref, lo, hi, max_overlap, flags, fvals, time, rec_p, ebuf, ecount)

@@ -88,12 +88,6 @@ class DEMSystem:
 
     PARALLEL_MIN_PARTICLES = 2000
     CHUNK_STEPS = 200  # steps per thread-count choice (threads=None)
-    # the serial twins of the step kernels (no parallel-region launch) pay off for a pair
-    # (2 particles: 6-10 us wall per step against 14-16 us, loaded) but run the 8,000-particle
-    # settle bed 5x slower than the parallel kernels on one thread (9.2e5 against 4.7e6
-    # particle-steps/s: their per-particle call is not inlined); the crossover in between is
-    # not measured
-    SERIAL_MAX_PARTICLES = 2
     EVENT_BUFFER_MIN = 4096  # room per thread beyond one step's worst case (record on)
 
     def __init__(self, state: ParticleState, model, walls: Walls, lo, hi,
@@ -260,8 +254,7 @@ class DEMSystem:
                 self.gravity[0], self.gravity[1], self.gravity[2], self.tmask, self.rmask, dt,
                 self.lo, self.hi, self._x_ref, half_skin2, self.max_overlap, self.flags,
                 self.fvals, float(self.step), self.rec_p, self.ebuf, self.ecount,
-                self._event_room(),
-                numba.get_num_threads() == 1 and st.n <= self.SERIAL_MAX_PARTICLES)
+                self._event_room())
             done += k
             self.step += k
             self.time = self.step * dt  # not a running sum: the same whatever the chunks
