@@ -10,7 +10,8 @@ harnesses of ../shared/bench (their loop time from the peer's own log); cfddem t
 ``dem_settle.py`` (timed loop, compilation excluded). Codes whose binary is missing are skipped
 and say so. Reported per code and size: the median particle-steps per second of the repeats, all
 repeats, the mean height and final kinetic energy, and the 1-minute load average before each run.
-Checks: cfddem (one thread) >= 1.3x LIGGGHTS; cfddem two threads >= 1.8x one thread; near
+Rates are given per wall second and per CPU second (cfddem: its loop; a peer: its whole process):
+on a shared machine the CPU figure is the steadier one. Checks: cfddem (one thread) >= 1.3x LIGGGHTS; cfddem two threads >= 1.8x one thread; near
 contact <= 3x the dry cost; mean height within 0.5 % of LIGGGHTS. Writes the JSON and a chart
 of particle-steps per second against N (one marker per code, medians with the repeat range).
 """
@@ -20,6 +21,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import shutil
 import statistics
 import subprocess
@@ -69,18 +71,27 @@ def run_one(builder, nx, ny, nz, steps) -> dict:
     argv, env_extra = builder(nx, ny, nz, steps)
     env = dict(os.environ, **env_extra)
     load = os.getloadavg()[0]
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     out = subprocess.run(argv, capture_output=True, text=True, env=env, check=False)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
     lines = [ln for ln in out.stdout.splitlines() if ln.startswith("{")]
     if out.returncode != 0 or not lines:
         raise RuntimeError(f"{' '.join(argv)} failed ({out.returncode}): {out.stderr[-2000:]}")
     rec = json.loads(lines[-1])
     rec["loadavg_1m_before"] = load
+    # CPU seconds of the timed work: cfddem's own loop figure; a peer's whole process (its
+    # set-up of a few tenths of a second included, which slightly favours cfddem)
+    rec["process_cpu_s"] = (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
+    rec["timed_cpu_s"] = rec.get("cpu_s", rec["process_cpu_s"])
+    rec["particle_steps_per_cpu_s"] = rec["n"] * rec["steps"] / rec["timed_cpu_s"]
     return rec
 
 
 def summarise(runs: list[dict]) -> dict:
     rates = [r["particle_steps_per_s"] for r in runs]
+    cpu_rates = [r["particle_steps_per_cpu_s"] for r in runs]
     return {"median_particle_steps_per_s": statistics.median(rates), "all": rates,
+            "median_particle_steps_per_cpu_s": statistics.median(cpu_rates), "all_cpu": cpu_rates,
             "mean_z": statistics.median(r["mean_z"] for r in runs),
             "final_ke": statistics.median(r["final_ke"] for r in runs),
             "loadavg_1m_before": [r["loadavg_1m_before"] for r in runs]}
@@ -90,9 +101,13 @@ def checks(result: dict) -> list[dict]:
     out = []
     for size, per in result.items():
         med = {k: v["median_particle_steps_per_s"] for k, v in per.items()}
+        cpu = {k: v["median_particle_steps_per_cpu_s"] for k, v in per.items()}
         if "cfddem-1" in med and "liggghts" in med:
             ratio = med["cfddem-1"] / med["liggghts"]
             out.append({"size": size, "check": "cfddem 1 thread / LIGGGHTS >= 1.3",
+                        "value": ratio, "pass": ratio >= 1.3})
+            ratio = cpu["cfddem-1"] / cpu["liggghts"]
+            out.append({"size": size, "check": "same, per CPU second (shared machine)",
                         "value": ratio, "pass": ratio >= 1.3})
             dz = per["cfddem-1"]["mean_z"] / per["liggghts"]["mean_z"] - 1.0
             out.append({"size": size, "check": "mean height within 0.5 % of LIGGGHTS",
@@ -157,6 +172,7 @@ def main(argv=None) -> int:
                 runs.setdefault(size, {}).setdefault(name, []).append(rec)
                 print(json.dumps({"size": size, "code": name, "repeat": rep,
                                   "particle_steps_per_s": rec["particle_steps_per_s"],
+                                  "per_cpu_s": rec["particle_steps_per_cpu_s"],
                                   "load": rec["loadavg_1m_before"]}), file=sys.stderr)
     result = {size: {name: dict(summarise(rs), n=nx_n(size)) for name, rs in per.items()}
               for size, per in runs.items()}
