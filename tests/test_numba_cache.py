@@ -5,27 +5,39 @@ editing it in a copy of the package, the kernel returns the new value; an unchan
 reuses the on-disk cache."""
 
 import json
+import math
 import os
 import shutil
 import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 PKG = Path(__file__).parents[1] / "cfddem"
 
 PROBE = r"""
 import json, numpy as np, cfddem
 from cfddem.coupling.forces import drag_coefficients
-from cfddem.physics.drag import DRAG_LAWS, GIDASPOW_SWITCH_EPS, drag_beta_p
+from cfddem.physics.drag import DRAG_LAWS, GIDASPOW_SWITCH_EPS
 out = np.empty(1)
 args = (np.array([0.5]), np.array([1.0]), np.array([0.0]), np.zeros((1, 3)), 0, 1, 2,
         np.array([5e-4]), 1.2, 1.8e-5)
 drag_coefficients(DRAG_LAWS["gidaspow"], *args, out)
-ref = drag_beta_p.py_func(DRAG_LAWS["gidaspow"], 0.5, 1.0, 1e-3, 1.2, 1.8e-5)
-print(json.dumps({"kernel": out[0], "python": ref, "switch": GIDASPOW_SWITCH_EPS,
+print(json.dumps({"kernel": out[0], "switch": GIDASPOW_SWITCH_EPS,
                   "hits": sum(drag_coefficients.stats.cache_hits.values()),
                   "dir": cfddem.numba.config.CACHE_DIR}))
 """
+
+
+EPS, SLIP, D, RHO_F, MU = 0.5, 1.0, 1e-3, 1.2, 1.8e-5
+V_P = math.pi * D ** 3 / 6
+# the probe's particle, written out (Gidaspow 1994, two-fluid beta times v_p / (1 - eps)):
+ERGUN = (150 * (1 - EPS) ** 2 * MU / (EPS * D ** 2) + 1.75 * (1 - EPS) * RHO_F * SLIP / D) \
+    * V_P / (1 - EPS)
+_RE = EPS * RHO_F * D * SLIP / MU
+WEN_YU = 0.75 * 24 / _RE * (1 + 0.15 * _RE ** 0.687) * EPS * RHO_F * SLIP / D * EPS ** -2.65 \
+    * V_P
 
 
 def _probe(root, cache):
@@ -42,7 +54,7 @@ def test_edited_constant_is_seen_and_unchanged_source_reuses_the_cache(tmp_path)
     shutil.copytree(PKG, root / "cfddem", ignore=shutil.ignore_patterns("__pycache__"))
     cache = tmp_path / "cache"
     first = _probe(root, cache)
-    assert first["switch"] == 0.8 and first["kernel"] == first["python"]
+    assert first["switch"] == 0.8 and first["kernel"] == pytest.approx(ERGUN, rel=1e-12)
     again = _probe(root, cache)
     assert again["hits"] >= 1 and again["kernel"] == first["kernel"]  # cache=True reuse
     drag = root / "cfddem" / "physics" / "drag.py"
@@ -52,4 +64,4 @@ def test_edited_constant_is_seen_and_unchanged_source_reuses_the_cache(tmp_path)
     edited = _probe(root, cache)
     assert edited["switch"] == 0.4 and edited["dir"] != first["dir"]
     # eps = 0.5 is now above the switch: Wen & Yu instead of Ergun, a different beta_p
-    assert edited["kernel"] == edited["python"] and edited["kernel"] != first["kernel"]
+    assert edited["kernel"] == pytest.approx(WEN_YU, rel=1e-12)

@@ -41,16 +41,35 @@ def kernel_args(rng, per_a=False):
             rng.normal(size=(na + 1, nb)), VANLEER, True)
 
 
-@pytest.mark.parametrize("per_a", [False, True])
-def test_momentum_kernel_equals_py_func(per_a):
-    args = kernel_args(np.random.default_rng(3), per_a)
-    n = args[0].size
-    outs = [tuple(np.zeros((n, 5)) if k == 0 else np.zeros(n) for k in range(4))
-            for _ in range(2)]
-    assemble_momentum(*args, *outs[0])
-    assemble_momentum.py_func(*args, *outs[1])
-    for a, b in zip(*outs):
-        assert np.allclose(a, b, rtol=1e-13, atol=1e-15)
+def _gas_steps(periodic_a, n_steps=2):
+    """Two transient steps of a tiny two-phase gas solve (random void fraction, drag and
+    source, van Leer): velocities, pressure and the reported iteration counts."""
+    rng = np.random.default_rng(3)
+    grid = Grid(6, 5, 0.06, 0.05)
+    side = (Periodic(), Periodic()) if periodic_a else (NoSlipWall(), NoSlipWall(velocity=0.1))
+    s = GasSolver(grid, Fluid(1.2, 1.8e-2), Boundaries(*side, VelocityInlet(0.3),
+                                                      PressureOutlet(0.0)))
+    eps = rng.uniform(0.4, 1.0, (6, 5))
+    for _ in range(n_steps):
+        s.step(1e-3, eps_new=eps, eps_old=eps, beta_u=rng.uniform(0, 5, (7, 5)),
+               beta_v=rng.uniform(0, 5, (6, 6)), src_u=rng.normal(size=(7, 5)),
+               src_v=rng.normal(size=(6, 6)))
+    return {"u": s.u.copy(), "v": s.v.copy(), "p": s.p.copy()}
+
+
+@pytest.mark.parametrize("periodic_a", [False, True])
+def test_gas_step_compiled_equals_uncompiled(periodic_a):
+    """The whole gas step (assembly, boundary rows, pressure correction) with every numba
+    kernel interpreted (NUMBA_DISABLE_JIT=1 in a subprocess) against the compiled run.
+    Measured: bitwise identical (no fastmath; the linear solvers are the same Python/scipy code
+    in both runs), so equality is required."""
+    from tests.nojit import run_uncompiled
+
+    ref = run_uncompiled(_gas_steps, periodic_a)
+    got = _gas_steps(periodic_a)
+    for name, a in got.items():
+        assert np.any(a != 0.0), name
+        assert np.array_equal(a, ref[name]), name
 
 
 BC_SETS = {"inlet-outlet a, wall-slip b": [2, 3, 0, 1], "periodic a": [4, 4, 0, 0],

@@ -70,14 +70,35 @@ def test_laws_match_published_formulas(eps, slip, d):
         beta_beetstra_reference(eps, slip, d), rel=1e-12)
 
 
+def beta_p_reference(name, eps, slip, d):
+    """beta_p [kg/s] of law ``name`` from the references above (beta v_p / (1 - eps)); at
+    eps = 1 the isolated-sphere limit of the same formula ((1 - eps) cancelled by hand)."""
+    if eps < 1.0:
+        to_p = v_p(d) / (1 - eps)
+        if name == "di_felice":
+            return force_di_felice_reference(eps, slip, d) / slip
+        ref = {"wen_yu": beta_wen_yu_reference, "beetstra": beta_beetstra_reference,
+               "gidaspow": beta_ergun_reference if eps < 0.8 else beta_wen_yu_reference}[name]
+        return ref(eps, slip, d) * to_p
+    re = RHO_F * d * slip / MU
+    if name in ("wen_yu", "gidaspow"):
+        return 3 * math.pi * MU * d * cd_schiller_naumann(re) * re / 24
+    if name == "di_felice":
+        return 3 * math.pi * MU * d * (0.63 + 4.8 / math.sqrt(re)) ** 2 * re / 24
+    f = 1 + 0.413 * re / 24 * (1 + 8.4 * re ** -0.343) / (1 + re ** -0.5)  # eq. 11, phi = 0
+    return 3 * math.pi * MU * d * f
+
+
 @pytest.mark.parametrize("name", sorted(drag.DRAG_LAWS))
-def test_dispatch_and_py_func_agree(name):
+def test_dispatch_by_id_gives_the_named_law(name):
+    """drag_beta_p(id) against the written-out formula of the law with that name, also at
+    eps = 1 (an unknown-id fallback or a swapped id fails here)."""
+    assert set(drag.DRAG_LAWS) == {"wen_yu", "gidaspow", "di_felice", "beetstra"}
     law = drag.DRAG_LAWS[name]
     for eps, slip, d in CASES:
-        a = drag.drag_beta_p(law, eps, slip, d, RHO_F, MU)
-        b = drag.drag_beta_p.py_func(law, eps, slip, d, RHO_F, MU)
-        assert np.isfinite(a) and a > 0
-        assert a == pytest.approx(b, rel=1e-13)
+        got = drag.drag_beta_p(law, eps, slip, d, RHO_F, MU)
+        assert got == pytest.approx(beta_p_reference(name, eps, slip, d), rel=1e-12), \
+            (eps, slip, d)
 
 
 def stokes_single_sphere(slip, d, f):

@@ -1,5 +1,5 @@
 """Void fraction from particles: bounds, exact conservation of solid volume, the divided sphere
-against the analytic sphere-slab overlap, clipping warning, kernel == py_func."""
+against the analytic sphere-slab overlap, clipping warning, kernels against numpy."""
 
 import math
 import warnings
@@ -74,32 +74,56 @@ def test_clipping_warns_and_floors():
     assert eps.min() == 0.3 and c.n_clipped == 1
 
 
-def test_kernels_match_py_func():
+def _cells_numpy(s, length, h, n, periodic):
+    """Cell index of coordinates s, written here: wrapped if periodic, else mirrored at the
+    walls (a sub-point outside the domain counts where its image is), clamped to 0..n-1."""
+    if periodic:
+        s = np.mod(s, length)
+    else:
+        s = np.abs(s)
+        s = np.where(s > length, 2 * length - s, s)
+    return np.clip((s / h).astype(np.int64), 0, n - 1)
+
+
+@pytest.mark.parametrize("periodic", [False, True])
+def test_kernels_against_numpy(periodic):
+    """locate, spread, spread2 and gather against numpy versions (np.add.at, fancy indexing),
+    with kernel radii large enough to put sub-points beyond the walls."""
     grid = Grid(5, 7, 0.01, 0.014, depth=2e-3)
     pos, rad = random_bed(30, grid, 4e-4, seed=3)
+    pos[0, :2], pos[1, :2] = (2e-4, 2e-4), (grid.lx - 2e-4, grid.ly - 2e-4)  # in the corners
     offs = kernel.sphere_subpoints(2, 5)
-    args = (pos, 0, 1, np.maximum(rad, 1e-3), offs, grid.dx, grid.dy, grid.nx, grid.ny, False)
+    r_k = np.maximum(rad, 1e-3)
     a = [np.empty((30, m), dtype=np.int32) for m in (10, 10, 20, 20, 20, 20)]
-    b = [np.empty((30, m), dtype=np.int32) for m in (10, 10, 20, 20, 20, 20)]
-    kernel.locate(*args, *a)
-    kernel.locate.py_func(*args, *b)
-    assert all(np.array_equal(p, q) for p, q in zip(a, b, strict=True))
+    kernel.locate(pos, 0, 1, r_k, offs, grid.dx, grid.dy, grid.nx, grid.ny, periodic, *a)
     ic, jc, iu, ju, iv, jv = a
-    # each sub-point's halves sit on the two faces of its cell
-    assert np.array_equal(iu[:, ::2], ic) and np.array_equal(iu[:, 1::2], ic + 1)
+    sx = pos[:, 0, None] + r_k[:, None] * offs[None, :, 0]
+    sy = pos[:, 1, None] + r_k[:, None] * offs[None, :, 1]
+    for sv, length in ((sx, grid.lx), (sy, grid.ly)):  # the mirror / wrap is exercised
+        assert (sv < 0).any() and (sv > length).any()
+    assert np.array_equal(ic, _cells_numpy(sx, grid.lx, grid.dx, grid.nx, periodic))
+    assert np.array_equal(jc, _cells_numpy(sy, grid.ly, grid.dy, grid.ny, False))
+    # each sub-point's halves sit on the two faces of its cell (x faces wrap if periodic)
+    east = (ic + 1) % grid.nx if periodic else ic + 1
+    assert np.array_equal(iu[:, ::2], ic) and np.array_equal(iu[:, 1::2], east)
     assert np.array_equal(jv[:, ::2], jc) and np.array_equal(jv[:, 1::2], jc + 1)
-    assert np.array_equal(ju[:, ::2], jc) and np.array_equal(iv[:, 1::2], ic)
+    assert np.array_equal(ju[:, ::2], jc) and np.array_equal(ju[:, 1::2], jc)
+    assert np.array_equal(iv[:, ::2], ic) and np.array_equal(iv[:, 1::2], ic)
     amount = np.linspace(1, 2, 30)
-    for (ii, jj), shape in (((ic, jc), (5, 7)), ((iu, ju), (6, 7)), ((iv, jv), (5, 8))):
-        f1, f2, f3 = np.zeros(shape), np.zeros(shape), np.zeros(shape)
+    field = np.random.default_rng(0).normal(size=(6, 8))
+    for ii, jj in ((ic, jc), (iu, ju), (iv, jv)):
+        m = ii.shape[1]
+        ref = np.zeros((6, 8))
+        np.add.at(ref, (ii, jj), np.repeat(amount[:, None] / m, m, axis=1))
+        f1, f2, f3 = np.zeros((6, 8)), np.zeros((6, 8)), np.zeros((6, 8))
         kernel.spread(ii, jj, amount, f1)
-        kernel.spread.py_func(ii, jj, amount, f2)
         kernel.spread2(ii, jj, amount, 2 * amount, f2, f3)
-        assert np.allclose(2 * f1, f2, rtol=1e-14) and np.allclose(2 * f1, f3, rtol=1e-14)
-        g1, g2 = np.empty(30), np.empty(30)
-        kernel.gather(ii, jj, f1, g1)
-        kernel.gather.py_func(ii, jj, f1, g2)
-        assert np.allclose(g1, g2, rtol=1e-14)
+        # summation order differs from np.add.at: a few ulp (measured <= 2.2e-16 relative)
+        for got, k in ((f1, 1), (f2, 1), (f3, 2)):
+            assert np.allclose(got, k * ref, rtol=1e-14, atol=0)
+        g = np.empty(30)
+        kernel.gather(ii, jj, field, g)
+        assert np.allclose(g, field[ii, jj].mean(axis=1), rtol=1e-14, atol=1e-15)
 
 
 def test_subpoints_equal_volume_shells():

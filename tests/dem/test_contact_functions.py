@@ -24,13 +24,11 @@ def test_effective_moduli_liggghts_definitions():
 
 
 @pytest.mark.parametrize("normal", list(c.NORMAL_IDS.values()))
-def test_normal_coeffs_match_formulas_and_py_func(normal):
+def test_normal_coeffs_match_formulas(normal):
     row = c.pair_params(1e7, 0.3, 1e7, 0.3, 0.8, 0.3, kn_linear=1e3)
     args = (normal, row[c.P_YEFF], row[c.P_GEFF], row[c.P_BETA], row[c.P_KN_LIN],
             row[c.P_KT_RATIO], row[c.P_DAMP_LIN], row[c.P_DAMP_T], 2e-6, 2.5e-4, 6.5e-7)
-    got = c.normal_coeffs(*args)
-    assert got == pytest.approx(c.normal_coeffs.py_func(*args), rel=1e-14)
-    k_n, g_n, k_t, g_t = got
+    k_n, g_n, k_t, g_t = c.normal_coeffs(*args)
     assert g_n > 0 and g_t >= 0 and k_t > 0
     if normal == c.NORMAL_IDS["hertz"]:
         y = row[c.P_YEFF]
@@ -40,20 +38,37 @@ def test_normal_coeffs_match_formulas_and_py_func(normal):
         s_t = 8 * row[c.P_GEFF] * math.sqrt(2.5e-4 * 2e-6)
         assert k_t == pytest.approx(s_t)
         assert g_t == pytest.approx(2 * math.sqrt(5 / 6) * row[c.P_BETA] * math.sqrt(s_t * 6.5e-7))
-    else:
+    else:  # linear spring-dashpot: gamma_n = 2 sqrt(m* k_n) (-ln e) / sqrt(pi^2 + ln^2 e)
         assert k_n == 1e3
+        ln_e = math.log(0.8)
+        assert g_n == pytest.approx(2 * math.sqrt(6.5e-7 * 1e3) * -ln_e
+                                    / math.sqrt(math.pi ** 2 + ln_e ** 2), rel=1e-14)
+        assert k_t == pytest.approx(2 / 7 * 1e3, rel=1e-15) and g_t == 0.0
 
 
-def test_coulomb_limit_never_exceeded_and_py_func():
+def test_coulomb_limit_against_trial_force_and_reset_spring():
+    """Written out here: the trial force f* = -k_t s - g_t v_t is returned when
+    |f*| <= mu |f_n|; otherwise f = mu |f_n| f*/|f*| (same direction, on the cone) and the
+    spring is reset so that -k_t s' - g_t v_t = f."""
     rng = np.random.default_rng(1)
+    k_t, g_t, mu = 1e3, 1e-3, 0.3
+    n_capped = 0
     for _ in range(200):
-        s = rng.normal(size=3) * 1e-5
+        s = rng.normal(size=3) * 1e-6  # |f*| ~ 1e-3 N against mu |f_n| in 0..3e-3 N
         vt = rng.normal(size=3) * 1e-2
         f_n = rng.uniform(-1e-3, 1e-2)
-        args = (1, 0.3, 1e3, 1e-3, f_n, *s, *vt)
-        got = c.coulomb_tangential(*args)
-        assert np.allclose(got, c.coulomb_tangential.py_func(*args), rtol=1e-14, atol=0)
-        assert math.hypot(*got[:3]) <= 0.3 * abs(f_n) * (1 + 1e-12)
+        got = np.array(c.coulomb_tangential(1, mu, k_t, g_t, f_n, *s, *vt))
+        f, s_new = got[:3], got[3:]
+        trial = -k_t * s - g_t * vt
+        f_max = mu * abs(f_n)
+        if np.linalg.norm(trial) <= f_max:
+            assert np.allclose(f, trial, rtol=1e-14, atol=0) and np.array_equal(s_new, s)
+        else:
+            n_capped += 1
+            assert np.linalg.norm(f) == pytest.approx(f_max, rel=1e-14)
+            assert np.allclose(f, trial * f_max / np.linalg.norm(trial), rtol=1e-13, atol=0)
+            assert np.allclose(-k_t * s_new - g_t * vt, f, rtol=1e-9, atol=1e-12 * f_max)
+    assert 20 < n_capped < 180  # both branches exercised
     assert c.coulomb_tangential(0, 0.3, 1e3, 1e-3, 1.0, *s, *vt) == (0.0,) * 6
 
 

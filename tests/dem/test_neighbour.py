@@ -58,31 +58,53 @@ def test_history_follows_the_pair_through_rebuild_and_permutation():
             assert (nl.hist[s, 0], nl.hist[s, 1]) == (min(a, b), max(a, b))
 
 
-def test_neighbour_kernels_equal_py_func():
+def test_neighbour_kernels_against_numpy_brute_force():
+    """Each kernel of the build against a numpy / brute-force version written here: the cell
+    index (x fastest, edge cells for outside points), a stable sort by cell with CSR offsets,
+    per-row pair counts, rows sorted by j with the history of the same pair carried over (new
+    pairs zero), and stripes at least as wide as the largest j - i."""
+    from cfddem.dem.neighbour import cell_sort
+
     rng = np.random.default_rng(5)
     n = 40
-    x = rng.uniform(0.0, 0.003, size=(n, 3))
+    x = rng.uniform(-2e-4, 0.0032, size=(n, 3))  # a few outside the grid: edge cells
     radius = np.full(n, 3e-4)
     nl = NeighbourList(np.zeros(3), np.full(3, 0.003), reach=0.0, skin=1e-4, r_max=3e-4,
                        n_hist=8)
     nl.build(x, radius)
-    from cfddem.dem.neighbour import cell_sort
-
+    for i in range(n):  # tag the old list's history with each pair's identity
+        for s in range(nl.start[i], nl.start[i + 1]):
+            nl.hist[s, :2] = i, nl.nbr[s]
     order, cell_start, cid = cell_sort(x, nl.lo, nl.cell, nl.dims)
-    o2, c2, _i2 = cell_sort.py_func(x, nl.lo, nl.cell, nl.dims)
-    assert np.array_equal(order, o2) and np.array_equal(cell_start, c2)
-    counts, counts2 = np.zeros(n, np.int64), np.zeros(n, np.int64)
+    dims = np.asarray(nl.dims)
+    ijk = np.clip(((x - nl.lo) / nl.cell).astype(np.int64), 0, dims - 1)
+    assert np.array_equal(cid, ijk[:, 0] + dims[0] * (ijk[:, 1] + dims[1] * ijk[:, 2]))
+    assert np.array_equal(order, np.argsort(cid, kind="stable"))
+    assert np.array_equal(cell_start, np.concatenate(
+        ([0], np.cumsum(np.bincount(cid, minlength=int(np.prod(dims)))))))
+    pairs = brute_pairs(x, radius, nl.extra)
+    assert len(pairs) > 10
+    counts = np.zeros(n, np.int64)
     count_pairs(x, radius, nl.extra, cid, order, cell_start, nl.dims, counts)
-    count_pairs.py_func(x, radius, nl.extra, cid, order, cell_start, nl.dims, counts2)
-    assert np.array_equal(counts, counts2)
+    assert np.array_equal(counts, np.bincount([i for i, _ in pairs], minlength=n))
     start = np.concatenate(([0], np.cumsum(counts)))
     m = start[-1]
-    nbr, nbr2 = np.empty(m, np.int64), np.empty(m, np.int64)
-    hist, hist2 = np.empty((m, 8)), np.empty((m, 8))
-    ident = np.arange(n)
-    fill_pairs(x, radius, nl.extra, cid, order, cell_start, nl.dims, start, nbr, hist, ident,
-               nl.start, nl.nbr, nl.hist)
-    fill_pairs.py_func(x, radius, nl.extra, cid, order, cell_start, nl.dims, start, nbr2,
-                       hist2, ident, nl.start, nl.nbr, nl.hist)
-    assert np.array_equal(nbr, nbr2) and np.array_equal(hist, hist2)
-    assert np.array_equal(stripes(n, start, nbr), stripes.py_func(n, start, nbr))
+    nbr, hist = np.full(m, -1, np.int64), np.full((m, 8), np.nan)
+    old = (nl.start.copy(), nl.nbr.copy(), nl.hist.copy())
+    perm = np.arange(n)  # rows of x are old rows perm[k]: half kept, half shuffled
+    perm[n // 2:] = rng.permutation(perm[n // 2:])
+    carried = 0
+    fill_pairs(x, radius, nl.extra, cid, order, cell_start, nl.dims, start, nbr, hist, perm,
+               *old)
+    for i in range(n):
+        row = nbr[start[i]:start[i + 1]]
+        assert list(row) == sorted(j for a, j in pairs if a == i)
+        for s, j in zip(range(start[i], start[i + 1]), row):
+            a, b = sorted((perm[i], perm[j]))
+            want = (a, b) if (a, b) in pairs else (0.0, 0.0)  # old pair: carried; new: zero
+            carried += (a, b) in pairs
+            assert tuple(hist[s, :2]) == want and np.all(hist[s, 2:] == 0.0)
+    assert 0 < carried < len(pairs)  # both branches of the carry-over
+    edges = stripes(n, start, nbr)
+    reach = max(j - i for i, j in pairs)
+    assert edges[0] == 0 and edges[-1] == n and np.all(np.diff(edges)[:-1] >= reach)

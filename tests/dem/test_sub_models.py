@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 
 from cfddem.dem import ContactModel, NearContact, SolidMaterial
-from cfddem.dem.kernels import pair_forces, walls_kick_drift
 from cfddem.dem.near import SCHEME_IDS
 from cfddem.physics.contact import NORMAL_IDS, ROLLING_IDS, TANGENTIAL_IDS
 from cfddem.physics.near_contact import LAW_IDS
+from tests.nojit import run_uncompiled
 
 R = 5e-4
 MU_AIR = 1.8e-5
@@ -88,38 +88,45 @@ def test_tangential_force_bounded_by_coulomb(pair_factory, model):
         assert np.linalg.norm(f[0] - fn * en) <= 0.3 * abs(fn) * (1 + 1e-9) + 1e-18
 
 
-@pytest.mark.parametrize("model", all_models()[::3])
-def test_kernels_equal_py_func(pair_factory, model):
-    dem = pair_factory(model, (2 * R + 0.3 * model.reach(R) - 1e-6, 1e-5, 0),
-                       v1=(0.02, 0, 0.01), v2=(-0.02, 0, 0), w1=(1, 2, 3))
-    st, nl, m = dem.state, dem.nlist, dem.model
-    res = []
-    for pair_fn, step_fn in ((pair_forces, walls_kick_drift),
-                             (pair_forces.py_func, walls_kick_drift.py_func)):
-        x, v, w, hist = st.x.copy(), st.v.copy(), st.w.copy(), nl.hist.copy()
-        f = st.mass[:, None] * np.array([0.0, 0.0, -9.81])
-        t = np.zeros_like(st.t)
-        pair_fn(x, v, w, f, t, st.radius, st.mass, st.mat, nl.start, nl.nbr, nl.stripe_start,
-                hist, m.pp, m.n_mat, m.ids, m.ncp, dem.nct, dem.dt, dem.max_overlap,
-                dem.flags, dem.fvals, dem.time, dem.rec_p.copy(), dem.ebuf.copy(),
-                dem.ecount.copy())
-        whist = dem.whist.copy()
-        out = []
-        for closing, drift in ((True, False), (False, True)):  # closing kick; next drift
-            d2 = step_fn(x, v, w, f, t, st.radius, st.mass, st.inertia, st.mat,
-                         dem.walls.normal, dem.walls.offset, m.wall_material, whist, m.pp,
-                         m.n_mat, m.ids, m.ncp, dem.nct, dem.f_ext, False, 0.0, 0.0, -9.81,
-                         dem.tmask, dem.rmask, dem.dt, closing, 1.0, drift, st.x, dem.lo,
-                         dem.hi, dem.max_overlap, dem.flags, dem.fvals, dem.time,
-                         dem.rec_p.copy(), dem.ebuf.copy(), dem.ecount.copy())
-            out += [f.copy(), t.copy(), v.copy(), w.copy(), d2]
-        res.append((x, hist, *out))
-    body = st.mass[:, None] * np.array([0.0, 0.0, -9.81])
-    if m.near is None or m.near.law != "none":  # in range: a force (law none: no force)
-        assert np.all(res[0][2][:, 0] != body[:, 0])
-    assert np.array_equal(res[0][7], body)  # the drift resets f to the body force
-    for a, b in zip(*res, strict=True):
-        assert np.allclose(a, b, rtol=1e-12, atol=0)
+CHAIN = all_models()[::3]
+
+
+def _chain(indices, n_steps=10):
+    """Set-up force and the state after ``n_steps`` DEM steps of the pair scene of each model
+    CHAIN[k] (in range, approaching, spinning): the whole chain of neighbour build, pair
+    forces, walls and integrator."""
+    from tests.dem.conftest import two_spheres
+
+    out = []
+    for k in indices:
+        model = CHAIN[k].values[0]
+        dem = two_spheres(model, (2 * R + 0.3 * model.reach(R) - 1e-6, 1e-5, 0),
+                          v1=(0.02, 0, 0.01), v2=(-0.02, 0, 0), w1=(1, 2, 3))
+        res = {"f0": dem.state.in_id_order("f").copy()}
+        dem.advance(n_steps)
+        res.update({a: dem.state.in_id_order(a).copy() for a in ("x", "v", "w", "f", "t")})
+        res["hist"] = dem.nlist.hist.copy()
+        out.append(res)
+    return out
+
+
+@pytest.fixture(scope="module")
+def uncompiled_chain():
+    """The same runs with NUMBA_DISABLE_JIT=1 in a subprocess (every inner call interpreted),
+    all models in one interpreter."""
+    return run_uncompiled(_chain, list(range(len(CHAIN))))
+
+
+@pytest.mark.parametrize("k", range(len(CHAIN)), ids=[p.id for p in CHAIN])
+def test_compiled_chain_equals_uncompiled(uncompiled_chain, k):
+    got, ref = _chain([k])[0], uncompiled_chain[k]
+    model = CHAIN[k].values[0]
+    if model.near is None or model.near.law != "none":  # in range: a force (law none: none)
+        assert np.all(got["f0"][:, 0] != 0.0)
+    # measured: bitwise identical for every model (no fastmath, so LLVM neither contracts to
+    # FMA nor reassociates); a kernel that opts into fastmath must state its measured error here
+    for name in got:
+        assert np.array_equal(got[name], ref[name]), name
 
 
 def test_incompatible_choices_are_refused():

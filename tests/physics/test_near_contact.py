@@ -36,19 +36,6 @@ def test_impulse_is_integral_of_resistance(name):
         assert got == pytest.approx(ref, rel=1e-8, abs=1e-30)
 
 
-@pytest.mark.parametrize("name", list(nc.LAW_IDS))
-def test_kernels_equal_py_func(name):
-    lid = nc.LAW_IDS[name]
-    t = table_for(name)
-    for h in (3e-10, 1e-8, 2.5e-6, 2.5e-5):
-        assert nc.lub_resistance(lid, h, R_EFF, R_CUT, MU, L0, t) == pytest.approx(
-            nc.lub_resistance.py_func(lid, h, R_EFF, R_CUT, MU, L0, t), rel=1e-13)
-        assert nc.lub_impulse(lid, R, h, R_EFF, R_CUT, MU, L0, t) == pytest.approx(
-            nc.lub_impulse.py_func(lid, R, h, R_EFF, R_CUT, MU, L0, t), rel=1e-13)
-    assert nc.vdw_force(1e-9, R_EFF, 1e-19, nc.Z0) == nc.vdw_force.py_func(1e-9, R_EFF, 1e-19,
-                                                                              nc.Z0)
-
-
 def _pressure_force(h, l0, upper):
     """Independent route: eq. (5)-type pressure (p -> 0 at infinity, paraboloid gap) by
     quadrature of dp/dr, then F = int_0^upper 2 pi r p dr (double quadrature)."""
@@ -70,6 +57,36 @@ def test_eq11_and_eq14_against_pressure_quadrature(h):
         pytest.approx(_pressure_force(h, 0.0, R), rel=1e-8)
     assert nc.lub_resistance(nc.LAW_SLIP, h, R_EFF, R_CUT, MU, L0, nc.EMPTY_TABLE) == \
         pytest.approx(_pressure_force(h, L0, R), rel=1e-8)
+
+
+def _k1(x):  # eq. (10), as printed, clamped to its fitted range 0.01 <= h/R <= 1
+    lg = math.log10(min(max(x, 0.01), 1.0))
+    return 1.041 - 0.281 * lg - 0.035 * lg ** 2
+
+
+def _k2(x):  # eq. (13), as printed
+    lg = math.log10(min(x, 1.0))
+    return 1.309 - 0.082 * lg - 0.009 * lg ** 2
+
+
+@pytest.mark.parametrize("h", [1e-3 * R, 0.05 * R, 0.5 * R])
+def test_every_law_against_its_paper_formula(h):
+    """Identical spheres (r_eff = R/2, integrated to R): eq. (6), eq. (11), K1 x eq. (11),
+    eq. (14) (as the pressure quadrature above), K2 x eq. (14), 1.5 x eq. (14), the exact-gap
+    quadrature, and no force for ``none``."""
+    eq11 = 1.5 * math.pi * MU * R ** 2 * (1 / h - 1 / (h + R))
+    eq14 = _pressure_force(h, L0, R)
+    want = {"none": 0.0, "classical": 1.5 * math.pi * MU * R ** 2 / h, "paraboloid_r": eq11,
+            "k1": _k1(h / R) * eq11, "slip": eq14, "slip_k2": _k2(h / R) * eq14,
+            "slip_k15": 1.5 * eq14,
+            "numerical": numerical_resistance(h, R, R, MU, L0)}
+    # measured: closed forms within 4e-12 of the quadrature (its epsrel 1e-11: tolerance 1e-10);
+    # the numerical law's cubic-Hermite table within 1.3e-8 at h = 0.5 R (tolerance 5e-8)
+    assert set(want) == set(nc.LAW_IDS)
+    for name, lid in nc.LAW_IDS.items():
+        got = nc.lub_resistance(lid, h, R_EFF, R_CUT, MU, L0, table_for(name))
+        rel = 5e-8 if name == "numerical" else 1e-10
+        assert got == pytest.approx(want[name], rel=rel, abs=0), name
 
 
 def test_eq6_and_fig3_half_at_h_equal_r():

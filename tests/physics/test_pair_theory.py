@@ -175,14 +175,25 @@ def test_collapse_on_path_is_where_vdw_equals_lubrication():
     assert h_c > pt.collapse_distance(model, v0, Z0, R)  # the slower pair collapses earlier
 
 
-def test_geometry_kernels_equal_py_func():
+def test_geometry_kernels_against_definitions():
+    """The definitions of the pair_geometry docstring, evaluated here in plain Python (the
+    exact gap as eq. 8 directly, at r where the cancellation costs nothing)."""
     from cfddem.physics import pair_geometry as pg
 
     for r1, r2 in ((R, R), (R, 3 * R), (R, math.inf)):
-        for f in (pg.reduced_radius, pg.reduced_mass, pg.cut_radius):
-            assert f(r1, r2) == f.py_func(r1, r2)
-        assert pg.cut_gap(r1, R) == pg.cut_gap.py_func(r1, R)
-        assert pg.exact_gap(1e-7, 0.3 * R, r1, r2) == pg.exact_gap.py_func(1e-7, 0.3 * R, r1, r2)
+        wall = math.isinf(r2)
+        r_eff = r1 if wall else r1 * r2 / (r1 + r2)
+        assert pg.reduced_radius(r1, r2) == pytest.approx(r_eff, rel=1e-15)
+        m1, m2 = 2e-9, (math.inf if wall else 5e-9)
+        assert pg.reduced_mass(m1, m2) == pytest.approx(m1 if wall else m1 * m2 / (m1 + m2),
+                                                        rel=1e-15)
+        assert pg.cut_radius(r1, r2) == min(r1, r2)
+        assert pg.cut_gap(r_eff, R) == pytest.approx(R * R / (2 * r_eff), rel=1e-15)
+        r = 0.3 * R
+        gap = 1e-7 + r1 - math.sqrt(r1 ** 2 - r ** 2)
+        if not wall:
+            gap += r2 - math.sqrt(r2 ** 2 - r ** 2)
+        assert pg.exact_gap(1e-7, r, r1, r2) == pytest.approx(gap, rel=1e-12)  # eq. (8)
     # eq. (8) for identical spheres, written without cancellation
     assert pg.exact_gap(1e-7, 0.3 * R, R, R) == pytest.approx(
         1e-7 + 2 * R - 2 * math.sqrt(R ** 2 - (0.3 * R) ** 2), rel=1e-12)

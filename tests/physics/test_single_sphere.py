@@ -35,11 +35,19 @@ def test_schiller_naumann_tends_to_stokes_for_small_particles():
     assert u_sn == pytest.approx(u_st, rel=1e-4)
 
 
-def test_drag_coefficient_kernel_equals_py_func():
-    for law in ss.CD_LAWS.values():
-        for re in (1e-3, 0.3, 50.0, 2000.0):
-            assert ss.drag_coefficient_single(re, law) == \
-                ss.drag_coefficient_single.py_func(re, law)
+def test_drag_coefficient_against_the_published_formulas():
+    """C_D written out here from the papers (Stokes 24/Re; Schiller & Naumann 1933,
+    24/Re (1 + 0.15 Re^0.687) below Re = 1000 and 0.44 above; Dallavalle 1948,
+    (0.63 + 4.8/sqrt(Re))^2)."""
+    refs = {"stokes": lambda re: 24.0 / re,
+            "schiller_naumann": lambda re: 24.0 / re * (1 + 0.15 * re ** 0.687) if re < 1000
+            else 0.44,
+            "dallavalle": lambda re: (0.63 + 4.8 / math.sqrt(re)) ** 2}
+    assert set(refs) == set(ss.CD_LAWS)
+    for name, law in ss.CD_LAWS.items():
+        for re in (1e-3, 0.3, 50.0, 999.0, 2000.0):
+            assert ss.drag_coefficient_single(re, law) == pytest.approx(refs[name](re),
+                                                                        rel=1e-12), (name, re)
     assert ss.drag_coefficient_single(0.5, ss.CD_STOKES) == 48.0
 
 
