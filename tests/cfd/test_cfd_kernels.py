@@ -148,7 +148,16 @@ def test_periodic_pair_and_ramp_and_helpers():
     s = GasSolver(grid, Fluid(), bcs)
     s.step(0.05)
     assert np.allclose(s.v[:, 0], 1.0)
+    # continuity: every row of y faces carries the inlet's 1 m/s x lx; the cell-centre
+    # velocity then averages to 1 m/s on every row (faces: mean of two rows of the same flux)
+    assert np.allclose(s.v.sum(axis=0) * grid.dx, 1.0 * grid.lx, rtol=1e-8)
     uc, vc = s.cell_velocity()
     assert uc.shape == vc.shape == (6, 8)
+    assert np.allclose(vc.mean(axis=0), 1.0, rtol=1e-8)
+    assert np.allclose(uc, 0.5 * (s.u[:-1] + s.u[1:]), rtol=1e-15, atol=0)
+    # the docstring's differences: central inside, half a cell to the outlet pressure 0
     gx, gy = s.pressure_gradient()
     assert gx.shape == (7, 8) and gy.shape == (6, 9)
+    assert np.allclose(gx[1:-1], np.diff(s.p, axis=0) / grid.dx, rtol=1e-12, atol=0)
+    assert np.allclose(gy[:, 1:-1], np.diff(s.p, axis=1) / grid.dy, rtol=1e-12, atol=0)
+    assert np.allclose(gy[:, -1], (0.0 - s.p[:, -1]) / (0.5 * grid.dy), rtol=1e-12, atol=0)

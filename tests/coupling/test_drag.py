@@ -137,7 +137,11 @@ def test_beetstra_single_sphere_limit():
             slip, d, cd_schiller_naumann(re) * re / 24)
 
     assert max(abs(ratio(re) - 1) for re in np.logspace(-3, 2, 51)) < 0.17
-    assert ratio(1000.0) == pytest.approx(1.679, rel=1e-3)
+    # at Re = 1000 Schiller & Naumann is C_D = 0.44; Beetstra's eq. 11 at phi = 0 is
+    # F = 1 + 0.413 Re/24 (1 + 8.4 Re^-0.343) / (1 + Re^-1/2) (both written out in the test)
+    f_beetstra = 1 + 0.413 * 1000 / 24 * (1 + 8.4 * 1000 ** -0.343) / (1 + 1000 ** -0.5)
+    assert ratio(1000.0) == pytest.approx(f_beetstra / (0.44 * 1000 / 24), rel=1e-12)
+    assert 1.6 < ratio(1000.0) < 1.7  # the over-prediction stated above
 
 
 def test_zero_slip_is_finite_stokes_like():

@@ -46,10 +46,14 @@ def test_particle_straddling_a_wall_with_wide_kernel_keeps_its_volume():
         np.sum(4 / 3 * math.pi * rad ** 3), rel=1e-12)
 
 
-@pytest.mark.parametrize("delta_over_r", [0.0, 0.3, 0.7])
-def test_divided_sphere_matches_analytic_slab_overlap(delta_over_r):
+@pytest.mark.parametrize("delta_over_r,tol", [(0.0, 1.2e-2), (0.3, 7e-3), (0.7, 7.5e-3)])
+def test_divided_sphere_matches_analytic_slab_overlap(delta_over_r, tol):
     """A sphere whose centre is delta from a cell face: the volume beyond the face is the cap
-    pi h^2 (3R - h) / 3, h = R - delta (analytic)."""
+    pi h^2 (3R - h) / 3, h = R - delta (analytic). 8 shells x 64 directions = 512 sub-points of
+    1/512 = 2.0e-3 of the volume each: a sampling error of a few sub-points, without a clean
+    order in the resolution (measured at 16 x 128: 1.5e-3, 5e-4, 1.7e-3; at 32 x 256: 3.9e-3,
+    1.1e-4, 4.1e-4). Measured here 5.9e-3 (delta = 0: sub-points on the face plane count
+    beyond), 3.4e-3, 3.7e-3; tolerance 2x each."""
     r = 1e-3
     grid = Grid(4, 4, 0.02, 0.02, depth=3e-3)
     x_face = 2 * grid.dx
@@ -59,7 +63,7 @@ def test_divided_sphere_matches_analytic_slab_overlap(delta_over_r):
     beyond = np.sum((1 - eps[2:]) * grid.cell_volume) / (4 / 3 * math.pi * r ** 3)
     h = r - delta_over_r * r
     cap = math.pi * h ** 2 * (3 * r - h) / 3 / (4 / 3 * math.pi * r ** 3)
-    assert beyond == pytest.approx(cap, abs=0.02)
+    assert beyond == pytest.approx(cap, abs=tol)
     if delta_over_r > 0:  # the centroid puts it all on one side
         centroid = Coupler(grid, 1.2, 1.8e-5, method="centroid").locate(pos, np.array([r]))
         assert np.sum(1 - centroid[2:]) == 0.0

@@ -80,7 +80,9 @@ def test_rolling_torque_opposes_relative_spin():
 
 
 def test_hertz_contact_time_against_ode():
-    """t_c of an undamped Hertz collision by solve_ivp equals the 2.868 closed form."""
+    """t_c of an undamped Hertz collision by solve_ivp equals the 2.868 closed form. Measured
+    2.3e-5: the closed form's constant 2.8682 is the exact 2.868266 (sqrt(pi) Gamma(7/5) /
+    Gamma(9/10) x 2 (15/16)^(2/5)) cut to 5 digits; the ODE's own error is below 1e-9."""
     from scipy.integrate import solve_ivp
 
     y, r, m, v0 = 5e6, 2.5e-4, 6.5e-7, 0.3
@@ -93,4 +95,4 @@ def test_hertz_contact_time_against_ode():
     out.terminal, out.direction = True, -1
     sol = solve_ivp(rhs, [0, 1], [0.0, v0], events=out, rtol=1e-11, atol=1e-16,
                     first_step=1e-9)
-    assert sol.t_events[0][0] == pytest.approx(c.hertz_contact_time(y, r, m, v0), rel=2e-4)
+    assert sol.t_events[0][0] == pytest.approx(c.hertz_contact_time(y, r, m, v0), rel=3e-5)

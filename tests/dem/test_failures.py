@@ -34,8 +34,28 @@ def test_leaving_the_domain_is_reported():
         dem.advance(100)
 
 
-def test_nan_is_reported_not_propagated():
+def test_nan_velocity_stops_at_the_first_drift_naming_the_particle():
+    """A NaN velocity makes the centre NaN in the first drift: NaN is not inside the box, so
+    the domain check stops the run at step 1 on that particle (id 3, row 1)."""
     dem = falling(dt=1e-6)
     dem.state.v[1, 0] = np.nan
-    with pytest.raises(DEMFailure, match=r"(non-finite|left the domain).*particle 3|particle 3"):
+    with pytest.raises(DEMFailure, match=r"^particle 3 at step 1 left the domain"):
         dem.advance(10)
+
+
+def test_non_finite_force_is_reported_on_a_particle_of_the_contact():
+    """A NaN spin of particle 3, touching particle 7: the tangential force of that contact is
+    NaN on both (the NaN flag, not the domain check: centres stay finite). Which of the two is
+    named is unspecified (parallel rows race for the flag); particle 5, far away, never is."""
+    model = ContactModel([SolidMaterial(1e7, 0.3)], restitution=0.9, friction=0.3)
+    st = ParticleState.spheres([[0.0, 0.0, 5 * R], [2 * R - 1e-6, 0, 5 * R],
+                                [-8 * R, 0, 5 * R]], R, 2500.0)
+    st.pid[:] = [7, 3, 5]
+    lo, hi = np.array([-0.01, -0.01, 0.0]), np.array([0.01, 0.01, 0.02])
+    dem = DEMSystem(st, model, Walls.box(lo, hi, axes=(2,)), lo, hi, dt=1e-6, sort_every=0,
+                    gravity=(0, 0, 0))
+    dem.state.w[1, 0] = np.nan
+    with pytest.raises(DEMFailure, match=r"^non-finite force on particle (7|3) at step \d+; "
+                                         r"reduce the time step contact\.dt_dem \(now 1e-06 s\)"):
+        dem.advance(10)
+    assert np.all(np.isfinite(dem.state.x[dem.state.pid == 5]))  # not propagated to 5

@@ -46,7 +46,11 @@ def test_particle_and_grid_series_read_back_as_time_series(tmp_path):
     assert mesh.n_points == 7
     for name in ("id", "radius", "velocity", "force"):
         assert name in mesh.point_data
-    assert mesh.point_data["velocity"].shape == (7, 3)
+    _, pos3, vel3, f3 = list(frames())[3]  # the frame written at t = 3e-3, read back
+    assert np.allclose(mesh.points, pos3, rtol=1e-6) and np.array_equal(
+        mesh.point_data["id"], np.arange(7))
+    assert np.allclose(mesh.point_data["velocity"], vel3, rtol=1e-6)
+    assert np.allclose(mesh.point_data["force"], f3, rtol=1e-6)
 
     greader = pv.get_reader(str(gas.pvd))
     greader.set_active_time_value(4e-3)

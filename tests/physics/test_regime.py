@@ -30,7 +30,14 @@ def test_gb_rough_is_case2_slip_without_vdw():
     r = regime("gb", R / 1000)
     assert (r.case, r.law, r.slip, r.vdw) == (2, "slip_k2", True, False)
     assert abs(r.vdw_delta_e) < 1e-3
-    assert r.slip_correction == pytest.approx(0.76, abs=0.01)
+    # 1 - g_slip / g_continuum at h_min, both from the Reynolds-pressure double quadrature of
+    # tests/physics/test_near_contact (eq. 14 with l0, eq. 11 with l0 = 0; same R = 25 um)
+    from tests.physics.test_near_contact import R as R_NC
+    from tests.physics.test_near_contact import _pressure_force
+
+    assert R_NC == R
+    want = 1 - _pressure_force(R / 1000, AIR.l0, R) / _pressure_force(R / 1000, 0.0, R)
+    assert r.slip_correction == pytest.approx(want, rel=1e-7)  # quadrature epsrel 1e-11
 
 
 def test_gb_smooth_is_case3():
