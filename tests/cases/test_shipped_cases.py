@@ -1,11 +1,11 @@
 """Every shipped case validates, describes its physics, and runs a few CFD steps in a temporary
-directory (reusing the settled bed shipped beside its case.toml), writing every output."""
+directory (reusing the settled bed shipped beside its case.toml), writing every output, with
+monitors equal to its golden file (tests/golden)."""
 
-import csv
 import json
-import shutil
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 import pyvista as pv
@@ -14,6 +14,8 @@ from cfddem.config import ConfigError
 from cfddem.config.keys import apply_overrides, resolve
 from cfddem.config.loader import read_case_toml
 from cfddem.scenes import scene_module
+from tests.golden.compare import compare_with_golden
+from tests.golden.runs import run_case
 
 CASES = Path(__file__).parents[2] / "cases"
 BED_CASES = sorted(p.parent.name for p in CASES.glob("*/case.toml")
@@ -39,21 +41,18 @@ def test_case_checks_and_describes(name):
 
 @pytest.mark.parametrize("name", BED_CASES)
 def test_case_runs_a_few_steps(name, tmp_path):
-    case = tmp_path / name
-    shutil.copytree(CASES / name, case, ignore=shutil.ignore_patterns("output"))
-    scene, cfg = load(case, [f"run.end_time={3 * 1e-4}", "run.dt_cfd=1e-4",
-                             "run.progress=false", "output.vtk_every={steps = 1}",
-                             "output.monitors_every={steps = 1}"])
-    out = tmp_path / "out"
-    summary = scene.run(case, cfg, out)
-    assert summary["status"] == "completed" and summary["steps"] == 3
+    """The golden run of the case (tests/golden/runs.py, 3 CFD steps) with every output on:
+    all files written, and the monitors equal to the committed tests/golden/<case>.json
+    within the tolerances of tests/golden/compare.py (VTK output changes no monitor)."""
+    rec, out = run_case(name, tmp_path, extra=("output.vtk_every={steps = 1}",))
+    assert rec["summary"]["steps"] == 3
     for f in ("config.resolved.json", "monitors.csv", "summary.json", "particles.pvd",
               "gas.pvd", "bed.png"):
         assert (out / f).is_file(), f
-    rows = list(csv.DictReader((out / "monitors.csv").open()))
-    assert len(rows) >= 4 and all(float(r["max_overlap"]) < 0.5 for r in rows)
-    assert json.loads((out / "summary.json").read_text())["n_particles"] == summary["n_particles"]
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["n_particles"] == rec["summary"]["n_particles"]
     assert len(list(out.glob("particles_*.vtu"))) >= 4
+    compare_with_golden(rec)
     if "passages" in summary:  # fine-powder cases: the passage record and the agglomerates
         for f in ("agglomerates.csv", "agglomerate_sizes.csv", "agglomerate_lifetimes.csv",
                   "passages.png"):
@@ -61,8 +60,14 @@ def test_case_runs_a_few_steps(name, tmp_path):
         events = pd.read_parquet(out / "passages")
         assert len(events) == summary["passages"] > 0
         assert set(events["outcome"].unique()) <= {"escaped", "captured", "released", "open"}
+        closed = events["outcome"] != "open"  # open passages have no exit time yet
+        assert np.all(events["t_out"][closed] >= events["t_in"][closed])
+        assert events["t_out"][~closed].isna().all()
         last = sorted(out.glob("particles_*.vtu"))[-1]
-        assert pv.read(last).point_data["agglomerate"].shape == (summary["n_particles"],)
+        agg = pv.read(last).point_data["agglomerate"]
+        assert agg.shape == (summary["n_particles"],)
+        sizes = pd.read_csv(out / "agglomerate_sizes.csv")
+        assert np.all(agg >= -1) and sizes.shape[0] > 0
 
 
 def test_bad_keys_are_errors_naming_the_key():
