@@ -7,8 +7,15 @@ every re-sort."""
 import numpy as np
 import pytest
 
-from cfddem.cfd import Boundaries, Fluid, GasSolver, Grid, NoSlipWall, PressureOutlet
-from cfddem.cfd import VelocityInlet
+from cfddem.cfd import (
+    Boundaries,
+    Fluid,
+    GasSolver,
+    Grid,
+    NoSlipWall,
+    PressureOutlet,
+    VelocityInlet,
+)
 from cfddem.coupling.coupler import Coupler
 from cfddem.dem import ContactModel, DEMSystem, ParticleState, SolidMaterial, Walls
 from cfddem.simulation import Simulation

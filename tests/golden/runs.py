@@ -51,9 +51,7 @@ def _numbers(d, prefix=""):
         key = f"{prefix}{k}"
         if isinstance(v, dict):
             out.update(_numbers(v, key + "."))
-        elif isinstance(v, bool):
-            out[key] = float(v)
-        elif isinstance(v, (int, float)) and math.isfinite(v):
+        elif isinstance(v, bool) or (isinstance(v, (int, float)) and math.isfinite(v)):
             out[key] = float(v)
     return out
 
