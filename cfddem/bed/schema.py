@@ -4,14 +4,18 @@ from __future__ import annotations
 
 from ..config.keys import Key
 from ..coupling.coupler import VOID_FRACTION_METHODS
-from ..physics.contact import NORMAL_IDS, ROLLING_IDS, TANGENTIAL_IDS
-from ..physics.drag import DRAG_LAWS
-from ..physics.materials import FLUIDS, MATERIALS
-from ..dem.near import SCHEME_IDS
 from ..physics.constants import Z0
-from ..physics.near_contact import LAW_IDS
+from ..physics.materials import FLUIDS, MATERIALS
+from ..physics.submodels import (
+    DRAG_LAWS,
+    LAW_IDS,
+    NORMAL_IDS,
+    ROLLING_IDS,
+    SCHEME_IDS,
+    TANGENTIAL_IDS,
+)
 
-NEAR_CONTACT_CHOICES = ("auto",) + tuple(LAW_IDS)
+NEAR_CONTACT_CHOICES = ("auto",) + LAW_IDS.choices()
 
 SCHEMA = {
     "case": {
@@ -88,10 +92,12 @@ SCHEMA = {
                     "directory (read if its hash matches, never written)", type=str),
     },
     "contact": {
-        "normal": Key("hertz", "", "normal contact law", type=str, choices=tuple(NORMAL_IDS)),
+        "normal": Key("hertz", "", "normal contact law", type=str,
+                      choices=NORMAL_IDS.choices()),
         "tangential": Key("history", "", "tangential law", type=str,
-                          choices=tuple(TANGENTIAL_IDS)),
-        "rolling": Key("none", "", "rolling resistance", type=str, choices=tuple(ROLLING_IDS)),
+                          choices=TANGENTIAL_IDS.choices()),
+        "rolling": Key("none", "", "rolling resistance", type=str,
+                       choices=ROLLING_IDS.choices()),
         "max_overlap": Key(0.05, "-", "largest allowed overlap / radius before the run stops",
                            lo=0.0, lo_open=True, hi=0.5),
         "dt_dem": Key(None, "s", "DEM time step (default: contact-time limit / 20)", lo=0.0,
@@ -108,7 +114,7 @@ SCHEMA = {
                    "collision is below 1000 (Fig. 12 of Zhang et al. 2005), else none",
                    type=str, choices=NEAR_CONTACT_CHOICES),
         "scheme": Key("path", "", "time integration of the lubrication force", type=str,
-                      choices=tuple(SCHEME_IDS)),
+                      choices=SCHEME_IDS.choices()),
         "van_der_waals": Key(True, "", "van der Waals attraction (eq. 17) where near contact "
                              "is on: with law 'auto' only if it matters at the expected "
                              "collision velocities", type=bool),
@@ -156,7 +162,7 @@ SCHEMA = {
                      "(agglomerates.csv, agglomerate_sizes.csv)", type=dict),
     },
     "coupling": {
-        "drag": Key("gidaspow", "", "drag closure", type=str, choices=tuple(DRAG_LAWS)),
+        "drag": Key("gidaspow", "", "drag closure", type=str, choices=DRAG_LAWS.choices()),
         "void_fraction": Key("divided", "", "void-fraction and exchange kernel", type=str,
                              choices=VOID_FRACTION_METHODS),
         "kernel_width": Key(0.0, "m", "smoothing diameter of the kernel (0: the particle "

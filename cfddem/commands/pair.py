@@ -11,6 +11,7 @@ import json
 
 from ..config.keys import ConfigError, resolve
 from ..pair import scene
+from ..physics.submodels import SCHEME_IDS
 
 # option -> (section, key, type); the value None (option absent) keeps the schema default
 OPTIONS = {
@@ -49,7 +50,8 @@ def add_arguments(p):
     p.add_argument("--dem", action="store_true",
                    help="also simulate the same scene with the DEM and report e_DEM beside the "
                         "exact e (with the time step and near-contact scheme used)")
-    p.add_argument("--dem-scheme", default="path", choices=("path", "exponential", "explicit"),
+    p.add_argument("--dem-scheme", default=scene.SCHEMA["dem"]["scheme"].default,
+                   choices=SCHEME_IDS.choices(),
                    help="near-contact time integration of the --dem run (default: path)")
     p.add_argument("--dem-dt", type=float, default=None,
                    help="DEM time step [s] (default: automatic)")

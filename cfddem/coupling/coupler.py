@@ -36,7 +36,7 @@ import warnings
 import numpy as np
 
 from ..errors import NumericalFailure
-from ..physics.drag import DRAG_LAWS
+from ..physics.submodels import DRAG_LAWS
 from ..statedict import generic_state, load_generic_state
 from .forces import drag_coefficients, fluid_forces
 from .kernel import CELL, XFACE, YFACE, gather, locate, sphere_subpoints, spread, spread2
@@ -58,7 +58,7 @@ class Coupler:
     rho_f, mu : float
         Gas density [kg/m3] and viscosity [Pa s].
     drag_law : str
-        A key of ``cfddem.physics.drag.DRAG_LAWS``.
+        A name of the registry ``cfddem.physics.submodels.DRAG_LAWS``.
     method : str
         ``"centroid"`` (the whole particle in the cell of its centre) or ``"divided"``
         (``n_shells * n_directions`` equal-volume sub-points, see ``kernel``).
@@ -78,7 +78,8 @@ class Coupler:
                  kernel_width=0.0, n_shells=2, n_directions=8, eps_min=0.3, implicit=True,
                  axes=(0, 1, 2), periodic_x=False):
         if drag_law not in DRAG_LAWS:
-            raise ValueError(f"drag_law {drag_law!r}: unknown; allowed: {sorted(DRAG_LAWS)}")
+            raise ValueError(f"drag_law {drag_law!r}: unknown; allowed: "
+                             + ", ".join(DRAG_LAWS))
         if method not in VOID_FRACTION_METHODS:
             raise ValueError(f"method {method!r}: unknown; allowed: {VOID_FRACTION_METHODS}")
         self.grid = grid

@@ -1,14 +1,13 @@
 """The contact sub-model chain, built once in Python: names -> integer ids + float64 constants.
 
-Kinds and their choices (each with a ``none`` where it makes sense):
+Kinds and their choices are the registries of :mod:`cfddem.physics.submodels` (each with a
+``none`` where it makes sense): normal, damping, tangential, rolling, and the near-contact
+sub-model, ``None`` or a :class:`NearContact` (lubrication law and its time-integration
+scheme, slip through the mean free path, van der Waals, h_min, h0, event record).
 
-- normal: ``hertz`` (LIGGGHTS ``model hertz``), ``linear`` (spring-dashpot);
-- tangential: ``history`` (spring with Coulomb limit), ``none``;
-- rolling: ``none``, ``cdt`` (constant directional torque);
-- near_contact: ``None`` or a :class:`NearContact` (lubrication law, slip through the mean free
-  path, van der Waals, h_min, h0, integration scheme, event record).
-
-Incompatible choices are refused here with a message naming both.
+Incompatible choices are refused here with a message naming both: an unknown name (listing
+the registered ones), a parameter the chosen model needs but did not get, and a parameter of
+a model that is not chosen (from the parameters each registry entry declares).
 """
 
 from __future__ import annotations
@@ -19,8 +18,20 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..physics.constants import Z0
-from ..physics.contact import NORMAL_IDS, ROLLING_IDS, TANGENTIAL_IDS, pair_params
-from ..physics.near_contact import LAW_IDS, LAW_K1, LAW_NONE, TABULATED, law_table
+from ..physics.contact import pair_params
+from ..physics.near_contact import law_table
+from ..physics.submodels import (
+    CONTACT_KINDS,
+    LAW_IDS,
+    LAW_K1,
+    LAW_NONE,
+    NORMAL_IDS,
+    ROLLING_IDS,
+    SCHEME_IDS,
+    TABULATED,
+    TANGENTIAL_IDS,
+)
+from . import layout
 from .layout import (
     M_LAW,
     M_NEAR,
@@ -34,7 +45,7 @@ from .layout import (
     N_HIST_RECORD,
     N_MODEL_IDS,
 )
-from .near import SCHEME_IDS, near_params
+from .near import near_params
 
 
 @dataclass(frozen=True)
@@ -107,7 +118,7 @@ class ContactModel:
     restitution, friction, rolling_friction : float or (n_mat, n_mat) array
         Normal restitution e (0 < e <= 1), Coulomb friction and rolling friction per pair.
     normal, tangential, rolling : str
-        Sub-model names (module docstring).
+        Sub-model names (the registries of :mod:`cfddem.physics.submodels`).
     kn_linear : float
         Normal stiffness of ``linear`` [N/m] (required > 0 for it).
     kt_ratio : float
@@ -116,33 +127,28 @@ class ContactModel:
         Material row of the walls.
     near_contact : NearContact or None
         Near-contact sub-model (None: dry).
+    damping : str
+        Damping sub-model (``restitution``: the dashpot that gives ``restitution``).
     """
 
     def __init__(self, materials, restitution, friction, rolling_friction=0.0, normal="hertz",
                  tangential="history", rolling="none", kn_linear=0.0, kt_ratio=2.0 / 7.0,
-                 wall_material=0, near_contact: NearContact | None = None):
-        for kind, name, table in (("normal", normal, NORMAL_IDS),
-                                  ("tangential", tangential, TANGENTIAL_IDS),
-                                  ("rolling", rolling, ROLLING_IDS)):
-            if name not in table:
-                raise ValueError(f"{kind} = {name!r}: unknown; allowed: " + ", ".join(table))
-        if normal == "linear" and not kn_linear > 0.0:
-            raise ValueError(f"normal = 'linear' needs kn_linear > 0 (got {kn_linear!r})")
-        if normal == "hertz" and kn_linear:
-            raise ValueError("kn_linear is a parameter of normal = 'linear', not 'hertz'")
+                 wall_material=0, near_contact: NearContact | None = None,
+                 damping="restitution"):
         n_mat = len(materials)
         e = np.broadcast_to(np.asarray(restitution, dtype=float), (n_mat, n_mat))
         mu = np.broadcast_to(np.asarray(friction, dtype=float), (n_mat, n_mat))
         mur = np.broadcast_to(np.asarray(rolling_friction, dtype=float), (n_mat, n_mat))
-        if rolling == "cdt" and not np.all(mur > 0.0):
-            raise ValueError("rolling = 'cdt' needs rolling_friction > 0 for every pair")
-        if rolling == "none" and np.any(mur != 0.0):
-            raise ValueError("rolling_friction > 0 needs rolling = 'cdt' (it is 'none')")
+        chosen = {"normal": normal, "damping": damping, "tangential": tangential,
+                  "rolling": rolling}
+        check_choices(chosen, {"kn_linear": kn_linear, "kt_ratio": kt_ratio,
+                               "rolling_friction": mur, "restitution": e, "friction": mu})
         if not 0 <= wall_material < n_mat:
             raise ValueError(f"wall_material = {wall_material}: allowed 0..{n_mat - 1}")
         self.materials = list(materials)
         self.n_mat = n_mat
         self.names = {"normal": normal, "tangential": tangential, "rolling": rolling}
+        self.damping = damping
         self.wall_material = int(wall_material)
         self.pp = np.zeros((n_mat * n_mat, 0))
         rows = []
@@ -160,12 +166,11 @@ class ContactModel:
         self.ncp = near_params(0.0, 1.0, 0.0, 0.0, 0.0, Z0)
         if near_contact is not None:
             nc = near_contact
-            if nc.law not in LAW_IDS:
-                raise ValueError(f"near_contact.law = {nc.law!r}: unknown; allowed: "
-                                 + ", ".join(LAW_IDS))
-            if nc.scheme not in SCHEME_IDS:
-                raise ValueError(f"near_contact.scheme = {nc.scheme!r}: unknown; allowed: "
-                                 + ", ".join(SCHEME_IDS))
+            for kind, name, registry in (("law", nc.law, LAW_IDS),
+                                         ("scheme", nc.scheme, SCHEME_IDS)):
+                if name not in registry:
+                    raise ValueError(f"near_contact.{kind} = {name!r}: unknown; allowed: "
+                                     + ", ".join(registry))
             if nc.hamaker > 0.0 and nc.h_min < nc.z0:
                 raise ValueError(f"near_contact.h_min = {nc.h_min:g} m is below z0 = "
                                  f"{nc.z0:g} m, where van der Waals is floored")
@@ -210,8 +215,22 @@ class ContactModel:
 
     @property
     def n_hist(self) -> int:
-        """Contact-history columns this chain needs (``cfddem.dem.layout``)."""
-        return N_HIST_RECORD if self.record else N_HIST
+        """Contact-history columns this chain allocates (``cfddem.dem.layout``): ``N_HIST``,
+        or ``N_HIST_RECORD`` with the passage record; every column a chosen sub-model declares
+        (:meth:`history_columns`) lies inside."""
+        n = N_HIST_RECORD if self.record else N_HIST
+        need = self.history_columns()
+        if need and max(need) >= n:
+            raise ValueError(f"the sub-models need history column {max(need)}, beyond the "
+                             f"{n} allocated (cfddem.dem.layout)")
+        return n
+
+    def history_columns(self) -> list[int]:
+        """The contact-history columns the chosen sub-models declare (registry ``history``)."""
+        entries = [CONTACT_KINDS[k].entry(v) for k, v in self.names.items()]
+        if self.near is not None:
+            entries += [LAW_IDS.entry(self.near.law), SCHEME_IDS.entry(self.near.scheme)]
+        return sorted({getattr(layout, col) for e in entries for col in e.history})
 
     def reach(self, r_max: float) -> float:
         """Largest interaction gap over pairs of radius <= r_max [m] (0 when dry)."""
@@ -230,3 +249,36 @@ class ContactModel:
                          f"A {nc.hamaker:g} J, h_min {nc.h_min:g} m, h0 {nc.h0_over_r:g} "
                          f"r_cut, scheme {nc.scheme}")
         return lines
+
+
+def check_choices(chosen: dict, params: dict) -> None:
+    """Refuse what the registries (:mod:`cfddem.physics.submodels`) do not allow.
+
+    ``chosen``: kind -> model name; ``params``: parameter name -> value (a number or an array
+    over the material pairs). Raises ValueError for an unknown name (listing the registered
+    ones), a parameter the chosen model needs > 0 but is not, or a parameter set (different
+    from its ``default``) that only a model which is not chosen reads; the messages name both
+    the model and the parameter."""
+    for kind, name in chosen.items():
+        registry = CONTACT_KINDS[kind]
+        if name not in registry:
+            raise ValueError(f"{kind} = {name!r}: unknown; allowed: " + ", ".join(registry))
+    for kind, name in chosen.items():
+        registry = CONTACT_KINDS[kind]
+        mine = {p.name for p in registry.entry(name).params}
+        for p in registry.entry(name).params:
+            if p.positive and p.name in params and not np.all(np.asarray(params[p.name]) > 0.0):
+                raise ValueError(f"{kind} = {name!r} needs {p.name} > 0 [{p.unit}] (got "
+                                 f"{_show(params[p.name])})")
+        for other in registry.entries():
+            for p in other.params:
+                if p.name in mine or p.default is None or p.name not in params:
+                    continue
+                if np.any(np.asarray(params[p.name]) != p.default):
+                    raise ValueError(f"{p.name} is a parameter of {kind} = {other.name!r}, "
+                                     f"not {name!r} (got {_show(params[p.name])})")
+
+
+def _show(value) -> str:
+    a = np.asarray(value)
+    return repr(float(a)) if a.ndim == 0 else f"{a.min():g}..{a.max():g}"

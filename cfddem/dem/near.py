@@ -14,7 +14,8 @@ roughness gap h_min, so the attraction stays at its h_min value however far the 
 contact overlaps, as in the isolated-pair theory, which stops the approach at h_min; the Bond
 number F_vdW(h_min) / (m g) is then the adhesion the contact feels.
 
-Time integration of the lubrication force (``SCHEME_IDS``):
+Time integration of the lubrication force (``SCHEME_IDS``, the registry of
+:mod:`cfddem.physics.submodels`):
 
 - ``explicit``: F_L = -g(h) v_n with the velocity at force time. Unstable once
   g dt / m_eff > 2 (the pair's relative velocity flips sign and grows).
@@ -54,6 +55,13 @@ from numba import njit
 import numba
 
 from ..physics.near_contact import lub_impulse, lub_resistance, vdw_force
+from ..physics.submodels import (  # noqa: F401  (SCHEME_IDS re-exported)
+    LAW_NONE,
+    SCHEME_EXPLICIT,
+    SCHEME_EXPONENTIAL,
+    SCHEME_IDS,
+    SCHEME_PATH,
+)
 from .layout import (
     E_H_LOW,
     E_I,
@@ -91,9 +99,6 @@ from .layout import (
     OUTCOME_ESCAPED,
     OUTCOME_RELEASED,
 )
-
-SCHEME_IDS = {"explicit": 0, "exponential": 1, "path": 2}
-SCHEME_EXPLICIT, SCHEME_EXPONENTIAL, SCHEME_PATH = 0, 1, 2
 
 NEWTON_MAX_ITER = 60
 PATH_TOL = 1e-13  # Newton correction / |v_pred| at which path_velocity stops
@@ -228,7 +233,7 @@ def near_contact_normal(ids, ncp, table, h, vn, r_eff, r_cut, m_eff, dt, f_other
     if ncp[NC_HAMAKER] > 0.0 and h < h0:
         f -= vdw_force(max(h, h_min), r_eff, ncp[NC_HAMAKER], ncp[NC_Z0])
     law = ids[M_LAW]
-    if law == 0:
+    if law == LAW_NONE:
         return f
     mu = ncp[NC_MU]
     l0 = ncp[NC_L0]
@@ -243,7 +248,9 @@ def near_contact_normal(ids, ncp, table, h, vn, r_eff, r_cut, m_eff, dt, f_other
     g = lub_resistance(law, h, r_eff, r_cut, mu, l0, table)
     if scheme == SCHEME_EXPONENTIAL:
         return f - m_eff * vn * (1.0 - math.exp(-g * dt / m_eff)) / dt
-    return f - g * vn
+    if scheme == SCHEME_EXPLICIT:
+        return f - g * vn
+    return f
 
 
 @njit(cache=True)

@@ -34,40 +34,14 @@ import warnings
 
 import numpy as np
 
-from ..physics.contact import (
-    P_BETA,
-    P_DAMP_LIN,
-    P_KN_LIN,
-    P_YEFF,
-    SQRT_5_6,
-    hertz_contact_time,
-    rayleigh_time,
-)
-from ..physics.near_contact import LAW_IDS, lub_resistance
+from ..physics.contact import TIME_SCALES, rayleigh_time
+from ..physics.near_contact import lub_resistance
+from ..physics.submodels import LAW_IDS, LAW_NONE, NORMAL_IDS, SCHEME_IDS
 
 RAYLEIGH_FRACTION = 0.2
 STEPS_PER_CONTACT = 50.0
 EXPLICIT_FRACTION = 0.2
 DAMPING_FRACTION = 0.01
-
-
-def hertz_damping_time(y_eff: float, beta: float, r_eff: float, m_eff: float,
-                       v_char: float) -> float:
-    """m*/gamma_n [s] of the LIGGGHTS Hertz dashpot at the largest overlap of an impact at
-    ``v_char`` (module docstring); ``beta`` = -beta >= 0 (the P_BETA column); inf if 0."""
-    if beta <= 0.0:
-        return math.inf
-    delta = (15.0 * m_eff * v_char ** 2 / (16.0 * y_eff * math.sqrt(r_eff))) ** 0.4
-    s_n = 2.0 * y_eff * math.sqrt(r_eff * delta)
-    return 1.0 / (2.0 * SQRT_5_6 * beta * math.sqrt(s_n / m_eff))
-
-
-def linear_damping_time(kn: float, damp: float, m_eff: float) -> float:
-    """m*/gamma_n = 1/(2 zeta omega_0) [s] of the linear dashpot (``damp`` = zeta, the
-    P_DAMP_LIN column); inf if 0."""
-    if damp <= 0.0:
-        return math.inf
-    return 1.0 / (2.0 * damp * math.sqrt(kn / m_eff))
 
 
 def time_step_limits(model, radius, mass, v_char: float, law_table=None) -> dict[str, float]:
@@ -79,23 +53,18 @@ def time_step_limits(model, radius, mass, v_char: float, law_table=None) -> dict
     rho = m / (4.0 / 3.0 * math.pi * r ** 3)
     r_eff, m_eff = 0.5 * r, 0.5 * m
     limits = {}
+    normal = NORMAL_IDS.entry(model.names["normal"])
+    time_scales = TIME_SCALES[normal.name]
     for a, mat in enumerate(model.materials):
         p = model.pp[a * model.n_mat + a]
         pw = model.pp[a * model.n_mat + model.wall_material]  # sphere-wall: R* = R, m* = m
-        if model.names["normal"] == "hertz":
+        if "rayleigh" in normal.limits:
             limits["rayleigh"] = min(limits.get("rayleigh", math.inf), RAYLEIGH_FRACTION
                                      * rayleigh_time(r, rho, mat.young, mat.poisson))
-            # the sphere-wall contact (r_eff = R, m_eff = m) is the shorter one
-            t_h = min(hertz_contact_time(p[P_YEFF], r_eff, m_eff, v_char),
-                      hertz_contact_time(pw[P_YEFF], r, m, v_char))
-            limits["hertz"] = min(limits.get("hertz", math.inf), t_h / STEPS_PER_CONTACT)
-            t_d = min(hertz_damping_time(p[P_YEFF], p[P_BETA], r_eff, m_eff, v_char),
-                      hertz_damping_time(pw[P_YEFF], pw[P_BETA], r, m, v_char))
-        else:
-            t_l = math.pi * math.sqrt(m_eff / p[P_KN_LIN])
-            limits["linear"] = min(limits.get("linear", math.inf), t_l / STEPS_PER_CONTACT)
-            t_d = min(linear_damping_time(p[P_KN_LIN], p[P_DAMP_LIN], m_eff),
-                      linear_damping_time(pw[P_KN_LIN], pw[P_DAMP_LIN], m))
+        # the shorter of the sphere-sphere and the sphere-wall (r_eff = R, m_eff = m) contact
+        t_c, t_d = (min(x, y) for x, y in zip(time_scales(p, r_eff, m_eff, v_char),
+                                              time_scales(pw, r, m, v_char)))
+        limits[normal.name] = min(limits.get(normal.name, math.inf), t_c / STEPS_PER_CONTACT)
         if math.isfinite(t_d):
             limits["damping"] = min(limits.get("damping", math.inf), DAMPING_FRACTION * t_d)
     nc = model.near
@@ -104,7 +73,7 @@ def time_step_limits(model, radius, mass, v_char: float, law_table=None) -> dict
         if nc.hamaker > 0.0:
             k_vdw = nc.hamaker * r / (3.0 * h_s ** 3)  # sphere-wall r_eff = R: the stiffest
             limits["vdw"] = 2.0 * math.pi * math.sqrt(m / k_vdw) / STEPS_PER_CONTACT
-        if nc.scheme == "explicit" and LAW_IDS[nc.law] != 0:
+        if "lubrication" in SCHEME_IDS.entry(nc.scheme).limits and LAW_IDS[nc.law] != LAW_NONE:
             table = np.zeros(1) if law_table is None else law_table[1]
             g = lub_resistance(LAW_IDS[nc.law], max(nc.h_min, nc.z0), r, r, nc.mu, nc.l0,
                                table)

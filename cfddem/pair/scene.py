@@ -34,10 +34,10 @@ from ..physics.pair_theory import (
 )
 from ..physics.regime import select_regime
 from ..physics.single_sphere import CD_LAWS, min_fluidization_wen_yu, terminal_velocity
-from ..dem.near import SCHEME_IDS
+from ..physics.submodels import LAW_IDS, SCHEME_IDS
 from .integrator import pair_path
 
-LAW_CHOICES = ("auto",) + tuple(nc.LAW_IDS)
+LAW_CHOICES = ("auto",) + LAW_IDS.choices()
 
 SCHEMA = {
     "case": {
@@ -96,7 +96,7 @@ SCHEMA = {
         "run": Key(False, "", "also simulate the collision with the DEM (e_DEM beside e_exact; "
                    "cfddem.dem.pair_run)", type=bool),
         "scheme": Key("path", "", "DEM near-contact time integration", type=str,
-                      choices=tuple(SCHEME_IDS)),
+                      choices=SCHEME_IDS.choices()),
     },
     "output": {
         "n_points": Key(200, "-", "gaps per stage in the v(h), F(h) path", type=int, lo=10,

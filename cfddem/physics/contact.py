@@ -37,9 +37,17 @@ from numba import njit
 
 SQRT_5_6 = math.sqrt(5.0 / 6.0)
 
-NORMAL_IDS = {"hertz": 0, "linear": 1}
-TANGENTIAL_IDS = {"none": 0, "history": 1}
-ROLLING_IDS = {"none": 0, "cdt": 1}
+from .submodels import (  # noqa: F401  (the registries are re-exported here)
+    NORMAL_HERTZ,
+    NORMAL_IDS,
+    NORMAL_LINEAR,
+    ROLLING_CDT,
+    ROLLING_IDS,
+    ROLLING_NONE,
+    TANGENTIAL_HISTORY,
+    TANGENTIAL_IDS,
+    TANGENTIAL_NONE,
+)
 
 # Columns of the per-material-pair parameter row (float64), derived once in Python.
 P_YEFF = 0      # Y* [Pa]
@@ -101,17 +109,20 @@ def normal_coeffs(normal, y_eff, g_eff, beta, kn_lin, kt_ratio, damp_lin, damp_t
     fewer).
     Linear: constant k_n, gamma_n = 2 sqrt(m* k_n) (-ln e)/sqrt(pi^2 + ln^2 e), k_t = ratio k_n,
     gamma_t = 0.
-    Units: N/m and N s/m.
+    Units: N/m and N s/m. An id not in ``NORMAL_IDS`` gives zeros (ids are checked in Python,
+    :class:`cfddem.dem.model.ContactModel`).
     """
-    if normal == 0:
+    if normal == NORMAL_HERTZ:
         sq = math.sqrt(r_eff * delta)
         s_n = 2.0 * y_eff * sq
         s_t = 8.0 * g_eff * sq
         k_n = 4.0 / 3.0 * y_eff * sq
         g_n = 2.0 * SQRT_5_6 * beta * math.sqrt(s_n * m_eff)
         return k_n, g_n, s_t, g_n * damp_t
-    g_n = 2.0 * math.sqrt(m_eff * kn_lin) * damp_lin
-    return kn_lin, g_n, kt_ratio * kn_lin, 0.0
+    if normal == NORMAL_LINEAR:
+        g_n = 2.0 * math.sqrt(m_eff * kn_lin) * damp_lin
+        return kn_lin, g_n, kt_ratio * kn_lin, 0.0
+    return 0.0, 0.0, 0.0, 0.0
 
 
 @njit(cache=True, error_model="numpy")
@@ -121,9 +132,9 @@ def coulomb_tangential(tangential, mu, k_t, g_t, f_n, sx, sy, sz, vtx, vty, vtz)
     ``(sx, sy, sz)`` is the tangential spring elongation already updated for this step and
     projected on the tangent plane, ``(vtx, vty, vtz)`` the tangential relative velocity at the
     contact point (i relative to j). Returns (ftx, fty, ftz, sx, sy, sz): the force on i [N] and
-    the (possibly reset) elongation [m]. ``tangential == 0`` (none) returns zeros.
+    the (possibly reset) elongation [m]. ``TANGENTIAL_NONE`` returns zeros.
     """
-    if tangential == 0:
+    if tangential != TANGENTIAL_HISTORY:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     ftx = -k_t * sx - g_t * vtx
     fty = -k_t * sy - g_t * vty
@@ -148,9 +159,9 @@ def coulomb_tangential(tangential, mu, k_t, g_t, f_n, sx, sy, sz, vtx, vty, vtz)
 def rolling_torque(rolling, mu_roll, f_n_elastic, r_eff, wx, wy, wz):
     """Rolling-resistance torque on i (CDT model, Ai et al. 2011) for relative spin w_i - w_j.
 
-    Returns (mx, my, mz) [N m]; j receives the opposite torque. ``rolling == 0`` -> zeros.
+    Returns (mx, my, mz) [N m]; j receives the opposite torque. ``ROLLING_NONE`` -> zeros.
     """
-    if rolling == 0:
+    if rolling != ROLLING_CDT:
         return 0.0, 0.0, 0.0
     wm = math.sqrt(wx * wx + wy * wy + wz * wz)
     if wm == 0.0:
@@ -163,6 +174,47 @@ def hertz_contact_time(y_eff: float, r_eff: float, m_eff: float, v0: float) -> f
     """Elastic Hertz contact duration t_c = 2.868 (m*^2 / (R* Y*^2 v0))^(1/5) [s]
     (Johnson 1985, Contact Mechanics, eq. 11.24 with F = 4/3 Y* sqrt(R*) delta^1.5)."""
     return 2.8682 * (m_eff ** 2 / (r_eff * y_eff ** 2 * v0)) ** 0.2
+
+
+def hertz_damping_time(y_eff: float, beta: float, r_eff: float, m_eff: float,
+                       v_char: float) -> float:
+    """m*/gamma_n [s] of the LIGGGHTS Hertz dashpot at the largest overlap of an impact at
+    ``v_char`` (:mod:`cfddem.dem.timestep`); ``beta`` = -beta >= 0 (the P_BETA column); inf
+    if 0. delta_max = (15 m* v^2 / (16 Y* sqrt(R*)))^(2/5) (Johnson 1985, Sec. 11.4)."""
+    if beta <= 0.0:
+        return math.inf
+    delta = (15.0 * m_eff * v_char ** 2 / (16.0 * y_eff * math.sqrt(r_eff))) ** 0.4
+    s_n = 2.0 * y_eff * math.sqrt(r_eff * delta)
+    return 1.0 / (2.0 * SQRT_5_6 * beta * math.sqrt(s_n / m_eff))
+
+
+def linear_damping_time(kn: float, damp: float, m_eff: float) -> float:
+    """m*/gamma_n = 1/(2 zeta omega_0) [s] of the linear dashpot (``damp`` = zeta, the
+    P_DAMP_LIN column); inf if 0."""
+    if damp <= 0.0:
+        return math.inf
+    return 1.0 / (2.0 * damp * math.sqrt(kn / m_eff))
+
+
+def hertz_time_scales(row, r_eff: float, m_eff: float, v_char: float) -> tuple[float, float]:
+    """(contact time, damping time m*/gamma_n) [s] of ``hertz`` for the parameter row ``row``
+    at impact speed ``v_char``."""
+    return (hertz_contact_time(row[P_YEFF], r_eff, m_eff, v_char),
+            hertz_damping_time(row[P_YEFF], row[P_BETA], r_eff, m_eff, v_char))
+
+
+def linear_time_scales(row, r_eff: float, m_eff: float, v_char: float) -> tuple[float, float]:
+    """(contact time pi sqrt(m*/k_n), damping time m*/gamma_n) [s] of ``linear``."""
+    return (math.pi * math.sqrt(m_eff / row[P_KN_LIN]),
+            linear_damping_time(row[P_KN_LIN], row[P_DAMP_LIN], m_eff))
+
+
+TIME_SCALES = {"hertz": hertz_time_scales, "linear": linear_time_scales}
+"""Per normal law: (row, r_eff, m_eff, v_char) -> (contact time, damping time) [s], from
+which :mod:`cfddem.dem.timestep` derives the law's time-step limits."""
+if set(TIME_SCALES) != set(NORMAL_IDS):
+    raise ImportError("cfddem.physics.contact.TIME_SCALES must have one entry per normal law "
+                      f"of the registry: {sorted(NORMAL_IDS)}, has {sorted(TIME_SCALES)}")
 
 
 def rayleigh_time(radius: float, density: float, young: float, poisson: float) -> float:

@@ -15,7 +15,8 @@ drag (Zhou, Kuang, Chu & Yu, J. Fluid Mech. 661, 2010): the pressure-gradient fo
 
     Re = eps rho_f d |u - v_p| / mu.
 
-Laws are selected by integer id (``DRAG_LAWS``); every law tends to a single-sphere law as
+Laws are selected by integer id (the registry ``DRAG_LAWS`` of
+:mod:`cfddem.physics.submodels`); every law tends to a single-sphere law as
 eps -> 1 (``3 pi mu d f(Re)``, ``f = C_D Re / 24``): Wen & Yu and Gidaspow to Schiller &
 Naumann (1933), Di Felice to Dallavalle (1948), Beetstra et al. to their own isolated-sphere
 fit (Stokes drag exactly as Re -> 0).
@@ -26,6 +27,8 @@ from __future__ import annotations
 import math
 
 from numba import njit
+
+from .submodels import BEETSTRA, DI_FELICE, DRAG_LAWS, GIDASPOW, WEN_YU  # noqa: F401
 
 
 @njit(cache=True)
@@ -41,14 +44,6 @@ def cd_re_24_schiller_naumann(re):
 def cd_re_24_dallavalle(re):
     """f = C_D Re / 24 of Dallavalle (1948): C_D = (0.63 + 4.8 / sqrt(Re))^2."""
     return (0.63 * math.sqrt(re) + 4.8) ** 2 / 24.0
-
-WEN_YU = 0
-GIDASPOW = 1
-DI_FELICE = 2
-BEETSTRA = 3
-
-DRAG_LAWS = {"wen_yu": WEN_YU, "gidaspow": GIDASPOW, "di_felice": DI_FELICE,
-             "beetstra": BEETSTRA}
 
 GIDASPOW_SWITCH_EPS = 0.8  # Gidaspow (1994): Ergun below, Wen & Yu at and above
 
@@ -140,6 +135,9 @@ def drag_beta_p(law, eps, slip, d, rho_f, mu):
         |u - v_p| [m/s], interstitial slip speed.
     d, rho_f, mu : float
         Particle diameter [m], gas density [kg/m3], gas viscosity [Pa s].
+
+    An id not in ``DRAG_LAWS`` returns NaN (no silent fallback to another law); the coupler
+    checks names when it is built and turns a non-finite beta_p into an error.
     """
     if law == WEN_YU:
         return wen_yu_beta_p(eps, slip, d, rho_f, mu)
@@ -147,7 +145,9 @@ def drag_beta_p(law, eps, slip, d, rho_f, mu):
         return gidaspow_beta_p(eps, slip, d, rho_f, mu)
     if law == DI_FELICE:
         return di_felice_beta_p(eps, slip, d, rho_f, mu)
-    return beetstra_beta_p(eps, slip, d, rho_f, mu)
+    if law == BEETSTRA:
+        return beetstra_beta_p(eps, slip, d, rho_f, mu)
+    return math.nan  # an unknown id: NaN, which the coupler reports (kernels raise nothing)
 
 
 @njit(cache=True)

@@ -13,18 +13,19 @@ from functools import lru_cache
 
 import numpy as np
 
-from . import near_contact as nc
+from . import lubrication_dimensionless as ld
 from .lubrication_quadrature import numerical_resistance
 from .pair_geometry import cut_gap, cut_radius, reduced_radius
+from .submodels import LAW_K1, LAW_NUMERICAL, LAW_SLIP_K2
 
 _PER_DECADE = 115  # du = ln(10)/115 = 0.0200
 
 
 def _grid():
     du = math.log(10.0) / _PER_DECADE
-    decades = round(math.log10(nc.TABLE_X_MAX / nc.TABLE_X_MIN))
+    decades = round(math.log10(ld.TABLE_X_MAX / ld.TABLE_X_MIN))
     n = decades * _PER_DECADE + 1
-    return math.log(nc.TABLE_X_MIN), du, n
+    return math.log(ld.TABLE_X_MIN), du, n
 
 
 @lru_cache(maxsize=64)
@@ -35,15 +36,15 @@ def build_table(lid: int, r1: float, r2: float, l0: float, r_cut: float | None) 
     rc = cut_radius(r1, r2) if r_cut is None else r_cut
     a_cut = cut_gap(r_eff, rc)
     lam = 6.0 * l0 / a_cut
-    if lid == nc.LAW_K1:
+    if lid == LAW_K1:
         lam = -1.0  # universal: K1 x eq. (11) does not depend on l0 or the shape
 
         def d_of_x(x):
-            return x * nc.k1_factor(x) * nc.ghat_paraboloid(x)
-    elif lid == nc.LAW_SLIP_K2:
+            return x * ld.k1_factor(x) * ld.ghat_paraboloid(x)
+    elif lid == LAW_SLIP_K2:
         def d_of_x(x):
-            return x * nc.k2_factor(x) * nc.ghat_slip(x, lam)
-    elif lid == nc.LAW_NUMERICAL:
+            return x * ld.k2_factor(x) * ld.ghat_slip(x, lam)
+    elif lid == LAW_NUMERICAL:
         scale = 6.0 * math.pi * r_eff ** 2 / a_cut  # mu = 1
 
         def d_of_x(x):
@@ -56,14 +57,14 @@ def build_table(lid: int, r1: float, r2: float, l0: float, r_cut: float | None) 
     d_nodes = d_fine[::2]
     simpson = du / 6.0 * (d_fine[0:-2:2] + 4.0 * d_fine[1:-1:2] + d_fine[2::2])
     g_nodes = np.concatenate(([0.0], np.cumsum(simpson)))
-    header = np.zeros(nc.T_HEADER)
-    header[nc.T_LAW] = lid
-    header[nc.T_N] = n
-    header[nc.T_U0] = u0
-    header[nc.T_DU] = du
-    header[nc.T_LAM] = lam
-    header[nc.T_R1] = r1 / a_cut
-    header[nc.T_R2] = r2 / a_cut
+    header = np.zeros(ld.T_HEADER)
+    header[ld.T_LAW] = lid
+    header[ld.T_N] = n
+    header[ld.T_U0] = u0
+    header[ld.T_DU] = du
+    header[ld.T_LAM] = lam
+    header[ld.T_R1] = r1 / a_cut
+    header[ld.T_R2] = r2 / a_cut
     table = np.concatenate((header, g_nodes, d_nodes))
     table.setflags(write=False)
     return table

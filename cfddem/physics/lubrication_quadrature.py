@@ -21,6 +21,7 @@ import math
 
 from scipy.integrate import quad
 
+from .lubrication_dimensionless import ghat_slip
 from .pair_geometry import cut_gap, cut_radius, exact_gap, reduced_radius
 
 BOUNDARY_CONDITIONS = ("zero_at_cut", "paper_centre")
@@ -81,8 +82,6 @@ def numerical_ratio(h: float, r1: float, r2: float, l0: float = 0.0,
                     bc: str = "zero_at_cut") -> float:
     """F_num / F_ana: the quadrature over the paraboloid law it corrects, eq. (11) for l0 = 0
     (the K1 of eq. 10) and eq. (14) for l0 > 0 (the K2 of eq. 13)."""
-    from .near_contact import ghat_slip
-
     r_eff = reduced_radius(r1, r2)
     a_cut = cut_gap(r_eff, cut_radius(r1, r2))
     ana = 6.0 * math.pi * r_eff ** 2 / a_cut * ghat_slip(h / a_cut, 6.0 * l0 / a_cut)

@@ -21,7 +21,8 @@ h_min <= h < h_on (the paper uses h_on = h0 = R). Gaps are floored at ``Z0`` = 4
 (minimum molecular distance): g is held at g(Z0) below Z0 and the impulse gains nothing there;
 the caller should keep h >= h_min >= Z0 and flag smaller gaps.
 
-Laws (``LAW_IDS``; the paper's model per regime is ``PAPER_LAW``)
+Laws (the registry ``LAW_IDS`` of :mod:`cfddem.physics.submodels`; the paper's model per
+regime is ``PAPER_LAW``)
 -----------------------------------------------------------------
 - ``none``: g = 0.
 - ``classical``: eq. (6), paraboloid gap, pressure integrated to infinity:
@@ -59,7 +60,7 @@ laws (the table's own 6 l0/a_cut is used).
 
 Regimes (Sec. 2.2): Case 1 (continuum, h_min >= 10 l0): ``k1``; Case 2 (slip, h_min < 10 l0):
 ``slip_k2``; Case 3 (A > 0 and the collapse distance >= h_min): ``slip_k15`` + van der Waals
-(eq. 17). ``paper_law_id(case)`` returns the id; :func:`cfddem.physics.regime.select_regime`
+(eq. 17). ``PAPER_LAW[case]`` is the law's name; :func:`cfddem.physics.regime.select_regime`
 picks the case and says why.
 
 Other point functions: ``lub_ghat``/``lub_big_g`` (dimensionless g and its antiderivative in
@@ -78,113 +79,45 @@ import numpy as np
 from numba import njit
 
 from .constants import Z0
+from .lubrication_dimensionless import (  # noqa: F401  (re-exported: the DEM API)
+    SLIP_CONTINUUM_LAM,
+    T_DU,
+    T_HEADER,
+    T_LAM,
+    T_LAW,
+    T_N,
+    T_R1,
+    T_R2,
+    T_U0,
+    TABLE_X_MAX,
+    TABLE_X_MIN,
+    big_g_paraboloid,
+    big_g_slip,
+    ghat_paraboloid,
+    ghat_slip,
+    k1_factor,
+    k2_factor,
+)
+from .submodels import (  # noqa: F401  (the law registry and its ids, re-exported)
+    LAW_CLASSICAL,
+    LAW_IDS,
+    LAW_K1,
+    LAW_NONE,
+    LAW_NUMERICAL,
+    LAW_PARABOLOID_R,
+    LAW_SLIP,
+    LAW_SLIP_K2,
+    LAW_SLIP_K15,
+    TABULATED,
+)
 
-LAW_NONE = 0
-LAW_CLASSICAL = 1
-LAW_PARABOLOID_R = 2
-LAW_K1 = 3
-LAW_SLIP = 4
-LAW_SLIP_K2 = 5
-LAW_SLIP_K15 = 6
-LAW_NUMERICAL = 7
-
-LAW_IDS = {
-    "none": LAW_NONE,
-    "classical": LAW_CLASSICAL,
-    "paraboloid_r": LAW_PARABOLOID_R,
-    "k1": LAW_K1,
-    "slip": LAW_SLIP,
-    "slip_k2": LAW_SLIP_K2,
-    "slip_k15": LAW_SLIP_K15,
-    "numerical": LAW_NUMERICAL,
-}
-LAW_NAMES = {v: k for k, v in LAW_IDS.items()}
-
-LAW_EQUATIONS = {
-    "none": "no lubrication",
-    "classical": "eq. (6): paraboloid gap, pressure integrated to infinity",
-    "paraboloid_r": "eq. (11): paraboloid gap, eq. (5) pressure integrated to R",
-    "k1": "eq. (10) x eq. (11): K1-corrected continuum law (paper, Case 1)",
-    "slip": "eq. (14): Maxwell slip, paraboloid gap, K2 = 1",
-    "slip_k2": "eq. (13) x eq. (14): K2-corrected slip law (paper, Case 2)",
-    "slip_k15": "1.5 x eq. (14): slip law with K2 = 1.5 (paper, Case 3)",
-    "numerical": "quadrature of eq. (4)/(12) with the exact gap (8), p(r_cut) = 0",
-}
+LAW_EQUATIONS = {e.name: e.doc for e in LAW_IDS.entries()}
+"""Law name -> the equation it implements (the registry's doc)."""
 
 PAPER_LAW = {1: "k1", 2: "slip_k2", 3: "slip_k15"}
 """The paper's lubrication law for Case 1, 2 and 3 (Sec. 2.2)."""
 
-
-def paper_law_id(case: int) -> int:
-    """Law id of the paper's model for regime ``case`` (1, 2 or 3); Case 3 also needs
-    ``vdw_force``. The case itself comes from ``cfddem.physics.regime.select_regime``."""
-    if case not in PAPER_LAW:
-        raise ValueError(f"case = {case!r}: allowed: 1, 2, 3")
-    return LAW_IDS[PAPER_LAW[case]]
-
-TABULATED = (LAW_K1, LAW_SLIP_K2, LAW_NUMERICAL)
-"""Law ids whose impulse (and, for ``numerical``, resistance) come from a table."""
-
 EMPTY_TABLE = np.zeros(0)
-
-# table layout: header, then G[n], then D[n] (D = dG/du)
-T_LAW, T_N, T_U0, T_DU, T_LAM, T_R1, T_R2 = 0, 1, 2, 3, 4, 5, 6
-T_HEADER = 8
-TABLE_X_MIN = 1.0e-9
-TABLE_X_MAX = 1.0e2
-TABLE_DU = 0.02
-SLIP_CONTINUUM_LAM = 1.0e-7  # below this 6 l0 / a_cut the slip law is the continuum law
-
-
-@njit(cache=True)
-def k1_factor(x):
-    """K1 of eq. (10) at x = h/a_cut (h/R for identical spheres), x clamped to [0.01, 1]."""
-    lg = math.log10(min(max(x, 0.01), 1.0))
-    return 1.041 - 0.281 * lg - 0.035 * lg * lg
-
-
-@njit(cache=True)
-def k2_factor(x):
-    """K2 of eq. (13) at x = h/a_cut, as printed for x <= 1 (x clamped to 1 above)."""
-    lg = math.log10(min(x, 1.0))
-    return 1.309 - 0.082 * lg - 0.009 * lg * lg
-
-
-@njit(cache=True)
-def ghat_paraboloid(x):
-    """Dimensionless eq. (11): g a_cut / (6 pi mu r_eff^2) = 1/x - 1/(1 + x)."""
-    return 1.0 / (x * (1.0 + x))
-
-
-@njit(cache=True)
-def ghat_slip(x, lam):
-    """Dimensionless eq. (14), lam = 6 l0 / a_cut:
-    (2/lam^2) [(x + lam) ln(1 + lam/x) - (x + 1 + lam) ln(1 + lam/(x + 1))]."""
-    if lam < SLIP_CONTINUUM_LAM:
-        return ghat_paraboloid(x)
-    return 2.0 / (lam * lam) * ((x + lam) * math.log1p(lam / x)
-                                - (x + 1.0 + lam) * math.log1p(lam / (x + 1.0)))
-
-
-@njit(cache=True)
-def _s_slip(x, lam):
-    """Antiderivative of (x + lam) ln(1 + lam/x) dx (used for the impulse of eq. 14)."""
-    return 0.5 * (x + lam) ** 2 * math.log1p(lam / x) + 0.5 * lam * lam * math.log(x) \
-        + 0.5 * lam * x
-
-
-@njit(cache=True)
-def big_g_paraboloid(x):
-    """Antiderivative of ghat_paraboloid: ln(x / (1 + x))."""
-    return math.log(x / (1.0 + x))
-
-
-@njit(cache=True)
-def big_g_slip(x, lam):
-    """Antiderivative of ghat_slip in x (equals the paper's f2, eq. 27, for identical spheres)."""
-    if lam < SLIP_CONTINUUM_LAM:
-        return big_g_paraboloid(x)
-    return 2.0 / (lam * lam) * (_s_slip(x, lam) - _s_slip(x + 1.0, lam))
 
 
 @njit(cache=True)
@@ -341,7 +274,7 @@ def law_table(law, r1: float, r2: float, l0: float, r_cut: float | None = None) 
     See the module docstring for the layout and which geometries a table is valid for.
     Tables are cached; each call returns a fresh (writable) copy.
     """
-    from .law_tables import build_table
+    from .law_tables import build_table  # scipy, loaded when a table is first built
 
     lid = law_id(law) if isinstance(law, str) else int(law)
     if lid not in TABULATED:
