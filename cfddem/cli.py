@@ -18,7 +18,7 @@ import sys
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from .config import ConfigError
-from .errors import Interrupted, SimulationStopped
+from .errors import Interrupted, NumericalFailure, OutputError, SimulationStopped
 
 COMMANDS = {
     "run": "run a case directory (case.toml): writes its output folder",
@@ -51,6 +51,12 @@ def main(argv: list[str] | None = None) -> int:
     except SimulationStopped as exc:
         print(f"cfddem {args.command}: stopped: {exc}", file=sys.stderr)
         return 1
+    except NumericalFailure as exc:  # a solver outside the run loop (the pair theory's ODEs)
+        print(f"cfddem {args.command}: failed: {exc}", file=sys.stderr)
+        return 1
+    except OutputError as exc:  # the message names the file
+        print(f"cfddem {args.command}: error: {exc}", file=sys.stderr)
+        return 2
     except Interrupted as exc:  # SIGINT / SIGTERM: 130 / 143
         print(f"cfddem {args.command}: {exc}", file=sys.stderr)
         return exc.exit_code

@@ -1,24 +1,71 @@
-"""Run-time stops shared by the solvers and the CLI (kept free of heavy imports).
+"""cfddem's errors: one hierarchy, kept free of heavy imports.
 
-Error families (the simulation loop catches only these, so a programming error still shows
-its traceback instead of being reported as an instability):
+Families (each carries ``key``, the dotted configuration key it concerns, and ``where``, the
+location: step, time, particle, file; either may be None):
 
-- :class:`NumericalFailure`: a solver met a state it cannot continue from (DEM failure flags,
-  gas divergence, non-finite drag); the message names the step and the key to change.
-- :class:`SimulationStopped`: the run stopped early; the CLI prints it as one line (exit 1).
-- :class:`Interrupted`: SIGINT / SIGTERM (exit 128 + signal number: 130 / 143).
+- :class:`ConfigError` (a ``ValueError``): a bad input; the message names the key and the
+  allowed values. The CLI prints it as one line (exit 2).
+- :class:`NumericalFailure` (a ``RuntimeError``): a solver met a state it cannot continue
+  from (DEM failure flags, gas divergence, non-finite drag, an ODE of the pair theory that
+  did not finish); the message names the step and the key to change.
+- :class:`SimulationStopped` (a ``RuntimeError``): the run stopped early because of a
+  ``NumericalFailure`` (an unstable run); the CLI prints it as one line (exit 1).
+- :class:`OutputError` (an ``OSError``): an output or restart file is not what it should be
+  (a monitors table or a .pvd series shorter than the checkpoint says).
+- :class:`Interrupted`: SIGINT / SIGTERM (exit 128 + signal number: 130 / 143); a
+  ``BaseException``, outside the hierarchy, like ``KeyboardInterrupt``.
+
+The simulation loop catches ``NumericalFailure`` only, so a programming error (say a
+``NotImplementedError`` or a ``TypeError``) still shows its traceback instead of being
+reported as an instability.
 """
 
 import signal as _signal
 
 
-class SimulationStopped(RuntimeError):
+class CfddemError(Exception):
+    """Base of cfddem's errors (not of :class:`Interrupted`).
+
+    Parameters
+    ----------
+    message : str
+        One line: what is wrong, where, and what is allowed or what to change.
+    key : str, optional
+        The dotted configuration key concerned (e.g. ``contact.dt_dem``).
+    where : str, optional
+        The location (``step 120``, ``t = 0.01 s``, ``particle 7``, a file path).
+    """
+
+    def __init__(self, message: str = "", *, key: str | None = None,
+                 where: str | None = None):
+        super().__init__(message)
+        self.key = key
+        self.where = where
+
+
+class ConfigError(CfddemError, ValueError):
+    """A bad input: the message names the key (dotted path) and what is allowed."""
+
+
+class NumericalFailure(CfddemError, RuntimeError):
+    """A solver cannot continue (NaN, divergence, excessive overlap); the message names the
+    step and the configuration key to change."""
+
+
+class SimulationStopped(CfddemError, RuntimeError):
     """The run stopped early (instability); the message says when, where and what to change."""
 
 
-class NumericalFailure(RuntimeError):
-    """A solver cannot continue (NaN, divergence, excessive overlap); the message names the
-    step and the configuration key to change."""
+class OutputError(CfddemError, OSError):
+    """An output or restart file is inconsistent; ``where`` (and ``filename``) is its path."""
+
+    def __init__(self, message: str = "", *, key: str | None = None,
+                 where: str | None = None):
+        super().__init__(message, key=key, where=where)
+        self.filename = where
+
+    def __str__(self) -> str:  # OSError's own form would show '[Errno None]'
+        return str(self.args[0]) if self.args else ""
 
 
 class Interrupted(BaseException):

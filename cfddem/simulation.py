@@ -169,7 +169,8 @@ class Simulation:
             bar.close()
             self._write(final=True)
             raise SimulationStopped(f"unstable at t = {self.t:.6g} s (CFD step {self.step}): "
-                                    f"{exc}") from exc
+                                    f"{exc}", key=exc.key,
+                                    where=f"t = {self.t:.6g} s, CFD step {self.step}") from exc
         except Interrupted:
             bar.close()
             # checkpoint first, so that it records the writers as on schedule; the final

@@ -569,4 +569,5 @@ class GasSolver:
             f"(t = {self.t:.6g} s): {what} {value:.3e} (limit "
             f"{o.divergence_limit:g}); worst at {where}. Reduce the time step dt (now "
             f"{dt:g} s) or the under-relaxation factors SolverOptions.alpha_u (now "
-            f"{o.alpha_u:g}) / alpha_p (now {o.alpha_p:g}).")
+            f"{o.alpha_u:g}) / alpha_p (now {o.alpha_p:g}).", key="run.dt_cfd",
+            where=f"step {self.n_steps + 1}, {where}")

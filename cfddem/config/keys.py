@@ -13,10 +13,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-
-class ConfigError(ValueError):
-    """A bad input: the message names the key (dotted path) and what is allowed."""
-
+from ..errors import ConfigError  # the configuration family of cfddem.errors
 
 MAX_MAGNITUDE = 1e20  # a number beyond this in SI units is a slip, whatever the key
 
@@ -75,7 +72,16 @@ class Key:
         return text
 
     def check(self, name: str, value: Any) -> Any:
-        """Return the validated (type-normalised) value or raise :class:`ConfigError`."""
+        """Return the validated (type-normalised) value or raise :class:`ConfigError` (its
+        ``key`` is ``name``)."""
+        try:
+            return self._check(name, value)
+        except ConfigError as exc:
+            if exc.key is None:
+                exc.key = name
+            raise
+
+    def _check(self, name: str, value: Any) -> Any:
         if value is None:
             if self.nullable:
                 return None
@@ -126,7 +132,7 @@ def resolve(user: dict, schema: dict, prefix: str = "") -> dict:
         raise ConfigError(f"{prefix.rstrip('.') or 'case'}: expected a table, got {user!r}")
     for name in user:
         if name not in schema:
-            raise ConfigError(_unknown(prefix + name, list(schema)))
+            raise ConfigError(_unknown(prefix + name, list(schema)), key=prefix + name)
     out = {}
     for name, spec in schema.items():
         dotted = prefix + name
@@ -136,7 +142,8 @@ def resolve(user: dict, schema: dict, prefix: str = "") -> dict:
             if name in user:
                 out[name] = spec.check(dotted, user[name])
             elif spec.required:
-                raise ConfigError(f"{dotted}: missing required key; allowed: {spec.allowed()}")
+                raise ConfigError(f"{dotted}: missing required key; allowed: {spec.allowed()}",
+                                  key=dotted)
             else:
                 out[name] = spec.check(dotted, spec.default) if spec.default is not None \
                     else spec.check(dotted, None)

@@ -44,7 +44,7 @@ from .kernel import CELL, XFACE, YFACE, gather, locate, sphere_subpoints, spread
 VOID_FRACTION_METHODS = ("centroid", "divided")
 
 
-class NonFiniteDrag(NumericalFailure, FloatingPointError):
+class NonFiniteDrag(NumericalFailure):
     """beta_p is not finite at some particle (an unstable gas step)."""
 
 
@@ -181,8 +181,9 @@ class Coupler:
         if not np.all(np.isfinite(beta_p)):
             bad = int(np.argmax(~np.isfinite(beta_p)))
             raise NonFiniteDrag(f"drag coefficient not finite at particle row {bad} "
-                                     f"(eps {self.eps_p[bad]:.3g}): the run is unstable; "
-                                     "reduce the CFD time step (run.dt_cfd)")
+                                f"(eps {self.eps_p[bad]:.3g}): the run is unstable; "
+                                "reduce the CFD time step (run.dt_cfd)", key="run.dt_cfd",
+                                where=f"particle row {bad}")
         self.beta_p = beta_p
         vx, vy = vel[:, self.ax], vel[:, self.ay]
         if self.implicit:

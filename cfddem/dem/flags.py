@@ -45,10 +45,12 @@ def check_flags(flags, fvals, pid, step: int, dt: float, max_overlap: float) -> 
     j = int(flags[2])
     partner = f"particle {int(pid[j])}" if j >= 0 else (f"wall {-2 - j}" if j <= -2 else "")
     where = f"particle {i}" + (f" (with {partner})" if partner else "") + f" at step {step}"
+    key = "contact.dt_dem"
     if code == FLAG_NAN:
         msg = (f"non-finite force on {where}; reduce the time step contact.dt_dem (now "
                f"{dt:.3g} s) or check the material constants")
     elif code == FLAG_OVERLAP:
+        key = "contact.max_overlap"
         msg = (f"overlap {fvals[0]:.3g} x radius exceeds contact.max_overlap = {max_overlap:g} "
                f"on {where}; reduce contact.dt_dem (now {dt:.3g} s), raise the stiffness "
                "(particles.young) or the allowed contact.max_overlap")
@@ -56,5 +58,6 @@ def check_flags(flags, fvals, pid, step: int, dt: float, max_overlap: float) -> 
         msg = (f"{where} left the domain (through a wall or the box); reduce contact.dt_dem "
                f"(now {dt:.3g} s) or enlarge the domain box")
     else:
+        key = None
         msg = f"unknown DEM failure code {code} on {where}"
-    raise DEMFailure(msg)
+    raise DEMFailure(msg, key=key, where=where)

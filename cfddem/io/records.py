@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import OutputError
 from .atomic import append_line, write_text
 
 
@@ -33,8 +34,9 @@ class MonitorLog:
                 write_text(self.path, "".join(lines[:1 + resume_rows]))
                 self.rows = resume_rows
                 return
-            raise ValueError(f"{self.path}: has {max(len(lines) - 1, 0)} rows, fewer than the "
-                             f"{resume_rows} the checkpoint expects (or another header)")
+            raise OutputError(f"{self.path}: has {max(len(lines) - 1, 0)} rows, fewer than the "
+                              f"{resume_rows} the checkpoint expects (or another header)",
+                              where=str(self.path))
         write_text(self.path, _csv_line(self.columns))
 
     def write(self, row: dict) -> None:

@@ -14,6 +14,7 @@ from pathlib import Path
 import meshio
 import numpy as np
 
+from ..errors import OutputError
 from .atomic import atomic_path
 
 
@@ -43,8 +44,8 @@ class VtkSeries:
         root = ET.parse(self.pvd).getroot()
         sets = root.find("Collection").findall("DataSet")
         if len(sets) < n_entries:
-            raise ValueError(f"{self.pvd}: lists {len(sets)} files, fewer than the "
-                             f"{n_entries} the checkpoint expects")
+            raise OutputError(f"{self.pvd}: lists {len(sets)} files, fewer than the "
+                              f"{n_entries} the checkpoint expects", where=str(self.pvd))
         self.entries = [(float(d.get("timestep")), d.get("file")) for d in sets[:n_entries]]
         write_pvd(self.pvd, self.entries)
 

@@ -14,6 +14,7 @@ import math
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from ..errors import NumericalFailure
 from ..physics.pair_theory import (
     CollisionResult,
     PairModel,
@@ -89,7 +90,7 @@ def collide_time_domain(model: PairModel, v0: float, h0: float, h_min: float,
     sol = solve_ivp(rhs, (0.0, t_max), [h0, v0], method="DOP853", rtol=rtol, atol=atol,
                     events=(contact, rest))
     if sol.status != 1:
-        raise RuntimeError(f"time-domain approach did not end in an event: {sol.message}")
+        raise NumericalFailure(f"time-domain approach did not end in an event: {sol.message}")
     if sol.t_events[0].size == 0:
         return CollisionResult(v0, False, False, 0.0, 0.0, 0.0, float(sol.y[0, -1]),
                                "no_contact")
@@ -110,7 +111,8 @@ def collide_time_domain(model: PairModel, v0: float, h0: float, h_min: float,
     sol = solve_ivp(rhs, (0.0, t_max), [h_min, -w0], method="DOP853", rtol=rtol,
                     atol=[1e-7 * h_min, 1e-13 * w0], events=(escape, rest2))
     if sol.status != 1:
-        raise RuntimeError(f"time-domain separation did not end in an event: {sol.message}")
+        raise NumericalFailure(f"time-domain separation did not end in an event: "
+                               f"{sol.message}")
     if sol.t_events[0].size:
         v_e = -float(sol.y_events[0][0][1])
         return CollisionResult(v0, True, True, v_c, v_e, v_e / v0, math.nan, "escaped")

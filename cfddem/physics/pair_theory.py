@@ -32,6 +32,7 @@ import numpy as np
 from scipy.integrate import quad, solve_ivp
 from scipy.optimize import brentq
 
+from ..errors import NumericalFailure
 from . import near_contact as nc
 from .constants import Z0
 from .pair_geometry import PairGeometry
@@ -243,7 +244,7 @@ def approach_with_vdw(model: PairModel, v0: float, h0: float, h_min: float,
     sol = solve_ivp(rhs, (h0, h_min), [v0 * v0], method="LSODA", jac=jac, rtol=ODE_RTOL,
                     atol=1e-14 * v0 * v0, dense_output=dense)
     if sol.status != 0:
-        raise RuntimeError(f"approach ODE failed: {sol.message}")
+        raise NumericalFailure(f"approach ODE failed: {sol.message}")
     return math.sqrt(max(sol.y[0, -1], 0.0)), sol
 
 
@@ -263,7 +264,7 @@ def separation_with_vdw(model: PairModel, w0: float, h_min: float, h0: float,
     sol = solve_ivp(rhs, (h_min, h0), [w0 * w0], method="LSODA", jac=jac, rtol=ODE_RTOL,
                     atol=1e-14 * w0 * w0, events=at_rest, dense_output=dense)
     if sol.status == -1:
-        raise RuntimeError(f"separation ODE failed: {sol.message}")
+        raise NumericalFailure(f"separation ODE failed: {sol.message}")
     if sol.status == 1:
         return 0.0, float(sol.t_events[0][0]), sol
     return math.sqrt(max(sol.y[0, -1], 0.0)), math.nan, sol

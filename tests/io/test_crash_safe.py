@@ -11,6 +11,7 @@ import pytest
 
 from cfddem.cli import main
 from cfddem.config import ConfigError
+from cfddem.errors import OutputError
 from cfddem.io.atomic import atomic_path, write_text
 from cfddem.io.outdir import LOCK_NAME, OutputLock, clear_previous
 from cfddem.io.records import MonitorLog, read_monitors, write_json
@@ -47,7 +48,7 @@ def test_monitor_rows_are_whole_lines_and_resume_keeps_rows(tmp_path):
     assert p.read_text().endswith("\n") and len(p.read_text().splitlines()) == 5
     MonitorLog(p, ["time", "n"], resume_rows=2)
     assert list(read_monitors(p)["n"]) == [0.0, 1.0]
-    with pytest.raises(ValueError, match="fewer"):
+    with pytest.raises(OutputError, match="fewer"):
         MonitorLog(p, ["time", "n"], resume_rows=3)
 
 
