@@ -79,8 +79,7 @@ def physics(cfg: dict) -> Physics:
     """Material constants and the active physics of a resolved configuration."""
     gas_cfg, p = cfg["gas"], cfg["particles"]
     gas = fluid(gas_cfg["fluid"], rho_f=gas_cfg["rho"], mu=gas_cfg["mu"], l0=gas_cfg["l0"])
-    mat = material(p["material"], rho_p=p["rho_p"], youngs_modulus=p["young"],
-                   poisson_ratio=p["poisson"])
+    mat = material(p["material"], rho_p=p["rho_p"], young=p["young"], poisson=p["poisson"])
     d = p["diameter"]
     r = 0.5 * d
     n = particle_count(cfg, mat.rho_p)
@@ -92,7 +91,7 @@ def physics(cfg: dict) -> Physics:
     hamaker = mat.hamaker if nc_cfg["hamaker"] is None else nc_cfg["hamaker"]
     reasons = [
         f"particles: {n} x {p['material']} d = {d:g} m (sd {p['diameter_sd']:g} m), "
-        f"rho_p = {mat.rho_p:g} kg/m3, E = {mat.youngs_modulus:.3g} Pa"
+        f"rho_p = {mat.rho_p:g} kg/m3, E = {mat.young:.3g} Pa"
         + (" (softened from the preset)" if p["young"] is not None else ""),
         (f"gas: {gas_cfg['fluid']} rho = {gas.rho_f:g} kg/m3, mu = {gas.mu:.3g} Pa s; "
         f"u_t = {u_t:.3g} m/s (Schiller-Naumann), u_mf = {u_mf_wy:.3g} m/s (Wen & Yu), "
@@ -121,7 +120,7 @@ def physics(cfg: dict) -> Physics:
                        "counts sphere volume per cell volume (a close-packed layer: eps = 1 - "
                        f"0.907 x 2/3 = {EPS_2D_CLOSE_PACKED:.3f}); the drag closures are the 3D "
                        "ones at that eps")
-    return Physics(gas.rho_f, gas.mu, gas.l0, mat.rho_p, mat.youngs_modulus, mat.poisson_ratio,
+    return Physics(gas.rho_f, gas.mu, gas.l0, mat.rho_p, mat.young, mat.poisson,
                    hamaker if vdw else 0.0, h_min, d, n, law, vdw, u_t, u_mf_wy, u_mf_er,
                    reasons)
 

@@ -90,7 +90,7 @@ def insertion_lattice(cfg: dict, n: int, width: float, depth: float, height: flo
                             (layer + 0.5) * a + rng.uniform(-jz, jz, n)])
 
 
-def settle(make_dem, cfg: dict, state: ParticleState, settle_time: float) -> DEMSystem:
+def settle(make_dem, state: ParticleState, settle_time: float) -> DEMSystem:
     """Run the DEM (gravity only) for ``settle_time`` and zero the velocities."""
     dem = make_dem(state, settling=True)
     steps = max(1, math.ceil(settle_time / dem.dt))
@@ -136,7 +136,7 @@ def initial_bed(case_dir: Path, cfg: dict, n: int, rho_p: float, make_dem,
                             float(dia.max()), planar, gap)
     state = ParticleState.spheres(pos, 0.5 * dia, rho_p)
     log(f"initial bed: inserting {n} particles and settling for {cfg['bed']['settle_time']:g} s")
-    dem = settle(make_dem, cfg, state, cfg["bed"]["settle_time"])
+    dem = settle(make_dem, state, cfg["bed"]["settle_time"])
     st = dem.state
     x, radius = st.in_id_order("x"), st.in_id_order("radius")
     if cfg["bed"]["cache"]:

@@ -23,7 +23,10 @@ def bed_height(state) -> float:
 
 
 def max_overlap(dem) -> float:
-    """Largest geometric overlap over particle pairs and walls, relative to the smaller radius."""
+    """Largest geometric overlap (from touching surfaces) over particle pairs and walls,
+    relative to the smaller radius. Not the quantity ``contact.max_overlap`` limits, which is
+    measured from h_min, where the solid contact engages: the two differ by h_min / R when the
+    near-contact sub-model is on."""
     st, nl = dem.state, dem.nlist
     x, r = st.x, st.radius
     worst = 0.0

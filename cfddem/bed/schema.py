@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from ..config.keys import Key
 from ..coupling.coupler import VOID_FRACTION_METHODS
+from ..dem.flags import MAX_OVERLAP
+from ..dem.timestep import STEPS_PER_CONTACT
 from ..physics.constants import Z0
 from ..physics.materials import FLUIDS, MATERIALS
 from ..physics.submodels import (
@@ -98,9 +100,13 @@ SCHEMA = {
                           choices=TANGENTIAL_IDS.choices()),
         "rolling": Key("none", "", "rolling resistance", type=str,
                        choices=ROLLING_IDS.choices()),
-        "max_overlap": Key(0.05, "-", "largest allowed overlap / radius before the run stops",
+        "max_overlap": Key(MAX_OVERLAP, "-", "largest allowed overlap (measured from h_min) / "
+                           "smaller radius before the run stops; the max_overlap monitor is "
+                           "the geometric overlap (from touching surfaces)",
                            lo=0.0, lo_open=True, hi=0.5),
-        "dt_dem": Key(None, "s", "DEM time step (default: contact-time limit / 20)", lo=0.0,
+        "dt_dem": Key(None, "s", "DEM time step (default: the smallest automatic limit, "
+                      f"e.g. the Hertz contact time / {STEPS_PER_CONTACT:g}; "
+                      "cfddem.dem.timestep)", lo=0.0,
                       lo_open=True, nullable=True),
         "skin": Key(None, "m", "Verlet-list skin (default: the DEM's 0.4 x largest radius; "
                     "a wide skin suits a few fast particles in a large box)", lo=0.0,

@@ -28,9 +28,12 @@ import numpy as np
 from numba import njit
 
 from .boundary import INLET, OUTLET, PERIODIC, WALL
+from .options import CONVECTION_SCHEMES
 
-UPWIND, VANLEER = 0, 1
-SCHEME_IDS = {"upwind": UPWIND, "vanleer": VANLEER}
+CONVECTION_IDS = {name: i for i, name in enumerate(CONVECTION_SCHEMES)}
+"""Convection scheme name (``SolverOptions.convection``, one of ``CONVECTION_SCHEMES``) ->
+kernel id."""
+UPWIND, VANLEER = CONVECTION_IDS["upwind"], CONVECTION_IDS["vanleer"]
 
 
 @njit(cache=True)

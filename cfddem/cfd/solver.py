@@ -19,7 +19,7 @@ from .linear import (
     solve_momentum,
     stencil_residual,
 )
-from .momentum import N_STATIC, SCHEME_IDS, momentum_rows, momentum_static
+from .momentum import CONVECTION_IDS, N_STATIC, momentum_rows, momentum_static
 from .options import DIRECT_PRESSURE_MAX_CELLS, Fluid, SolverOptions
 from .pressure import (
     correct_velocities_kernel,
@@ -375,7 +375,7 @@ class GasSolver:
         """
         o = self.options
         nx, ny = self.grid.nx, self.grid.ny
-        scheme = SCHEME_IDS[o.convection]
+        scheme = CONVECTION_IDS[o.convection]
         simplec = o.algorithm == "simplec"
         vals_u, rhs_u, du, apu, res_uv = self._work_u
         vals_v, rhs_v, dv, apv, res_vv = self._work_v

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 
 def dem_substeps(dt_cfd: float, dt_dem_max: float, override: int | None = None) -> tuple[int, float]:
     """Return ``(n, dt_dem)``: the DEM takes ``n`` steps of ``dt_dem = dt_cfd / n`` per CFD step.
@@ -34,8 +32,3 @@ def dem_substeps(dt_cfd: float, dt_dem_max: float, override: int | None = None) 
                              f"{math.ceil(dt_cfd / dt_dem_max)} or leave it unset")
     return n, dt_cfd / n
 
-
-def particle_relaxation_time(beta_p, mass) -> float:
-    """Shortest particle momentum-relaxation time ``min(m / beta_p)`` [s]: the drag force is held
-    fixed over a CFD step, which must stay well below it."""
-    return float(np.min(np.asarray(mass) / np.asarray(beta_p)))

@@ -17,6 +17,10 @@ FLAG_NAN = 1
 FLAG_OVERLAP = 2
 FLAG_LEFT_DOMAIN = 3
 
+MAX_OVERLAP = 0.1
+"""Default overlap limit (from h_min, over the smaller radius) of ``DEMSystem`` and of
+``contact.max_overlap``: beyond it ``FLAG_OVERLAP`` stops the run."""
+
 
 class DEMFailure(NumericalFailure):
     """The DEM stopped: the message names the particle, the step and the setting to change."""

@@ -60,7 +60,7 @@ def pair_dem_system(built: dict, scheme: str = "path", dt: float | None = None,
     nc = NearContact(law=mdl.law, mu=mdl.mu, h_min=h_min, l0=mdl.l0, hamaker=mdl.hamaker,
                      z0=mdl.z0, h0_over_r=h0 / geo.r_cut, scheme=scheme, record=True,
                      capture_time=capture_time)
-    model = ContactModel([SolidMaterial(mat.youngs_modulus, mat.poisson_ratio)],
+    model = ContactModel([SolidMaterial(mat.young, mat.poisson)],
                          restitution=max(e_c, 1e-6), friction=0.0, tangential="none",
                          near_contact=nc)
     u_vdw = mdl.hamaker * geo.r_eff / (6.0 * max(h_min, Z0))  # vdW energy gained at contact

@@ -8,7 +8,7 @@ import numba
 import numpy as np
 
 from ..statedict import generic_state, load_generic_state
-from .flags import DEMFailure, check_flags, new_flags
+from .flags import MAX_OVERLAP, DEMFailure, check_flags, new_flags
 from .kernels import pair_forces, run_steps, walls_kick_drift
 from .layout import (
     E_H_LOW,
@@ -77,7 +77,8 @@ class DEMSystem:
     sort_every : int
         Re-sort particles by cell every this many neighbour rebuilds (0 = never).
     max_overlap : float
-        Overlap (from h_min) above this fraction of the smaller radius stops the run.
+        Overlap (from h_min) above this fraction of the smaller radius stops the run (default
+        ``cfddem.dem.flags.MAX_OVERLAP``, also the default of ``contact.max_overlap``).
     threads : int or None
         Numba threads for the kernels. None (default): chosen from measured speed between one
         thread and numba's current thread count (``numba.get_num_threads()``), chunk by chunk
@@ -92,7 +93,7 @@ class DEMSystem:
 
     def __init__(self, state: ParticleState, model, walls: Walls, lo, hi,
                  gravity=(0.0, 0.0, -9.81), dt=None, v_char=1.0, mode="3d", skin=None,
-                 sort_every=20, max_overlap=0.1, threads=None, dt_exclude=()):
+                 sort_every=20, max_overlap=MAX_OVERLAP, threads=None, dt_exclude=()):
         if mode not in MODES:
             raise ValueError(f"mode = {mode!r}: unknown; allowed: " + ", ".join(MODES))
         self.state = state

@@ -19,9 +19,10 @@ class Material:
     name : str
     rho_p : float
         Particle density [kg/m^3].
-    youngs_modulus : float
-        Young's modulus E [Pa].
-    poisson_ratio : float
+    young : float
+        Young's modulus E [Pa] (the name of ``particles.young`` and of
+        :class:`cfddem.dem.SolidMaterial`).
+    poisson : float
         Poisson's ratio [-].
     roughness_over_r : float
         Surface roughness h_r relative to the particle radius [-]; sets h_min = h_r.
@@ -31,15 +32,16 @@ class Material:
 
     name: str
     rho_p: float
-    youngs_modulus: float
-    poisson_ratio: float
+    young: float
+    poisson: float
     roughness_over_r: float
     hamaker: float
 
 
 @dataclass(frozen=True)
-class Fluid:
-    """Interstitial fluid (Table 1, 'Fluid').
+class FluidPreset:
+    """Interstitial fluid preset (Table 1, 'Fluid'); the gas solver's own settings are
+    :class:`cfddem.cfd.options.Fluid`.
 
     Attributes
     ----------
@@ -59,15 +61,15 @@ class Fluid:
 
 
 MATERIALS = {
-    "fcc": Material("fcc", rho_p=1400.0, youngs_modulus=1.0e11, poisson_ratio=0.28,
+    "fcc": Material("fcc", rho_p=1400.0, young=1.0e11, poisson=0.28,
                     roughness_over_r=0.1, hamaker=0.0),
-    "glass_beads": Material("glass_beads", rho_p=2650.0, youngs_modulus=8.0e10,
-                            poisson_ratio=0.3, roughness_over_r=1.0e-3, hamaker=1.0e-19),
+    "glass_beads": Material("glass_beads", rho_p=2650.0, young=8.0e10,
+                            poisson=0.3, roughness_over_r=1.0e-3, hamaker=1.0e-19),
 }
 MATERIALS["gb"] = MATERIALS["glass_beads"]
 
 FLUIDS = {
-    "air_300K": Fluid("air_300K", mu=1.94e-5, rho_f=1.16, l0=7.15e-8),
+    "air_300K": FluidPreset("air_300K", mu=1.94e-5, rho_f=1.16, l0=7.15e-8),
 }
 
 
@@ -90,6 +92,6 @@ def material(name: str, **overrides) -> Material:
     return _preset(MATERIALS, "material", name, overrides)
 
 
-def fluid(name: str = "air_300K", **overrides) -> Fluid:
+def fluid(name: str = "air_300K", **overrides) -> FluidPreset:
     """Return the Table 1 fluid preset ``name`` ('air_300K') with any property overridden."""
     return _preset(FLUIDS, "fluid", name, overrides)

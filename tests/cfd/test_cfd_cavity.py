@@ -7,7 +7,7 @@ import pytest
 
 from cfddem.cfd import Boundaries, Fluid, GasSolver, Grid, NoSlipWall, SolverOptions
 from cfddem.cfd.ghia import GHIA_U, GHIA_V, centreline_profiles
-from cfddem.cfd.momentum import SCHEME_IDS
+from cfddem.cfd.momentum import CONVECTION_IDS
 
 # Max |deviation| from Ghia allowed on a 32 x 32 grid: first-order upwind carries an O(h)
 # numerical viscosity (measured 0.022); van Leer is second order (measured 0.006, about the
@@ -25,7 +25,7 @@ def cavity(n, scheme, algorithm="simple"):
     return s, s.step(math.inf)
 
 
-@pytest.mark.parametrize("scheme", sorted(SCHEME_IDS))
+@pytest.mark.parametrize("scheme", sorted(CONVECTION_IDS))
 def test_cavity_re100_vs_ghia(scheme):
     s, info = cavity(32, scheme)
     assert info.converged

@@ -74,7 +74,7 @@ def soft_beads_in_water(st):
              "collision": {"hmin": 1e-9}, "model": {"law": "paraboloid_r", "vdw": "off"}}
     cfg = config_for(table, st)
     built = scene.build(cfg)
-    built["material"] = dataclasses.replace(built["material"], youngs_modulus=1e7)
+    built["material"] = dataclasses.replace(built["material"], young=1e7)
     return cfg, built
 
 

@@ -55,7 +55,7 @@ def built_for(table, st, young):
     cfg = resolve(base, scene.SCHEMA)
     built = scene.build(cfg)
     if young is not None:
-        built["material"] = dataclasses.replace(built["material"], youngs_modulus=young)
+        built["material"] = dataclasses.replace(built["material"], young=young)
     return cfg, built
 
 
