@@ -126,7 +126,7 @@ class Simulation:
             row_of[pid_before] = np.arange(pid_before.size)
             perm = row_of[pid_after]
             self.fluid_force = total[perm]
-            c.ug_p, c.vg_p = c.ug_p[perm], c.vg_p[perm]
+            c.reorder_particles(perm)
         self.step += 1
         self.t = self.step * self.dt
         tm = self.timers

@@ -110,16 +110,17 @@ def test_normal_id_selects_its_law(name):
 
 
 def test_unknown_ids_fall_back_to_nothing():
+    """The dispatch itself (``py_func``: the branches on the id; no new numba compilation in
+    a process where an earlier test may have changed NUMBA_NUM_THREADS)."""
     bad = 1 + max(max(r.values()) for r in REGISTRIES.values())
-    assert contact.normal_coeffs(bad, 1e7, 4e6, 0.2, 1e3, 0.3, 0.2, 1.0, 1e-6, 1e-4, 1e-6) \
-        == (0.0, 0.0, 0.0, 0.0)
-    assert contact.coulomb_tangential(bad, 0.3, 1e3, 0.0, 1.0, 1e-6, 0, 0, 1.0, 0, 0) \
-        == (0.0,) * 6
-    assert contact.rolling_torque(bad, 0.1, 1.0, 1e-4, 1.0, 0.0, 0.0) == (0.0, 0.0, 0.0)
-    assert near_contact.lub_resistance(bad, 1e-6, 1e-4, 2e-4, 1.8e-5, 0.0,
-                                       near_contact.EMPTY_TABLE) == 0.0
+    assert contact.normal_coeffs.py_func(bad, 1e7, 4e6, 0.2, 1e3, 0.3, 0.2, 1.0, 1e-6, 1e-4,
+                                         1e-6) == (0.0, 0.0, 0.0, 0.0)
+    assert contact.coulomb_tangential.py_func(bad, 0.3, 1e3, 0.0, 1.0, 1e-6, 0.0, 0.0, 1.0,
+                                              0.0, 0.0) == (0.0,) * 6
+    assert contact.rolling_torque.py_func(bad, 0.1, 1.0, 1e-4, 1.0, 0.0, 0.0) == (0.0,) * 3
+    assert near_contact.lub_ghat.py_func(bad, 0.1, 0.0, near_contact.EMPTY_TABLE) == 0.0
     # drag: NaN (the coupler turns it into NonFiniteDrag), not the last law of the chain
-    assert math.isnan(drag.drag_beta_p(bad, 0.5, 1.0, 1e-3, 1.2, 1.8e-5))
+    assert math.isnan(drag.drag_beta_p.py_func(bad, 0.5, 1.0, 1e-3, 1.2, 1.8e-5))
     for name, law in DRAG_LAWS.items():
         assert math.isfinite(drag.drag_beta_p(law, 0.5, 1.0, 1e-3, 1.2, 1.8e-5)), name
 

@@ -7,10 +7,14 @@ only *read*, never written: the case folders stay as shipped) if its hash matche
 user cache ``<cache>/beds/<hash>.npz`` (:func:`cfddem.cachedir.cache_dir`; set
 ``CFDDEM_CACHE_DIR`` to move it); else the bed is settled and (with ``bed.cache``) saved to
 that cache, written aside and renamed, so concurrent workers settling the same bed each
-rename a complete file and a reader never sees a partial one."""
+rename a complete file and a reader never sees a partial one.
+
+The functions here take the typed configuration (``cfddem.config.typed.typed(config,
+cfddem.bed.schema.SCHEMA)``), or plain numbers, not the resolved dict."""
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import math
@@ -20,29 +24,30 @@ import numpy as np
 
 from ..cachedir import cache_dir
 from ..config import ConfigError
-from ..io.atomic import atomic_path
 from ..dem import DEMSystem, ParticleState
-from .build import depth as cell_depth
+from ..io.atomic import atomic_path
 
 # keys whose values shape the settled bed (the gas grid does not: settling has no gas)
 BED_KEYS = ("domain", "particles", "bed", "contact", "near_contact")
 GAS_ONLY = {"domain": ("nx", "ny")}
 
 
-def bed_hash(cfg: dict) -> str:
-    """Hash of every configuration value the settled bed depends on."""
-    sub = {k: {kk: v for kk, v in cfg[k].items() if kk not in GAS_ONLY.get(k, ())}
+def bed_hash(cfg) -> str:
+    """Hash of every configuration value the settled bed depends on (``cfg``: the typed
+    configuration; the same hash as of the resolved dict's sections)."""
+    sub = {k: {kk: v for kk, v in dataclasses.asdict(getattr(cfg, k)).items()
+               if kk not in GAS_ONLY.get(k, ())}
            for k in BED_KEYS}
     return hashlib.sha256(json.dumps(sub, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
-def diameters(cfg: dict, n: int) -> np.ndarray:
-    """Particle diameters [m]: monodisperse, or normal truncated at +-2 sd."""
-    p = cfg["particles"]
-    d, sd = p["diameter"], p["diameter_sd"]
+def diameters(particles, n: int) -> np.ndarray:
+    """Particle diameters [m]: monodisperse, or normal truncated at +-2 sd (``particles``:
+    the typed ``particles`` section)."""
+    d, sd = particles.diameter, particles.diameter_sd
     if sd == 0.0:
         return np.full(n, d)
-    rng = np.random.default_rng(p["seed"] + 7)
+    rng = np.random.default_rng(particles.seed + 7)
     out = rng.normal(d, sd, n)
     bad = np.abs(out - d) > 2 * sd
     while np.any(bad):
@@ -51,15 +56,15 @@ def diameters(cfg: dict, n: int) -> np.ndarray:
     return out
 
 
-def insertion_lattice(cfg: dict, n: int, width: float, depth: float, height: float,
-                      d_max: float, planar: bool, gap: float = 0.0) -> np.ndarray:
-    """Positions (n, 3) on a simple lattice of solid fraction ``bed.insert_fill`` (cells of edge
+def insertion_lattice(n: int, width: float, depth: float, height: float, d_max: float,
+                      planar: bool, gap: float = 0.0, *, fill: float, seed: int) -> np.ndarray:
+    """Positions (n, 3) on a simple lattice of solid fraction ``fill`` (``bed.insert_fill``;
+    jitter from ``seed``, ``particles.seed``) (cells of edge
     a = d_max (pi / (6 fill))^(1/3), or the disc fraction in the plane, and at least
     d_max + 2 gap), each particle jittered inside its own cell (and inside the walls) by at most
     0.45 (a - d_max - 2 gap), so that every gap between two particles or a particle and a wall
     exceeds ``gap`` [m] (the roughness-set minimum gap h_min, below which the solid contact
     engages)."""
-    fill = cfg["bed"]["insert_fill"]
     if planar:
         a = d_max * (math.pi / (4.0 * fill)) ** 0.5
     else:
@@ -82,7 +87,7 @@ def insertion_lattice(cfg: dict, n: int, width: float, depth: float, height: flo
         raise ConfigError(f"particles: {n} particles at bed.insert_fill = {fill:g} need a "
                           f"column of {top:.3g} m > domain.height = {height:g} m; raise "
                           "domain.height or bed.insert_fill")
-    rng = np.random.default_rng(cfg["particles"]["seed"])
+    rng = np.random.default_rng(seed)
     k = np.arange(n)
     i, j, layer = k % xs.size, (k // xs.size) % ys.size, k // per_layer
     jz = 0.45 * (a - d_max - 2.0 * gap)
@@ -100,28 +105,33 @@ def settle(make_dem, state: ParticleState, settle_time: float) -> DEMSystem:
     return dem
 
 
-def initial_bed(case_dir: Path, cfg: dict, n: int, rho_p: float, make_dem,
-                log=print, gap: float = 0.0) -> ParticleState:
+def initial_bed(case_dir: Path, cfg, n: int, rho_p: float, make_dem,
+                log=print, gap: float = 0.0, *, depth: float) -> ParticleState:
     """The settled bed: loaded from ``bed.file`` if its hash matches, else inserted (every gap
-    above ``gap`` [m]), settled, and (with ``bed.cache``) saved. ``make_dem(state,
+    above ``gap`` [m]) in a box ``depth`` [m] thick (``cfddem.bed.build.depth``), settled, and
+    (with ``bed.cache``) saved. ``cfg``: the typed configuration; ``make_dem(state,
     settling=True)`` builds the DEMSystem for settling."""
-    dom = cfg["domain"]
-    planar = dom["mode"] == "2d"
-    dia = diameters(cfg, n)
-    if cfg["bed"]["method"] == "place":
-        pos = insertion_lattice(cfg, n, dom["width"], cell_depth(cfg), dom["height"],
-                                float(dia.max()), planar, gap)
-        if cfg["bed"]["place_height"] is not None:
-            pos[:, 2] += cfg["bed"]["place_height"] - pos[:, 2].max()
-        if pos[:, 2].max() + 0.5 * dia.max() > dom["height"]:
-            raise ConfigError(f"bed.place_height = {cfg['bed']['place_height']:g} m puts "
-                              f"particles above domain.height = {dom['height']:g} m")
+    dom, bc = cfg.domain, cfg.bed
+    planar = dom.mode == "2d"
+    dia = diameters(cfg.particles, n)
+
+    def lattice():
+        return insertion_lattice(n, dom.width, depth, dom.height, float(dia.max()), planar,
+                                 gap, fill=bc.insert_fill, seed=cfg.particles.seed)
+
+    if bc.method == "place":
+        pos = lattice()
+        if bc.place_height is not None:
+            pos[:, 2] += bc.place_height - pos[:, 2].max()
+        if pos[:, 2].max() + 0.5 * dia.max() > dom.height:
+            raise ConfigError(f"bed.place_height = {bc.place_height:g} m puts "
+                              f"particles above domain.height = {dom.height:g} m")
         log(f"initial bed: {n} particle(s) placed at rest (bed.method = 'place')")
         return ParticleState.spheres(pos, 0.5 * dia, rho_p)
-    path = Path(case_dir) / cfg["bed"]["file"]
+    path = Path(case_dir) / bc.file
     key = bed_hash(cfg)
     cached = bed_cache_path(key)
-    if cfg["bed"]["cache"]:
+    if bc.cache:
         for src, shipped in ((path, True), (cached, False)):
             if not src.is_file():
                 continue
@@ -132,14 +142,12 @@ def initial_bed(case_dir: Path, cfg: dict, n: int, rho_p: float, make_dem,
                 return ParticleState.spheres(bed[0], bed[1], rho_p)
             if shipped:
                 log(f"initial bed: {path} was made with other keys; settling a new bed")
-    pos = insertion_lattice(cfg, n, dom["width"], cell_depth(cfg), dom["height"],
-                            float(dia.max()), planar, gap)
-    state = ParticleState.spheres(pos, 0.5 * dia, rho_p)
-    log(f"initial bed: inserting {n} particles and settling for {cfg['bed']['settle_time']:g} s")
-    dem = settle(make_dem, state, cfg["bed"]["settle_time"])
+    state = ParticleState.spheres(lattice(), 0.5 * dia, rho_p)
+    log(f"initial bed: inserting {n} particles and settling for {bc.settle_time:g} s")
+    dem = settle(make_dem, state, bc.settle_time)
     st = dem.state
     x, radius = st.in_id_order("x"), st.in_id_order("radius")
-    if cfg["bed"]["cache"]:
+    if bc.cache:
         try:
             save_bed(cached, x, radius, key)
             log(f"initial bed: saved to the cache {cached}")

@@ -133,8 +133,8 @@ def preflight(cfg: dict, ph) -> list[str]:
                           f"limit {limit:g}; lower particles.count / particles.bed_mass or "
                           "raise domain.height")
     if cfg["bed"]["method"] == "settle" or cfg["bed"]["place_height"] is None:
-        insertion_lattice(cfg, n, dom["width"], thick, dom["height"], d_max,
-                          dom["mode"] == "2d")
+        insertion_lattice(n, dom["width"], thick, dom["height"], d_max, dom["mode"] == "2d",
+                          fill=cfg["bed"]["insert_fill"], seed=cfg["particles"]["seed"])
     ph_top = cfg["bed"]["place_height"]
     if ph_top is not None and ph_top + 0.5 * d_max > dom["height"]:
         raise ConfigError(f"bed.place_height = {ph_top:g} m puts particles above "

@@ -28,6 +28,7 @@ from ..io.records import MonitorLog, write_json
 from ..io.snapshot import bed_snapshot
 from ..io.vtk import VtkSeries, grid_mesh, particle_mesh
 from ..physics.constants import G
+from ..config.typed import typed
 from ..errors import Interrupted, NumericalFailure
 from ..simulation import Simulation, SimulationStopped
 from . import build
@@ -110,9 +111,9 @@ def _dem_factory(cfg: dict, ph: build.Physics):
     return make
 
 
-def _gas(cfg: dict, ph: build.Physics, grid: Grid, inlet: dict) -> GasSolver:
+def _gas(cfg: dict, ph: build.Physics, grid: Grid, inlet) -> GasSolver:
     bcs = Boundaries(west=NoSlipWall(), east=NoSlipWall(),
-                     south=VelocityInlet(velocity=lambda t, s: inlet["v"]),
+                     south=VelocityInlet(velocity=lambda t, s: inlet.v),
                      north=PressureOutlet(0.0))
     opts = SolverOptions(max_iter=cfg["run"]["gas_max_iter"], tol=cfg["run"]["gas_tol"])
     return GasSolver(grid, Fluid(rho=ph.rho_f, mu=ph.mu, gravity=(0.0, -G)), bcs, opts)
@@ -139,41 +140,42 @@ def _particle_mesh(sim, recorder=None):
     mesh.point_data["fluid_force"] = _grid_frame(fluid)
     c = sim.coupler
     gas_v = np.zeros_like(st.v)
-    if getattr(c, "ug_p", None) is not None and c.ug_p.shape[0] == st.n:
-        gas_v[:, 0], gas_v[:, 1] = c.ug_p, c.vg_p  # already in the output frame (x, up)
+    felt = c.gas_velocity_at_particles(st.n)
+    if felt is not None:
+        gas_v[:, 0], gas_v[:, 1] = felt  # already in the output frame (x, up)
     mesh.point_data["gas_velocity"] = gas_v
     if recorder is not None:
         mesh.point_data["agglomerate"] = recorder.agglomerate_ids(sim.dem)
     return mesh
 
 
-def run(case_dir, config: dict, out_dir, restart: str | None = None) -> dict:
-    """Run the case; returns the summary (also written to ``summary.json``). ``restart``:
-    continue from a checkpoint (a path, or ``latest`` in ``out_dir``; ``cfddem.io.checkpoint``)
-    so that the outputs equal those of the uninterrupted run."""
-    cfg = config
-    ph = build.check(cfg)
-    scheds = build.schedules(cfg)
-    u_of_t = build.inlet_profile(cfg)
-    jet_of_t, jet = build.jet_profile(cfg), build.jet_faces(cfg)
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    ck = None
-    if restart is not None:
-        ck_path = checkpoint.find_checkpoint(out, restart)
-        ck = checkpoint.load_checkpoint(ck_path, cfg)
-    write_json(out / "config.resolved.json", cfg)
-    t_start = time.perf_counter()
+class _Inlet:
+    """The distributor's inlet: ``set(t, eps)`` (before every gas step) turns the superficial
+    velocity U(t), and the jet's on its faces, into the interstitial velocity ``v`` on the
+    south faces that the gas solver's inlet condition reads."""
 
-    def log(msg):
-        print(msg, file=sys.stderr)
+    def __init__(self, cfg: dict, nx: int):
+        self.u_of_t = build.inlet_profile(cfg)
+        self.jet_of_t, self.jet = build.jet_profile(cfg), build.jet_faces(cfg)
+        self.v, self.U = np.zeros(nx), 0.0
 
-    for line in describe(cfg):
-        log("  " + line)
-    make_dem = _dem_factory(cfg, ph)
+    def set(self, t, eps):
+        self.U = self.u_of_t(t)
+        u_sup = np.where(self.jet, self.jet_of_t(t), self.U)
+        self.v = u_sup / eps[:, 0]  # superficial -> interstitial at the distributor
+        if not np.all(np.isfinite(self.v)):
+            raise NumericalFailure(f"inlet velocity not finite at t = {t:.6g} s (superficial "
+                                   f"{self.U!r} m/s): check inlet.velocity, inlet.profile "
+                                   "and inlet.jet_velocity", key="inlet.velocity")
+
+
+def _initial_state(case_dir, cfg: dict, ph: build.Physics, make_dem, ck, ck_path, log):
+    """(particle state, seconds spent settling or loading): the settled bed, or the particles
+    of the checkpoint ``ck`` (every evolving array is restored later from it)."""
     t0 = time.perf_counter()
     if ck is None:
-        state = initial_bed(Path(case_dir), cfg, ph.n, ph.rho_p, make_dem, log=log,
+        state = initial_bed(Path(case_dir), typed(cfg, SCHEMA), ph.n, ph.rho_p, make_dem,
+                            log=log, depth=build.depth(cfg),
                             gap=ph.h_min if build.near_on(ph) or build.recording(cfg, ph)
                             else 0.0)
     else:  # the particles as they were; every evolving array is restored below
@@ -181,8 +183,12 @@ def run(case_dir, config: dict, out_dir, restart: str | None = None) -> dict:
         state = ParticleState.spheres(saved["x"], saved["radius"], ph.rho_p)
         log(f"restart: from {ck_path} (t = {ck['state']['t']:.6g} s, CFD step "
             f"{ck['state']['step']})")
-    settle_s = time.perf_counter() - t0
-    dem = make_dem(state)
+    return state, time.perf_counter() - t0
+
+
+def _simulation(cfg: dict, ph: build.Physics, dem: DEMSystem,
+                log) -> tuple[Simulation, _Inlet]:
+    """The coupled loop: the DEM sub-step, the gas grid and solver, the coupler, the inlet."""
     dt = cfg["run"]["dt_cfd"]
     n_sub, dt_dem = dem_substeps(dt, dem.dt, cfg["coupling"]["dem_substeps"])
     dem.dt = dt_dem
@@ -195,29 +201,25 @@ def run(case_dir, config: dict, out_dir, restart: str | None = None) -> dict:
                       kernel_width=c["kernel_width"], n_shells=c["n_shells"],
                       n_directions=c["n_directions"], eps_min=c["eps_min"],
                       implicit=c["scheme"] == "semi_implicit", axes=build.COUPLING_AXES)
-    inlet = {"v": np.zeros(grid.nx), "U": 0.0}
-
-    def set_inlet(t, eps):
-        inlet["U"] = u_of_t(t)
-        u_sup = np.where(jet, jet_of_t(t), inlet["U"])
-        inlet["v"] = u_sup / eps[:, 0]  # superficial -> interstitial at the distributor
-        if not np.all(np.isfinite(inlet["v"])):
-            raise NumericalFailure(f"inlet velocity not finite at t = {t:.6g} s (superficial "
-                                   f"{inlet['U']!r} m/s): check inlet.velocity, inlet.profile "
-                                   "and inlet.jet_velocity")
-
+    inlet = _Inlet(cfg, grid.nx)
     gas = _gas(cfg, ph, grid, inlet)
     gas.eps = coupler.locate(dem.state.x, dem.state.radius)
-    sim = Simulation(gas, dem, coupler, dt, n_sub, cfg["run"]["end_time"], set_inlet=set_inlet)
-    w_area = grid.lx * grid.depth
-    weight = float(np.sum(dem.state.mass) * G * (1.0 - ph.rho_f / ph.rho_p)) / w_area
+    sim = Simulation(gas, dem, coupler, dt, n_sub, cfg["run"]["end_time"], set_inlet=inlet.set)
+    return sim, inlet
+
+
+def _add_writers(sim: Simulation, cfg: dict, ph: build.Physics, out: Path, inlet: _Inlet, ck):
+    """Monitors, passage record and agglomerates, VTK series and checkpoints on their
+    schedules (resumed from the checkpoint ``ck``); returns the BedRecorder or None."""
+    scheds = build.schedules(cfg)
+    dem, grid = sim.dem, sim.gas.grid
     monitors = MonitorLog(out / "monitors.csv", MONITOR_COLUMNS,
                           resume_rows=ck["extras"]["monitor_rows"] if ck else None)
 
     def write_monitors(s):
         info = s.last_info
         monitors.write({
-            "time": s.t, "inlet_velocity": inlet["U"],
+            "time": s.t, "inlet_velocity": inlet.U,
             "dp_bed": pressure_drop(s.gas, ph.rho_f), "bed_height": bed_height(s.dem.state),
             "kinetic_energy": s.dem.state.kinetic_energy(), "max_overlap": max_overlap(s.dem),
             "gas_iterations": info.iterations if info else 0,
@@ -251,17 +253,19 @@ def run(case_dir, config: dict, out_dir, restart: str | None = None) -> dict:
         return checkpoint.save_checkpoint(out, s.step, s.state_dict(), extras, cfg)
 
     sim.checkpoint, sim.checkpoint_schedule = save_checkpoint, scheds["checkpoint"]
-    if ck:
-        sim.load_state_dict(ck["state"])
-    status, message, interrupted = "completed", "", None
-    try:
-        figures = sim.run(progress=cfg["run"]["progress"])
-    except SimulationStopped as exc:
-        status, message = "unstable", str(exc)
-        figures = sim.figures(time.perf_counter() - t_start)
-    except Interrupted as exc:
-        status, message, interrupted = "interrupted", str(exc), exc
-        figures = sim.figures(time.perf_counter() - t_start)
+    return recorder
+
+
+def _bed_weight(sim: Simulation, ph: build.Physics) -> float:
+    """Buoyant bed weight per bed area [Pa]: what the gas carries once the bed is fluidized."""
+    w_area = sim.gas.grid.lx * sim.gas.grid.depth
+    return float(np.sum(sim.dem.state.mass) * G * (1.0 - ph.rho_f / ph.rho_p)) / w_area
+
+
+def _summary(sim: Simulation, cfg: dict, ph: build.Physics, out: Path, recorder, status: str,
+             message: str, settle_s: float, weight: float, figures: dict) -> dict:
+    """summary.json's content (with the final snapshot, if on)."""
+    dem, gas = sim.dem, sim.gas
     summary = {"title": cfg["case"]["title"], "status": status, "message": message,
                "settle_or_load_s": settle_s, **figures,
                "bed_weight_per_area": weight, "final_dp_bed": pressure_drop(gas, ph.rho_f),
@@ -273,8 +277,52 @@ def run(case_dir, config: dict, out_dir, restart: str | None = None) -> dict:
     if cfg["output"]["snapshot"]:
         st = dem.state
         summary["snapshot"] = str(bed_snapshot(out / "bed.png", _grid_frame(st.x), st.radius,
-                                               grid_mesh=_gas_mesh(sim, grid),
+                                               grid_mesh=_gas_mesh(sim, gas.grid),
                                                color_by=st.v[:, 2]).name)
+    return summary
+
+
+def run(case_dir, config: dict, out_dir, restart: str | None = None) -> dict:
+    """Run the case; returns the summary (also written to ``summary.json``). ``restart``:
+    continue from a checkpoint (a path, or ``latest`` in ``out_dir``; ``cfddem.io.checkpoint``)
+    so that the outputs equal those of the uninterrupted run.
+
+    Steps: check the configuration, load the checkpoint, write the resolved configuration,
+    the initial state (:func:`_initial_state`), the coupled loop (:func:`_simulation`), its
+    writers (:func:`_add_writers`), the run, the summary (:func:`_summary`)."""
+    cfg = config
+    ph = build.check(cfg)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    ck = ck_path = None
+    if restart is not None:
+        ck_path = checkpoint.find_checkpoint(out, restart)
+        ck = checkpoint.load_checkpoint(ck_path, cfg)
+    write_json(out / "config.resolved.json", cfg)
+    t_start = time.perf_counter()
+
+    def log(msg):
+        print(msg, file=sys.stderr)
+
+    for line in describe(cfg):
+        log("  " + line)
+    make_dem = _dem_factory(cfg, ph)
+    state, settle_s = _initial_state(case_dir, cfg, ph, make_dem, ck, ck_path, log)
+    sim, inlet = _simulation(cfg, ph, make_dem(state), log)
+    weight = _bed_weight(sim, ph)
+    recorder = _add_writers(sim, cfg, ph, out, inlet, ck)
+    if ck:
+        sim.load_state_dict(ck["state"])
+    status, message, interrupted = "completed", "", None
+    try:
+        figures = sim.run(progress=cfg["run"]["progress"])
+    except SimulationStopped as exc:
+        status, message = "unstable", str(exc)
+        figures = sim.figures(time.perf_counter() - t_start)
+    except Interrupted as exc:
+        status, message, interrupted = "interrupted", str(exc), exc
+        figures = sim.figures(time.perf_counter() - t_start)
+    summary = _summary(sim, cfg, ph, out, recorder, status, message, settle_s, weight, figures)
     write_json(out / "summary.json", summary)
     if interrupted is not None:
         raise Interrupted(interrupted.signum, f"{interrupted.where or sim.where()}; checkpoint "

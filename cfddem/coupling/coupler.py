@@ -215,6 +215,23 @@ class Coupler:
                      self.vel, self.ax, self.ay, self.az, self.radius, drag, total)
         return total, drag
 
+    def gas_velocity_at_particles(self, n: int) -> tuple[np.ndarray, np.ndarray] | None:
+        """``(u_g, v_g)`` [m/s], each (n,): the in-plane gas velocity (grid x, y) the particles
+        felt in the last :meth:`particle_forces`, in the DEM's current row order; None before
+        the first call or if it was for another number of particles."""
+        ug = getattr(self, "ug_p", None)
+        if ug is None or ug.shape[0] != n:
+            return None
+        return ug, self.vg_p
+
+    def reorder_particles(self, perm: np.ndarray) -> None:
+        """The DEM re-sorted its rows (new row k holds old row ``perm[k]``): carry the
+        per-particle records read between steps (the gas velocity at the particles) along.
+        The other per-particle arrays are recomputed by the next :meth:`locate` /
+        :meth:`exchange` before they are used."""
+        if getattr(self, "ug_p", None) is not None:
+            self.ug_p, self.vg_p = self.ug_p[perm], self.vg_p[perm]
+
     # ------------------------------------------------------------------ checkpoint
     def state_dict(self) -> dict:
         """The coupler's arrays and numbers (:mod:`cfddem.statedict` rule): the void fraction,

@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import math
 import time
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -43,6 +44,9 @@ from .state import ParticleState
 from .system import DEMSystem
 from .walls import Walls
 
+if TYPE_CHECKING:  # the scene's set-up object; the DEM does not import the scene
+    from ..pair.scene import PairSetup
+
 CAPTURE_SPEED = 1e-3
 CAPTURE_ENERGY = 1e-2  # bound pair: E < -CAPTURE_ENERGY W(h_min) (module docstring)
 CHUNK_STEPS = 100000
@@ -50,12 +54,13 @@ MAX_CROSSINGS = 4000.0  # give up after this many free-flight times h0 / v0
 BOX_HEIGHT = 0.05  # m: room along z for a chunk of free flight after the exit at h0
 
 
-def pair_dem_system(built: dict, scheme: str = "path", dt: float | None = None,
+def pair_dem_system(built: PairSetup, scheme: str = "path", dt: float | None = None,
                     capture_time: float = math.inf) -> DEMSystem:
-    """A DEMSystem for the pair scene described by ``cfddem.pair.scene.build(config)``
+    """A DEMSystem for the pair set-up ``built`` (``cfddem.pair.scene.build(config)``, a
+    frozen :class:`cfddem.pair.scene.PairSetup`)
     (``capture_time``: see :class:`cfddem.dem.NearContact`)."""
-    geo, mat, mdl = built["geometry"], built["material"], built["model"]
-    v0, h0, h_min, e_c = built["v0"], built["h0"], built["h_min"], built["e_c"]
+    geo, mat, mdl = built.geometry, built.material, built.model
+    v0, h0, h_min, e_c = built.v0, built.h0, built.h_min, built.e_c
     r1 = geo.r1
     nc = NearContact(law=mdl.law, mu=mdl.mu, h_min=h_min, l0=mdl.l0, hamaker=mdl.hamaker,
                      z0=mdl.z0, h0_over_r=h0 / geo.r_cut, scheme=scheme, record=True,
@@ -101,15 +106,15 @@ def _normal_velocity(dem: DEMSystem) -> tuple[float, float]:
         float(dem.nlist.hist[0, H_STATE])
 
 
-def simulate_pair(built: dict, scheme: str = "path", dt: float | None = None) -> dict:
+def simulate_pair(built: PairSetup, scheme: str = "path", dt: float | None = None) -> dict:
     """Run the DEM pair scene; returns e_DEM, outcome, time step (and why), scheme, steps."""
     dem = pair_dem_system(built, scheme, dt)
-    v0, h0, h_min = built["v0"], built["h0"], built["h_min"]
-    vdw = built["model"].hamaker > 0.0
+    v0, h0, h_min = built.v0, built.h0, built.h_min
+    vdw = built.model.hamaker > 0.0
     t_max = MAX_CROSSINGS * h0 / v0
     outcome, e_dem, touched = "timeout", float("nan"), False
-    v_fast = max(v0, math.sqrt(2.0 * built["model"].hamaker * built["geometry"].r_eff
-                                / (6.0 * max(built["h_min"], Z0)) / built["geometry"].m_eff))
+    v_fast = max(v0, math.sqrt(2.0 * built.model.hamaker * built.geometry.r_eff
+                                / (6.0 * max(built.h_min, Z0)) / built.geometry.m_eff))
     # a chunk of free flight after the exit must stay inside the box
     chunk = max(1, min(CHUNK_STEPS, int(0.1 * BOX_HEIGHT / (v_fast * dem.dt))))
     t0 = time.perf_counter()
@@ -145,20 +150,20 @@ def _gap(dem: DEMSystem) -> float:
     return float(np.linalg.norm(st.x[0] - st.x[1]) - st.radius[0] - st.radius[1])
 
 
-def vdw_work(built: dict, h: float) -> float:
+def vdw_work(built: PairSetup, h: float) -> float:
     """W(h) = int_h^h0 F_vdw dh [J]: the work to separate the pair from gap h to h0 against
     eq. (17) (force constant at its h_min value below h_min, as the DEM applies it:
     :mod:`cfddem.dem.near`; h_min >= z0)."""
-    geo, mdl, h0, h_min = built["geometry"], built["model"], built["h0"], built["h_min"]
+    geo, mdl, h0, h_min = built.geometry, built.model, built.h0, built.h_min
     a, z0 = mdl.hamaker, mdl.z0
     return vdw_energy(max(h, h_min), geo.r_eff, a, z0) - vdw_energy(h0, geo.r_eff, a, z0) \
         + vdw_force(h_min, geo.r_eff, a, z0) * max(h_min - h, 0.0)
 
 
-def mechanical_energy(dem: DEMSystem, built: dict, vn: float, gap: float) -> float:
+def mechanical_energy(dem: DEMSystem, built: PairSetup, vn: float, gap: float) -> float:
     """E = m_eff v_n^2 / 2 + Hertz energy of the overlap - W(gap) [J] (module docstring)."""
-    geo = built["geometry"]
-    delta = max(built["h_min"] - gap, 0.0)
+    geo = built.geometry
+    delta = max(built.h_min - gap, 0.0)
     y_eff = dem.model.pp[0, P_YEFF]
     u_el = 8.0 / 15.0 * y_eff * math.sqrt(geo.r_eff) * delta ** 2.5
     return 0.5 * geo.m_eff * vn * vn + u_el - vdw_work(built, gap)

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
 from ..config.keys import ConfigError, Key
@@ -106,11 +107,44 @@ SCHEMA = {
 }
 
 
-def build(config: dict) -> dict:
-    """Resolve presets and derived inputs of a validated configuration (SI).
+@dataclass(frozen=True)
+class PairSetup:
+    """The physical set-up of a validated pair configuration (SI), what the layers below the
+    scene take (the theory, :mod:`cfddem.dem.pair_run`) instead of the configuration dict.
 
-    Returns a dict with the material, fluid, geometry, v0, u_t, u_mf, h0, h_min, e_c, the
-    regime and the PairModel. Raises ConfigError naming the key for inconsistent inputs.
+    Attributes
+    ----------
+    material : cfddem.physics.materials.Material
+    fluid : cfddem.physics.materials.FluidPreset
+    geometry : cfddem.physics.pair_geometry.PairGeometry
+    v0 : float
+        Approach velocity [m/s].
+    u_t, u_mf : float
+        Terminal and (Wen & Yu) minimum fluidization velocity of particle 1 [m/s].
+    h0, h_min : float
+        Lubrication cut-off and roughness-set minimum gap [m].
+    e_c : float
+        Restitution of the solid contact [-].
+    regime : cfddem.physics.regime.Regime
+    model : cfddem.physics.pair_theory.PairModel
+    """
+
+    material: object
+    fluid: object
+    geometry: PairGeometry
+    v0: float
+    u_t: float
+    u_mf: float
+    h0: float
+    h_min: float
+    e_c: float
+    regime: object
+    model: PairModel
+
+
+def build(config: dict) -> PairSetup:
+    """Resolve presets and derived inputs of a validated configuration (SI) into a
+    :class:`PairSetup`. Raises ConfigError naming the key for inconsistent inputs.
     """
     p, f, c, mdl = config["particle"], config["fluid"], config["collision"], config["model"]
     mat = material(p["material"], rho_p=p["rho_p"], hamaker=p["hamaker"],
@@ -154,17 +188,17 @@ def build(config: dict) -> dict:
     if vdw and mat.hamaker <= 0.0:
         raise ConfigError("model.vdw = 'on': needs particle.hamaker > 0")
     model = PairModel(geo, gas.mu, gas.l0, law, mat.hamaker if vdw else 0.0)
-    return {"material": mat, "fluid": gas, "geometry": geo, "v0": v0, "u_t": u_t,
-            "u_mf": min_fluidization_wen_yu(2 * r1, mat.rho_p, gas.rho_f, gas.mu),
-            "h0": h0, "h_min": h_min, "e_c": c["e_c"], "regime": regime, "model": model}
+    return PairSetup(material=mat, fluid=gas, geometry=geo, v0=v0, u_t=u_t,
+                     u_mf=min_fluidization_wen_yu(2 * r1, mat.rho_p, gas.rho_f, gas.mu),
+                     h0=h0, h_min=h_min, e_c=c["e_c"], regime=regime, model=model)
 
 
 def evaluate(config: dict, path: bool = False) -> dict:
     """The pair summary (JSON-ready) for a validated configuration; with ``path`` also the
     v(h), F(h) stages under key ``path``."""
     b = build(config)
-    model, v0, h0, h_min, e_c = b["model"], b["v0"], b["h0"], b["h_min"], b["e_c"]
-    geo, regime = b["geometry"], b["regime"]
+    model, v0, h0, h_min, e_c = b.model, b.v0, b.h0, b.h_min, b.e_c
+    geo, regime = b.geometry, b.regime
     result, stages = pair_path(model, v0, h0, h_min, e_c, config["output"]["n_points"])
     crit = critical_numbers(model, h0, h_min, e_c)
     exact = {"st_c": crit["st_c"], "st_e": crit["st_e"], "v_c": crit["v_c"], "v_e": crit["v_e"]}
@@ -174,12 +208,12 @@ def evaluate(config: dict, path: bool = False) -> dict:
                  "note": "with van der Waals every approach ends in contact (St_c* = 0)"}
     paper = paper_closed_form(model, v0, h0, h_min, e_c)
     summary = {
-        "inputs": {"material": b["material"].name, "fluid": b["fluid"].name,
+        "inputs": {"material": b.material.name, "fluid": b.fluid.name,
                    "r1": geo.r1, "r2": geo.r2 if not geo.wall else "wall",
                    "rho_p": geo.rho1, "mu": model.mu, "l0": model.l0,
-                   "hamaker": b["material"].hamaker, "h0": h0, "h_min": h_min,
+                   "hamaker": b.material.hamaker, "h0": h0, "h_min": h_min,
                    "h_min_over_r_cut": h_min / geo.r_cut, "v0": v0, "e_c": e_c},
-        "u_t": b["u_t"], "u_mf_wen_yu": b["u_mf"], "r_eff": geo.r_eff, "m_eff": geo.m_eff,
+        "u_t": b.u_t, "u_mf_wen_yu": b.u_mf, "r_eff": geo.r_eff, "m_eff": geo.m_eff,
         "st": model.stokes_number(v0),
         "regime": {"case": regime.case, "paper_law": regime.law, "slip": regime.slip,
                    "vdw": regime.vdw, "h_collapse": regime.h_collapse,
@@ -215,12 +249,12 @@ def _finite_or_none(obj):
 def describe(config: dict) -> list[str]:
     """The active physics and why each part is on or off."""
     b = build(config)
-    m = b["model"]
-    lines = [f"pair: {b['material'].name}, d1 = {2 * b['geometry'].r1:.4g} m, "
-             + ("sphere-wall" if b["geometry"].wall else f"d2 = {2 * b['geometry'].r2:.4g} m")
-             + f", h0 = {b['h0']:.4g} m, h_min = {b['h_min']:.4g} m, v0 = {b['v0']:.4g} m/s "
-             f"(u_t = {b['u_t']:.4g} m/s, St = {m.stokes_number(b['v0']):.4g})"]
-    lines += b["regime"].reasons
+    m = b.model
+    lines = [f"pair: {b.material.name}, d1 = {2 * b.geometry.r1:.4g} m, "
+             + ("sphere-wall" if b.geometry.wall else f"d2 = {2 * b.geometry.r2:.4g} m")
+             + f", h0 = {b.h0:.4g} m, h_min = {b.h_min:.4g} m, v0 = {b.v0:.4g} m/s "
+             f"(u_t = {b.u_t:.4g} m/s, St = {m.stokes_number(b.v0):.4g})"]
+    lines += b.regime.reasons
     if config["model"]["law"] != "auto":
         lines.append(f"law overridden by model.law = {m.law!r}: {nc.LAW_EQUATIONS[m.law]}")
     if config["model"]["vdw"] != "auto":

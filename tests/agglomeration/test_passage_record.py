@@ -26,7 +26,7 @@ DEM_PAIR_TOL = 0.005  # tests/dem/test_pair_dem.py
 def _table(dem, built):
     st = dem.state
     return events_frame(dem.event_table(), st.in_id_order("radius"), st.in_id_order("mass"),
-                        built["model"].mu)
+                        built.model.mu)
 
 
 def _run_to_event(dem, chunk=20000, limit=400):
@@ -52,8 +52,8 @@ def test_isolated_pair_through_the_record_matches_the_theory(case):
     assert row["st"] == pytest.approx(st_launch, rel=1e-9)
     assert abs(row["e"] - scene.evaluate(cfg)["exact"]["e"]) <= DEM_PAIR_TOL
     assert row["third"] == 0 and row["impact_cos"] == pytest.approx(1.0, abs=1e-12)
-    assert row["h_low"] < built["h_min"]
-    assert (row["wall"] >= 0) == built["geometry"].wall
+    assert row["h_low"] < built.h_min
+    assert (row["wall"] >= 0) == built.geometry.wall
 
 
 def test_pair_below_the_escape_stokes_number_is_recorded_captured():
@@ -63,11 +63,11 @@ def test_pair_below_the_escape_stokes_number_is_recorded_captured():
     exact = scene.evaluate(cfg)["exact"]
     assert exact["e"] == 0.0 and exact["contact"]
     built = scene.build(cfg)
-    dem = pair_dem_system(built, capture_time=5.0 * built["h0"] / built["v0"])
+    dem = pair_dem_system(built, capture_time=5.0 * built.h0 / built.v0)
     _run_to_event(dem)
     row = _table(dem, built).iloc[0]
     assert row["outcome"] == "captured" and row["touched"] and row["e"] == 0.0
-    assert row["t_out"] - row["t_in"] == pytest.approx(5.0 * built["h0"] / built["v0"],
+    assert row["t_out"] - row["t_in"] == pytest.approx(5.0 * built.h0 / built.v0,
                                                        abs=2 * dem.dt)
 
 

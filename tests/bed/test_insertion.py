@@ -16,7 +16,8 @@ def test_every_gap_exceeds_h_min(fill, planar):
     cfg = resolve({"case": {"scene": "bed"}, "bed": {"insert_fill": fill}}, SCHEMA)
     d, gap = 60e-6, 3e-6  # FCC 60 um, h_min = 0.1 R
     width, depth, height = 3e-3, (d if planar else 1.8e-4), 2e-2
-    x = insertion_lattice(cfg, 2000, width, depth, height, d, planar, gap)
+    x = insertion_lattice(2000, width, depth, height, d, planar, gap,
+                          fill=cfg["bed"]["insert_fill"], seed=cfg["particles"]["seed"])
     assert np.min(pdist(x)) - d > gap
     walls = [x[:, 0], width - x[:, 0], x[:, 2]]
     if not planar:

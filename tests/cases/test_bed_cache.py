@@ -14,6 +14,7 @@ from cfddem.bed.scene import _dem_factory
 from cfddem.config import ConfigError
 from cfddem.config.keys import apply_overrides, resolve
 from cfddem.config.loader import read_case_toml
+from cfddem.config.typed import typed
 from cfddem.bed.schema import SCHEMA
 
 CASE = Path(__file__).parents[2] / "cases" / "bed_2d"
@@ -26,7 +27,8 @@ def _cfg(overrides=()):
 
 def _bed(case_dir, cfg, logs):
     ph = build.check(cfg)
-    return initial_bed(case_dir, cfg, ph.n, ph.rho_p, _dem_factory(cfg, ph), log=logs.append)
+    return initial_bed(case_dir, typed(cfg, SCHEMA), ph.n, ph.rho_p, _dem_factory(cfg, ph),
+                       log=logs.append, depth=build.depth(cfg))
 
 
 def _digest(p):
@@ -40,7 +42,7 @@ def test_resettled_bed_goes_to_the_cache_not_the_case(tmp_path, monkeypatch):
     cfg = _cfg(["particles.count=20", "bed.settle_time=0.002"])
     logs = []
     st = _bed(CASE, cfg, logs)
-    cached = bed_cache_path(bed_hash(cfg))
+    cached = bed_cache_path(bed_hash(typed(cfg, SCHEMA)))
     assert cached.is_file() and str(cached).startswith(str(tmp_path / "cache"))
     assert _digest(shipped) == before
     assert [p.name for p in (tmp_path / "cache" / "beds").iterdir()] == [cached.name]
@@ -56,7 +58,8 @@ def test_shipped_bed_is_read_when_its_hash_matches(tmp_path, monkeypatch):
     shutil.copytree(CASE, case, ignore=shutil.ignore_patterns("output"))
     f = case / "initial_bed.npz"
     d = dict(np.load(f))
-    d["hash"] = np.array(bed_hash(_cfg()))  # the shipped file may predate a schema change
+    # the shipped file may predate a schema change
+    d["hash"] = np.array(bed_hash(typed(_cfg(), SCHEMA)))
     np.savez(f, **d)
     before = _digest(f)
     logs = []
@@ -80,7 +83,7 @@ def test_damaged_shipped_bed_is_one_config_error(tmp_path, monkeypatch, damage):
         np.savez(f, **d)
     d = dict(np.load(f)) if damage == "nan" else None
     if d is not None:
-        d["hash"] = np.array(bed_hash(_cfg()))
+        d["hash"] = np.array(bed_hash(typed(_cfg(), SCHEMA)))
         np.savez(f, **d)
     with pytest.raises(ConfigError, match="bed.file"):
         _bed(case, _cfg(), [])

@@ -24,7 +24,7 @@ CASES = {
 
 def config_for(table, st):
     base = {"case": {"scene": "pair"}, **{k: dict(v) for k, v in table.items()}}
-    model = scene.build(resolve(base, scene.SCHEMA))["model"]
+    model = scene.build(resolve(base, scene.SCHEMA)).model
     base.setdefault("collision", {})["v0"] = st * model.stokes_scale / model.m_eff
     return resolve(base, scene.SCHEMA)
 
@@ -55,15 +55,16 @@ def test_verlet_energy_error_of_a_vdw_collision_is_inside_the_capture_margin():
     the exit speed equals v0. The DEM's energy error over the collision, at the automatic
     dt, must be well inside the capture margin CAPTURE_ENERGY x W(h_min) (cfddem.dem.pair_run)."""
     built = scene.build(config_for(CASES["case3_gb_vdw"], 30.0))
-    m = built["model"]
-    built["model"] = PairModel(built["geometry"], m.mu, m.l0, "none", m.hamaker)
+    m = built.model
+    built = dataclasses.replace(built, model=PairModel(built.geometry, m.mu, m.l0, "none",
+                                                       m.hamaker))
     dem = pair_dem_system(built)
     while not dem.event_table().shape[0]:
         dem.advance(20000)
     v_out = dem.event_table()[0, E_V_OUT]
-    m_eff, v0 = built["geometry"].m_eff, built["v0"]
+    m_eff, v0 = built.geometry.m_eff, built.v0
     d_energy = 0.5 * m_eff * (v_out ** 2 - v0 ** 2)
-    scale = vdw_work(built, built["h_min"]) + 0.5 * m_eff * v0 ** 2
+    scale = vdw_work(built, built.h_min) + 0.5 * m_eff * v0 ** 2
     assert abs(d_energy) <= 0.1 * CAPTURE_ENERGY * scale
 
 
@@ -74,7 +75,7 @@ def soft_beads_in_water(st):
              "collision": {"hmin": 1e-9}, "model": {"law": "paraboloid_r", "vdw": "off"}}
     cfg = config_for(table, st)
     built = scene.build(cfg)
-    built["material"] = dataclasses.replace(built["material"], young=1e7)
+    built = dataclasses.replace(built, material=dataclasses.replace(built.material, young=1e7))
     return cfg, built
 
 
@@ -83,8 +84,8 @@ def test_explicit_scheme_fails_where_path_scheme_holds():
     e_exact = scene.evaluate(cfg)["exact"]["e"]
     path = simulate_pair(built, "path")
     assert abs(path["e_dem"] - e_exact) <= 0.005
-    g = 6 * 3.141592653589793 * 1e-3 * built["geometry"].r_eff ** 2 / 1e-9
-    assert g * path["dt"] / built["geometry"].m_eff > 2.0  # the stiff regime
+    g = 6 * 3.141592653589793 * 1e-3 * built.geometry.r_eff ** 2 / 1e-9
+    assert g * path["dt"] / built.geometry.m_eff > 2.0  # the stiff regime
     try:
         explicit = simulate_pair(built, "explicit", dt=path["dt"])
     except DEMFailure:

@@ -50,12 +50,13 @@ def scenes():
 
 def built_for(table, st, young):
     base = {"case": {"scene": "pair"}, **{k: dict(v) for k, v in table.items()}}
-    model = scene.build(resolve(base, scene.SCHEMA))["model"]
+    model = scene.build(resolve(base, scene.SCHEMA)).model
     base.setdefault("collision", {})["v0"] = st * model.stokes_scale / model.m_eff
     cfg = resolve(base, scene.SCHEMA)
     built = scene.build(cfg)
     if young is not None:
-        built["material"] = dataclasses.replace(built["material"], young=young)
+        built = dataclasses.replace(built, material=dataclasses.replace(built.material,
+                                                                        young=young))
     return cfg, built
 
 
@@ -73,8 +74,8 @@ def main(argv=None) -> int:
         cfg, built = built_for(table, st, young)
         e_exact = scene.evaluate(cfg)["exact"]["e"]
         dt0 = pair_dem_system(built, "path").dt_auto
-        geo, mdl = built["geometry"], built["model"]
-        g_min = mdl.resistance_at(built["h_min"])
+        geo, mdl = built.geometry, built.model
+        g_min = mdl.resistance_at(built.h_min)
         for factor in args.dt_factors:
             dt = factor * dt0
             for scheme in SCHEMES:
