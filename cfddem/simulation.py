@@ -126,7 +126,7 @@ class Simulation:
             row_of[pid_before] = np.arange(pid_before.size)
             perm = row_of[pid_after]
             self.fluid_force = total[perm]
-            c.ug_p, c.vg_p = c.ug_p[perm], c.vg_p[perm]
+            c.reorder_particles(perm)
         self.step += 1
         self.t = self.step * self.dt
         tm = self.timers
@@ -169,7 +169,8 @@ class Simulation:
             bar.close()
             self._write(final=True)
             raise SimulationStopped(f"unstable at t = {self.t:.6g} s (CFD step {self.step}): "
-                                    f"{exc}") from exc
+                                    f"{exc}", key=exc.key,
+                                    where=f"t = {self.t:.6g} s, CFD step {self.step}") from exc
         except Interrupted:
             bar.close()
             # checkpoint first, so that it records the writers as on schedule; the final

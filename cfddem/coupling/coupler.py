@@ -36,7 +36,7 @@ import warnings
 import numpy as np
 
 from ..errors import NumericalFailure
-from ..physics.drag import DRAG_LAWS
+from ..physics.submodels import DRAG_LAWS
 from ..statedict import generic_state, load_generic_state
 from .forces import drag_coefficients, fluid_forces
 from .kernel import CELL, XFACE, YFACE, gather, locate, sphere_subpoints, spread, spread2
@@ -44,7 +44,7 @@ from .kernel import CELL, XFACE, YFACE, gather, locate, sphere_subpoints, spread
 VOID_FRACTION_METHODS = ("centroid", "divided")
 
 
-class NonFiniteDrag(NumericalFailure, FloatingPointError):
+class NonFiniteDrag(NumericalFailure):
     """beta_p is not finite at some particle (an unstable gas step)."""
 
 
@@ -58,7 +58,7 @@ class Coupler:
     rho_f, mu : float
         Gas density [kg/m3] and viscosity [Pa s].
     drag_law : str
-        A key of ``cfddem.physics.drag.DRAG_LAWS``.
+        A name of the registry ``cfddem.physics.submodels.DRAG_LAWS``.
     method : str
         ``"centroid"`` (the whole particle in the cell of its centre) or ``"divided"``
         (``n_shells * n_directions`` equal-volume sub-points, see ``kernel``).
@@ -78,7 +78,8 @@ class Coupler:
                  kernel_width=0.0, n_shells=2, n_directions=8, eps_min=0.3, implicit=True,
                  axes=(0, 1, 2), periodic_x=False):
         if drag_law not in DRAG_LAWS:
-            raise ValueError(f"drag_law {drag_law!r}: unknown; allowed: {sorted(DRAG_LAWS)}")
+            raise ValueError(f"drag_law {drag_law!r}: unknown; allowed: "
+                             + ", ".join(DRAG_LAWS))
         if method not in VOID_FRACTION_METHODS:
             raise ValueError(f"method {method!r}: unknown; allowed: {VOID_FRACTION_METHODS}")
         self.grid = grid
@@ -180,8 +181,9 @@ class Coupler:
         if not np.all(np.isfinite(beta_p)):
             bad = int(np.argmax(~np.isfinite(beta_p)))
             raise NonFiniteDrag(f"drag coefficient not finite at particle row {bad} "
-                                     f"(eps {self.eps_p[bad]:.3g}): the run is unstable; "
-                                     "reduce the CFD time step (run.dt_cfd)")
+                                f"(eps {self.eps_p[bad]:.3g}): the run is unstable; "
+                                "reduce the CFD time step (run.dt_cfd)", key="run.dt_cfd",
+                                where=f"particle row {bad}")
         self.beta_p = beta_p
         vx, vy = vel[:, self.ax], vel[:, self.ay]
         if self.implicit:
@@ -212,6 +214,23 @@ class Coupler:
         fluid_forces(self.beta_p, ug, vg, self.gather(XFACE, dpdx), self.gather(YFACE, dpdy),
                      self.vel, self.ax, self.ay, self.az, self.radius, drag, total)
         return total, drag
+
+    def gas_velocity_at_particles(self, n: int) -> tuple[np.ndarray, np.ndarray] | None:
+        """``(u_g, v_g)`` [m/s], each (n,): the in-plane gas velocity (grid x, y) the particles
+        felt in the last :meth:`particle_forces`, in the DEM's current row order; None before
+        the first call or if it was for another number of particles."""
+        ug = getattr(self, "ug_p", None)
+        if ug is None or ug.shape[0] != n:
+            return None
+        return ug, self.vg_p
+
+    def reorder_particles(self, perm: np.ndarray) -> None:
+        """The DEM re-sorted its rows (new row k holds old row ``perm[k]``): carry the
+        per-particle records read between steps (the gas velocity at the particles) along.
+        The other per-particle arrays are recomputed by the next :meth:`locate` /
+        :meth:`exchange` before they are used."""
+        if getattr(self, "ug_p", None) is not None:
+            self.ug_p, self.vg_p = self.ug_p[perm], self.vg_p[perm]
 
     # ------------------------------------------------------------------ checkpoint
     def state_dict(self) -> dict:
