@@ -27,11 +27,15 @@ from .build import depth as cell_depth
 # keys whose values shape the settled bed (the gas grid does not: settling has no gas)
 BED_KEYS = ("domain", "particles", "bed", "contact", "near_contact")
 GAS_ONLY = {"domain": ("nx", "ny")}
+# the bed.method = 'file' keys do not shape a settled bed (kept out: shipped hashes stay valid)
+FILE_ONLY = ("positions_file", "positions_format", "positions_axes", "positions_origin",
+             "positions_max_overlap")
 
 
 def bed_hash(cfg: dict) -> str:
     """Hash of every configuration value the settled bed depends on."""
-    sub = {k: {kk: v for kk, v in cfg[k].items() if kk not in GAS_ONLY.get(k, ())}
+    skip = {**GAS_ONLY, "bed": FILE_ONLY}
+    sub = {k: {kk: v for kk, v in cfg[k].items() if kk not in skip.get(k, ())}
            for k in BED_KEYS}
     return hashlib.sha256(json.dumps(sub, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
@@ -90,6 +94,104 @@ def insertion_lattice(cfg: dict, n: int, width: float, depth: float, height: flo
                             (layer + 0.5) * a + rng.uniform(-jz, jz, n)])
 
 
+AXES = ("x", "y", "z")
+
+
+def file_positions(case_dir, cfg: dict, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """``(x, radius)`` of ``bed.positions_file`` in the DEM frame (x across, y through the
+    depth, z up) [m], checked before any work starts; a bad file is a ConfigError naming the
+    key.
+
+    Mapping: the file's point p (its own frame, metres) becomes, in cfddem's output frame
+    (width, up, depth), ``q[k] = p[a_k] - origin[a_k]`` with ``a = bed.positions_axes`` and
+    ``origin = bed.positions_origin`` (file coordinates of cfddem's corner: width 0, floor,
+    front wall); the DEM frame is then (q0, q2, q1). In 2d mode the depth coordinate is not
+    used (the particles sit in the mid-plane). A permutation only: no reflection, no scaling.
+
+    Checks: the file exists and parses (:mod:`cfddem.io.positions`); it holds ``n`` particles
+    (``particles.count`` / ``bed_mass``); radii, if given, are positive and inside the size
+    range the DEM step and the cell checks were made for (``particles.diameter`` +- 2
+    ``diameter_sd``); every centre lies inside the domain, and no particle overlaps a wall or
+    another particle by more than ``bed.positions_max_overlap`` x the smaller radius."""
+    from scipy.spatial import cKDTree
+
+    from ..io.positions import PositionsFormatError, read_positions
+
+    b, dom, p = cfg["bed"], cfg["domain"], cfg["particles"]
+    name = b["positions_file"]
+    if not name:
+        raise ConfigError("bed.positions_file: required with bed.method = 'file'; allowed: a "
+                          "file name relative to the case directory (OpenFOAM list, .csv or "
+                          ".npz)")
+    axes, origin = b["positions_axes"], b["positions_origin"]
+    if sorted(str(a) for a in axes) != list(AXES) or not all(isinstance(a, str) for a in axes):
+        raise ConfigError(f"bed.positions_axes = {axes!r}: allowed: a permutation of 'x', 'y', "
+                          "'z' (the file axes of cfddem's width, up and depth)")
+    if len(origin) != 3 or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                                   and math.isfinite(v) for v in origin):
+        raise ConfigError(f"bed.positions_origin = {origin!r}: allowed: three finite numbers "
+                          "[x, y, z] in metres (file coordinates of cfddem's domain corner)")
+    path = Path(case_dir) / name
+    key = f"bed.positions_file = {name!r}"
+    try:
+        raw, radius = read_positions(path, b["positions_format"])
+    except FileNotFoundError:
+        raise ConfigError(f"{key}: no such file {str(path)!r}; allowed: a file relative to the "
+                          "case directory") from None
+    except PositionsFormatError as exc:
+        raise ConfigError(f"{key}: {exc} (bed.positions_format = "
+                          f"{b['positions_format']!r})") from None
+    except OSError as exc:
+        raise ConfigError(f"{key}: cannot be read ({exc.strerror or exc})") from None
+    if len(raw) != n:
+        raise ConfigError(f"{key} holds {len(raw)} particles but particles.count / bed_mass "
+                          f"gives {n}; allowed: particles.count = {len(raw)}")
+    d, sd = p["diameter"], p["diameter_sd"]
+    if radius is None:
+        radius = 0.5 * diameters(cfg, n)
+    else:
+        lo, hi = 0.5 * (d - 2.0 * sd), 0.5 * (d + 2.0 * sd)
+        tol = 1e-9 * hi
+        if np.any(radius <= 0.0) or radius.min() < lo - tol or radius.max() > hi + tol:
+            raise ConfigError(f"{key}: radii {radius.min():.4g} to {radius.max():.4g} m; allowed: "
+                              f"positive and within particles.diameter +- 2 diameter_sd "
+                              f"({lo:.4g} to {hi:.4g} m), for which the DEM step and cells "
+                              "were checked")
+    idx = [AXES.index(a) for a in axes]
+    q = raw[:, idx] - np.asarray(origin, dtype=np.float64)[idx]
+    depth = cell_depth(cfg)
+    if dom["mode"] == "2d":
+        q[:, 2] = 0.5 * depth
+    x = np.ascontiguousarray(q[:, [0, 2, 1]])
+    span = np.array([dom["width"], depth, dom["height"]])
+    names = ("width (domain.width)", "depth (domain.depth)", "up (domain.height)")
+    for k in (0, 2) if dom["mode"] == "2d" else (0, 1, 2):
+        lo_k, hi_k = float(x[:, k].min()), float(x[:, k].max())
+        if lo_k < 0.0 or hi_k > span[k]:
+            raise ConfigError(f"{key}: particle centres span {lo_k:.4g} to {hi_k:.4g} m along "
+                              f"{names[k]} after bed.positions_axes = {axes!r} and "
+                              f"bed.positions_origin = {origin!r}; allowed: 0 to {span[k]:.4g} m")
+        gap = np.minimum(x[:, k], span[k] - x[:, k])
+        ov = (radius - gap) / radius
+        i = int(np.argmax(ov))
+        if ov[i] > b["positions_max_overlap"]:
+            raise ConfigError(f"{key}: particle {i} overlaps the {names[k].split()[0]} wall by "
+                              f"{ov[i]:.3g} of its radius; allowed: bed.positions_max_overlap = "
+                              f"{b['positions_max_overlap']:g}")
+    tree = cKDTree(x)
+    pairs = tree.query_pairs(2.0 * float(radius.max()), output_type="ndarray")
+    if len(pairs):
+        i, j = pairs[:, 0], pairs[:, 1]
+        dist = np.linalg.norm(x[i] - x[j], axis=1)
+        ov = (radius[i] + radius[j] - dist) / np.minimum(radius[i], radius[j])
+        k = int(np.argmax(ov))
+        if ov[k] > b["positions_max_overlap"]:
+            raise ConfigError(f"{key}: particles {i[k]} and {j[k]} overlap by {ov[k]:.3g} of the "
+                              f"smaller radius; allowed: bed.positions_max_overlap = "
+                              f"{b['positions_max_overlap']:g}")
+    return x, np.ascontiguousarray(radius)
+
+
 def settle(make_dem, cfg: dict, state: ParticleState, settle_time: float) -> DEMSystem:
     """Run the DEM (gravity only) for ``settle_time`` and zero the velocities."""
     dem = make_dem(state, settling=True)
@@ -107,6 +209,11 @@ def initial_bed(case_dir: Path, cfg: dict, n: int, rho_p: float, make_dem,
     settling=True)`` builds the DEMSystem for settling."""
     dom = cfg["domain"]
     planar = dom["mode"] == "2d"
+    if cfg["bed"]["method"] == "file":
+        x, radius = file_positions(case_dir, cfg, n)
+        log(f"initial bed: {n} particle(s) at rest from {cfg['bed']['positions_file']} "
+            "(bed.method = 'file')")
+        return ParticleState.spheres(x, radius, rho_p)
     dia = diameters(cfg, n)
     if cfg["bed"]["method"] == "place":
         pos = insertion_lattice(cfg, n, dom["width"], cell_depth(cfg), dom["height"],

@@ -74,10 +74,11 @@ def memory_estimate(cfg: dict, n: int, reach: float) -> tuple[float, float]:
     return total, grid_cells
 
 
-def preflight(cfg: dict, ph) -> list[str]:
-    """Run the checks of the module docstring; returns lines for ``describe``."""
+def preflight(cfg: dict, ph, case_dir=None) -> list[str]:
+    """Run the checks of the module docstring; returns lines for ``describe``. ``case_dir``:
+    where ``bed.positions_file`` lies (bed.method = 'file'; None: that file is not checked)."""
     from .build import depth
-    from .initial import insertion_lattice
+    from .initial import file_positions, insertion_lattice
     from .scene import _contact_model
 
     dom, p, k, c = cfg["domain"], cfg["particles"], cfg["contact"], cfg["coupling"]
@@ -132,7 +133,15 @@ def preflight(cfg: dict, ph) -> list[str]:
                           f"volume / domain.width x domain.height x depth), above the packing "
                           f"limit {limit:g}; lower particles.count / particles.bed_mass or "
                           "raise domain.height")
-    if cfg["bed"]["method"] == "settle" or cfg["bed"]["place_height"] is None:
+    if cfg["bed"]["method"] == "file":
+        if case_dir is None:
+            lines.append("bed: bed.positions_file not checked here (no case directory)")
+        else:
+            x, _ = file_positions(case_dir, cfg, n)
+            lines.append(f"bed: {n} particles from bed.positions_file, top centre at "
+                         f"{x[:, 2].max():.4g} m (checked: inside the domain, overlaps <= "
+                         f"{cfg['bed']['positions_max_overlap']:g} R)")
+    elif cfg["bed"]["method"] == "settle" or cfg["bed"]["place_height"] is None:
         insertion_lattice(cfg, n, dom["width"], thick, dom["height"], d_max,
                           dom["mode"] == "2d")
     ph_top = cfg["bed"]["place_height"]

@@ -43,11 +43,12 @@ MONITOR_COLUMNS = ["time", "inlet_velocity", "dp_bed", "bed_height", "kinetic_en
                    "eps_min", "clipped_cells"]
 
 
-def describe(config: dict) -> list[str]:
-    """The active physics of a resolved configuration, each line saying why it is on or off."""
+def describe(config: dict, case_dir=None) -> list[str]:
+    """The active physics of a resolved configuration, each line saying why it is on or off
+    (``case_dir``: where bed.positions_file is checked; None skips that file)."""
     ph = build.check(config)
     c = config["coupling"]
-    lines = list(ph.reasons) + preflight(config, ph)
+    lines = list(ph.reasons) + preflight(config, ph, case_dir)
     lines.append(build.describe_inlet(config, ph))
     if build.recording(config, ph):
         gap = build.bond_gap(config, ph)
@@ -168,7 +169,7 @@ def run(case_dir, config: dict, out_dir, restart: str | None = None) -> dict:
     def log(msg):
         print(msg, file=sys.stderr)
 
-    for line in describe(cfg):
+    for line in describe(cfg, case_dir):
         log("  " + line)
     make_dem = _dem_factory(cfg, ph)
     t0 = time.perf_counter()

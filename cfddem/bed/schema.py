@@ -72,8 +72,9 @@ SCHEMA = {
     "bed": {
         "method": Key("settle", "", "settle: insert on a loose lattice and settle under gravity "
                       "(DEM, no gas); place: the lattice itself, at rest, its top layer at "
-                      "bed.place_height (e.g. one sphere to drop)", type=str,
-                      choices=("settle", "place")),
+                      "bed.place_height (e.g. one sphere to drop); file: the positions (and "
+                      "radii) of bed.positions_file, at rest", type=str,
+                      choices=("settle", "place", "file")),
         "place_height": Key(None, "m", "centre height of the top lattice layer for "
                             "method = 'place' (default: the lattice from the floor)", lo=0.0,
                             lo_open=True, nullable=True),
@@ -86,6 +87,25 @@ SCHEMA = {
                      "settled one to the user cache ($CFDDEM_CACHE_DIR)", type=bool),
         "file": Key("initial_bed.npz", "", "shipped settled-bed file, relative to the case "
                     "directory (read if its hash matches, never written)", type=str),
+        "positions_file": Key("", "", "initial positions for method = 'file', relative to the "
+                              "case directory: an OpenFOAM vector list (kinematicCloudPositions, "
+                              "may be gzipped), a CSV with a header x, y, z [, r or d] or an npz "
+                              "(positions, radii); in metres; without radii the diameters are "
+                              "particles.diameter / diameter_sd", type=str),
+        "positions_format": Key("auto", "", "format of bed.positions_file (auto: .npz, .csv or "
+                                ".csv.gz by name, else openfoam)", type=str,
+                                choices=("auto", "openfoam", "csv", "npz")),
+        "positions_axes": Key(["x", "y", "z"], "", "the file axes that become cfddem's width "
+                              "(grid x), up (grid y, against gravity) and depth, in that order: "
+                              "a permutation of 'x', 'y', 'z' (an OpenFOAM column with z up and "
+                              "x through the depth: ['y', 'z', 'x'])", type=list),
+        "positions_origin": Key([0.0, 0.0, 0.0], "m", "file coordinates (x, y, z) of cfddem's "
+                                "domain corner (width 0, floor, front wall), subtracted before "
+                                "the axes are mapped", type=list),
+        "positions_max_overlap": Key(0.01, "-", "largest overlap / smaller radius allowed in "
+                                     "bed.positions_file between two particles or a particle "
+                                     "and a wall (a starting overlap releases its elastic "
+                                     "energy in the first steps)", lo=0.0, hi=0.5),
     },
     "contact": {
         "normal": Key("hertz", "", "normal contact law", type=str, choices=tuple(NORMAL_IDS)),

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import inspect
+
 from ..scenes import load_case
 
 
@@ -12,8 +14,11 @@ def add_arguments(p):
 
 
 def main(args) -> int:
-    _, name, scene, config = load_case(args.case, args.overrides)
+    case_dir, name, scene, config = load_case(args.case, args.overrides)
+    # the bed scene checks the files a case names (bed.positions_file) in its directory
+    takes_dir = "case_dir" in inspect.signature(scene.describe).parameters
+    lines = scene.describe(config, case_dir) if takes_dir else scene.describe(config)
     print(f"{args.case}: valid ({name} scene)")
-    for line in scene.describe(config):
+    for line in lines:
         print("  " + line)
     return 0
