@@ -1,0 +1,484 @@
+"""cfddem against OpenFOAM's DPMFoam on the Goldschmidt column (tutorial
+lagrangian/DPMFoam/Goldschmidt, OpenFOAM v1912 from Debian's openfoam / openfoam-examples).
+
+``python validation/coupled/dpmfoam_goldschmidt.py`` runs ``cases/goldschmidt`` twice over the
+simulated time of the DPMFoam run (0.3 s): at cfddem's default DEM step and at DPMFoam's (its
+mean move-collide sub-step, ``DPM_DT_DEM``), each on ``--threads`` numba threads (default 1),
+reads DPMFoam's results and prints both codes' figures side by side as JSON
+(``dpmfoam_goldschmidt.json``), with ``dpmfoam_goldschmidt.png`` (pressure drop and bed height
+against time) and ``dpmfoam_goldschmidt_snapshot.png`` (final particles coloured by speed).
+
+Where DPMFoam's results come from: ``--run-dpmfoam`` runs the tutorial (needs OpenFOAM; about
+1.5 CPU hours for 0.3 s) unchanged except ``endTime``, ``writeInterval`` = end time, ASCII
+output and a bottom-patch area average of p written every step (the set-up of
+``../shared/bench/run_dpmfoam_goldschmidt.sh``), and keeps its case folder;
+``--dpmfoam-dir DIR`` reads such a kept folder (log.DPMFoam,
+postProcessing/pBottom/*/surfaceFieldValue.dat, the final time's lagrangian positions and
+U); without either, the copy committed in ``dpmfoam_goldschmidt_data/`` (extracted from the
+kept folder by ``--dpmfoam-dir``: the pressure series, the log figures and the final
+particles) is used, so the figures can be rebuilt without OpenFOAM. ``--cfddem-dir`` /
+``--cfddem-dpm-dir`` read earlier cfddem output folders instead of running (their
+``cpu.json`` holds the CPU time measured when they ran).
+
+Figures of each code:
+
+- simulated seconds per CPU hour on one core: end time / process CPU time (DPMFoam: its
+  ``ExecutionTime``, CPU seconds of the solver; cfddem: user + sys CPU of the ``cfddem run``
+  process on one numba thread, numba cache loading included, compilation included only if
+  the cache was cold: ``cpu.json`` says which);
+- DEM steps: DPMFoam the sum of its move-collide sub-cycles, cfddem CFD steps x sub-steps;
+- the pressure drop against time and its mean over the window below. Both are the
+  frictional drop: DPMFoam's bottom-patch mean of rho p (p = 0 at the top) minus the gas
+  head rho_g g H (DPMFoam's gas carries its full weight: the gravity flux of its pressure
+  equation), cfddem's ``dp_bed`` monitor (inlet-face pressure minus the gas head);
+- the bed height: the height below which 99 % of the particle tops lie (cfddem's monitor;
+  for DPMFoam from its final positions, the only particle output of the run);
+- a snapshot of each at the end, particles coloured by speed.
+
+Averaging window, fixed before running from the inputs alone: from ``t_fall`` to the end,
+``t_fall = sqrt(2 (z_top - H_0) / g)``, the free-fall time from the top of the initial
+lattice z_top (highest particle top of the positions file) to the packed bed height
+``H_0 = N V_p / (W D (1 - EPS_PACKED))``. Free fall is the fastest the loose lattice (solid
+fraction 0.30) can collapse onto the distributor (the gas only slows it), so before t_fall
+every code is still in the start-up collapse. For the tutorial: z_top = 0.297 m, H_0 = 0.150 m,
+t_fall = 0.173 s: the window is 0.173-0.3 s. It is short (about one bubble period of this
+bed) because the DPMFoam run is 0.3 s; the spread of the signal over it is reported.
+
+Targets (reported, not tuned): cfddem >= 30x DPMFoam's simulated seconds per CPU hour at its
+default DEM step, and the ratio at DPMFoam's DEM step; mean pressure drop within 5 % of the
+bed weight per area (2,230 Pa for the tutorial's 24,750 spheres).
+"""
+
+from __future__ import annotations
+
+import argparse
+import gzip
+import json
+import math
+import os
+import re
+import resource
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+HERE = Path(__file__).parent
+ROOT = HERE.parents[1]
+CASE = ROOT / "cases" / "goldschmidt"
+DATA = HERE / "dpmfoam_goldschmidt_data"
+TUTORIAL = Path("/usr/share/doc/openfoam-examples/examples/lagrangian/DPMFoam/Goldschmidt")
+G = 9.81
+EPS_PACKED = 0.4  # packed-bed voidage of the window rule (build.EPS_MF_NOMINAL)
+SPEED_TARGET = 30.0
+DP_TOLERANCE = 0.05
+STARTUP_WINDOW = 0.035  # s: the first CFD steps, compared with lattice_startup
+# DPMFoam's DEM step: dt 2e-5 s over its mean move-collide sub-cycles (3.40 over the first
+# 1,082 steps of the 0.3 s run, read before the cfddem runs); 34 cfddem sub-steps of 2e-4 s.
+DPM_DT_DEM = 5.8824e-6
+# cfddem refuses a DEM step above 2.5 x its automatic one (>= 20 steps per Hertz contact at
+# contact.impact_velocity); DPMFoam takes 12 at its fastest particle. To be allowed DPMFoam's
+# step the run declares a slower design impact (0.4 m/s: automatic step 2.41e-6 s); that key
+# only sets the automatic step, no force.
+DPM_OVERRIDES = [f"contact.dt_dem={DPM_DT_DEM}", "contact.impact_velocity=0.4"]
+# DPMFoam frame (x depth, y across, z up; centred on x = y = 0) -> cfddem's (width, up, depth)
+DPM_AXES, DPM_ORIGIN = (1, 2, 0), np.array([-0.0075, -0.075, 0.0])
+
+
+# ----------------------------------------------------------------------------- inputs
+def load_config():
+    from cfddem.scenes import load_case
+
+    case_dir, _, _, cfg = load_case(CASE, [])
+    return case_dir, cfg
+
+
+def averaging_window(case_dir, cfg) -> dict:
+    """The window of the module docstring, from the case inputs alone."""
+    from cfddem.bed.initial import file_positions
+
+    p, dom = cfg["particles"], cfg["domain"]
+    n = p["count"]
+    x, r = file_positions(case_dir, cfg, n)
+    z_top = float(np.max(x[:, 2] + r))
+    v_solid = float(np.sum(4.0 / 3.0 * math.pi * r ** 3))
+    h0 = v_solid / (dom["width"] * dom["depth"] * (1.0 - EPS_PACKED))
+    t_fall = math.sqrt(2.0 * (z_top - h0) / G)
+    return {"t0": t_fall, "t1": cfg["run"]["end_time"], "z_top_m": z_top, "h0_m": h0,
+            "rule": "t_fall = sqrt(2 (z_top - H_0) / g) to the end; H_0 = N V_p / (W D (1 - "
+                    f"{EPS_PACKED}))"}
+
+
+def ergun_gradient(eps, u, d, rho, mu):
+    """Ergun (1952) frictional pressure gradient [Pa/m] at superficial velocity u."""
+    return (150.0 * (1.0 - eps) ** 2 * mu * u / (eps ** 3 * d * d)
+            + 1.75 * (1.0 - eps) * rho * u * u / (eps ** 3 * d))
+
+
+def lattice_startup(case_dir, cfg, t_end=STARTUP_WINDOW) -> dict:
+    """What the first steps should give, independently of both codes: the Ergun pressure drop
+    of the initial lattice at the inlet velocity, (a) uniform at the lattice's mean voidage, and
+    (b) as DPMFoam's centroid void fraction sees it: each particle's volume in its 7.5 x 5 x 5
+    mm cell (2 x 30 x 90; the lattice puts 2 to 12 centres in a cell), the gas split over the
+    60 vertical cell columns so that every column has the same Ergun drop (parallel channels,
+    no cross-flow: a lower bound of the drop through a non-uniform bed)."""
+    from scipy.optimize import brentq
+
+    from cfddem.bed.initial import file_positions
+
+    p, dom, gas = cfg["particles"], cfg["domain"], cfg["gas"]
+    d, rho, mu, u = p["diameter"], gas["rho"], gas["mu"], cfg["inlet"]["velocity"]
+    x, r = file_positions(case_dir, cfg, p["count"])  # DEM frame (width, depth, up)
+    top = float(np.max(x[:, 2] + r))
+    v_p = math.pi / 6.0 * d ** 3
+    eps0 = 1.0 - len(x) * v_p / (dom["width"] * dom["depth"] * top)
+    uniform = ergun_gradient(eps0, u, d, rho, mu) * top
+    ncell = (2, dom["nx"], dom["ny"])
+    size = (dom["depth"] / 2, dom["width"] / dom["nx"], dom["height"] / dom["ny"])
+    # a lattice plane on the depth-cell face (the tutorial's x = 0) goes to the first cell
+    idx = tuple(np.minimum(np.ceil(x[:, k] / size[i] - 1e-9).astype(int) - 1, ncell[i] - 1)
+                .clip(0) for i, k in enumerate((1, 0, 2)))
+    count = np.zeros(ncell)
+    np.add.at(count, idx, 1.0)
+    alpha = 1.0 - count * v_p / math.prod(size)
+    cols = alpha.reshape(-1, ncell[2])
+    dz = size[2]
+
+    def col_dp(c, uc):
+        e = c[c < 1.0]
+        return float(np.sum(dz * ergun_gradient(e, uc, d, rho, mu)))
+
+    def col_u(c, dp):
+        return brentq(lambda uc: col_dp(c, uc) - dp, 1e-9, 100.0)
+
+    dp_par = brentq(lambda dp: np.mean([col_u(c, dp) for c in cols]) - u, 1.0, 1e5)
+    inside = alpha[:, :, : int(top / dz)]
+    return {"lattice_voidage": eps0, "lattice_top_m": top, "ergun_dp_uniform_Pa": uniform,
+            "dpmfoam_cell_alpha_range": [float(inside.min()), float(inside.max())],
+            "ergun_dp_parallel_columns_Pa": dp_par, "window_s": [0.0, t_end]}
+
+
+def bed_weight(cfg) -> float:
+    """Bed weight per distributor area [Pa] (buoyancy 0.05 %: left out, as DPMFoam has none)."""
+    p, dom = cfg["particles"], cfg["domain"]
+    m = p["count"] * p["rho_p"] * math.pi / 6.0 * p["diameter"] ** 3
+    return m * G / (dom["width"] * dom["depth"])
+
+
+def bed_height(up: np.ndarray, r: np.ndarray) -> float:
+    """Height below which 99 % of the particle tops lie [m] (cfddem.bed.monitors.bed_height)."""
+    return float(np.percentile(up + r, 99.0))
+
+
+def _mean_to(d, t_end) -> float:
+    """Mean pressure drop of a series over (0, t_end] s."""
+    sel = (d["t"] > 0.0) & (d["t"] <= t_end)
+    return float(np.mean(d["dp"][sel]))
+
+
+def window_stats(t, dp, win, weight) -> dict:
+    sel = (t >= win["t0"]) & (t <= win["t1"] + 1e-12)
+    m = float(np.mean(dp[sel]))
+    return {"dp_mean_Pa": m, "dp_sd_Pa": float(np.std(dp[sel])), "samples": int(sel.sum()),
+            "dp_mean_over_weight": m / weight, "within_5pct": abs(m / weight - 1) <= DP_TOLERANCE}
+
+
+# ----------------------------------------------------------------------------- cfddem
+def run_cfddem(out: Path, end_time: float, threads: int, overrides: list[str]) -> Path:
+    """``cfddem run cases/goldschmidt`` in a child process; writes ``out/cpu.json``."""
+    env = {**os.environ, "NUMBA_NUM_THREADS": str(threads), "OPENBLAS_NUM_THREADS": "1",
+           "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    cmd = [sys.executable, "-m", "cfddem.cli", "run", str(CASE), "--out", str(out), "--set",
+           f"run.end_time={end_time}", "--set", "run.progress=false"]
+    for o in overrides:
+        cmd += ["--set", o]
+    print("running:", " ".join(cmd), file=sys.stderr)
+    r0, load0, w0 = resource.getrusage(resource.RUSAGE_CHILDREN), os.getloadavg(), time.time()
+    subprocess.run(cmd, check=True, env=env)
+    r1, load1, w1 = resource.getrusage(resource.RUSAGE_CHILDREN), os.getloadavg(), time.time()
+    cpu = {"wall_s": w1 - w0, "user_s": r1.ru_utime - r0.ru_utime,
+           "sys_s": r1.ru_stime - r0.ru_stime, "threads": threads,
+           "load_avg_start": load0[0], "load_avg_end": load1[0], "measured_by": "getrusage"}
+    (out / "cpu.json").write_text(json.dumps(cpu, indent=1))
+    return out
+
+
+def read_cfddem(out: Path) -> dict:
+    """Run figures, monitor series and the final particles of a cfddem output folder."""
+    import meshio
+
+    from cfddem.io.records import read_monitors
+
+    summary = json.loads((out / "summary.json").read_text())
+    cpu = json.loads((out / "cpu.json").read_text())
+    mon = read_monitors(out / "monitors.csv")
+    last = sorted(out.glob("particles_*.vtu"))[-1]
+    mesh = meshio.read(last)
+    v = mesh.point_data["velocity"]
+    return {"summary": summary, "cpu": cpu, "t": mon["time"], "dp": mon["dp_bed"],
+            "h": mon["bed_height"], "pos": mesh.points[:, :2].astype(np.float32),
+            "r": float(np.mean(mesh.point_data["radius"])),
+            "speed": np.linalg.norm(v, axis=1).astype(np.float32), "snapshot_file": last.name}
+
+
+def cfddem_figures(d: dict, win: dict, weight: float) -> dict:
+    s, cpu = d["summary"], d["cpu"]
+    cpu_s = cpu["user_s"] + cpu["sys_s"]
+    out = {"status": s["status"], "end_time_s": s["time"], "cfd_steps": s["steps"],
+           "dt_cfd_s": s["dt_cfd"], "dem_substeps": s["dem_substeps"], "dt_dem_s": s["dt_dem"],
+           "dem_steps": s["steps"] * s["dem_substeps"], "cpu_s": cpu_s, "wall_s": cpu["wall_s"],
+           "threads": cpu["threads"], "sim_s_per_cpu_hour": 3600.0 * s["time"] / cpu_s,
+           "run_wall_s": s["wall_s"], "warmup_s": s["warmup_s"], "dem_s": s["dem_s"],
+           "cfd_s": s["cfd_s"], "coupling_s": s["coupling_s"],
+           "load_avg": [cpu.get("load_avg_start"), cpu.get("load_avg_end")],
+           "cpu_measured_by": cpu.get("measured_by"),
+           "bed_height_final_m": float(d["h"][-1]),
+           "bed_height_window_mean_m": float(np.mean(d["h"][d["t"] >= win["t0"]])),
+           "dp_final_Pa": float(d["dp"][-1])}
+    out.update(window_stats(d["t"], d["dp"], win, weight))
+    return out
+
+
+# ----------------------------------------------------------------------------- DPMFoam
+def run_dpmfoam(end_time: float) -> Path:
+    """Run the tutorial in a kept temporary folder (module docstring); returns the folder."""
+    if shutil.which("DPMFoam") is None or not TUTORIAL.is_dir():
+        raise SystemExit("--run-dpmfoam: DPMFoam or the openfoam-examples tutorial is not "
+                         "installed (Debian: apt-get install openfoam openfoam-examples)")
+    work = Path(tempfile.mkdtemp(prefix="goldschmidt."))
+    shutil.copytree(TUTORIAL, work, dirs_exist_ok=True)
+    gz = work / "constant" / "kinematicCloudPositions.gz"
+    (work / "constant" / "kinematicCloudPositions").write_bytes(gzip.decompress(gz.read_bytes()))
+    gz.unlink()
+    ctl = work / "system" / "controlDict"
+    text = ctl.read_text()
+    for key, val in (("endTime", end_time), ("writeInterval", end_time),
+                     ("writeFormat", "ascii")):
+        text = re.sub(rf"^{key}\s+.*;", f"{key} {val};", text, flags=re.M)
+    text = text.rstrip().rsplit("\n", 1)[0] + """
+functions
+{
+    pBottom
+    {
+        type surfaceFieldValue; libs ("libfieldFunctionObjects.so");
+        writeControl timeStep; writeInterval 1; log false; writeFields false;
+        regionType patch; name bottom; operation areaAverage; fields (p);
+    }
+}
+"""
+    ctl.write_text(text)
+    env = {**os.environ, "WM_PROJECT_DIR": os.environ.get("WM_PROJECT_DIR",
+                                                          "/usr/share/openfoam")}
+    with open(work / "log.blockMesh", "w") as f:
+        subprocess.run(["blockMesh"], cwd=work, stdout=f, stderr=subprocess.STDOUT, check=True,
+                       env=env)
+    t0 = time.time()
+    with open(work / "log.DPMFoam", "w") as f:
+        subprocess.run(["DPMFoam"], cwd=work, stdout=f, stderr=subprocess.STDOUT, check=True,
+                       env=env)
+    (work / "wall.json").write_text(json.dumps({"wall_s": time.time() - t0}))
+    print(f"DPMFoam case kept in {work}", file=sys.stderr)
+    return work
+
+
+def _foam_vectors(path: Path) -> np.ndarray:
+    """The leading (a b c) of every entry of an ASCII lagrangian field (positions: '(x y z)
+    celli'; U: '(u v w)')."""
+    text = path.read_text()
+    body = text[text.index("(", text.index("}")):]  # after the FoamFile header
+    num = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+    rows = re.findall(rf"\(\s*({num})\s+({num})\s+({num})\s*\)", body)
+    return np.array(rows, dtype=np.float64)
+
+
+def extract_dpmfoam(work: Path, rho: float, height: float) -> dict:
+    """Log figures, the pressure series and the final particles of a kept DPMFoam folder."""
+    log = (work / "log.DPMFoam").read_text()
+    times = [float(t) for t in re.findall(r"^Time = ([0-9.eE+-]+)", log, re.M)]
+    subs = [int(s) for s in re.findall(r"(\d+) move-collide subCycles", log)]
+    cpu = [float(s) for s in re.findall(r"ExecutionTime = ([0-9.eE+-]+) s", log)]
+    clock = [float(s) for s in re.findall(r"ClockTime = ([0-9.eE+-]+) s", log)]
+    parcels = [int(s) for s in re.findall(r"Current number of parcels\s*=\s*(\d+)", log)]
+    dt = float(re.search(r"^deltaT\s+([0-9.eE+-]+);",
+                         (work / "system" / "controlDict").read_text(), re.M).group(1))
+    pfile = sorted(work.glob("postProcessing/pBottom/*/surfaceFieldValue.dat"))[-1]
+    rows = np.array([line.split()[:2] for line in pfile.read_text().splitlines()
+                     if line.strip() and not line.startswith("#")], dtype=np.float64)
+    tdirs = sorted((d for d in work.iterdir() if re.fullmatch(r"[0-9.eE+-]+", d.name)
+                    and (d / "lagrangian").is_dir()), key=lambda d: float(d.name))
+    last = tdirs[-1]
+    cloud = last / "lagrangian" / "kinematicCloud"
+    pos, u = _foam_vectors(cloud / "positions"), _foam_vectors(cloud / "U")
+    q = pos[:, DPM_AXES] - DPM_ORIGIN[list(DPM_AXES)]  # (width, up, depth)
+    wall = json.loads((work / "wall.json").read_text())["wall_s"] if \
+        (work / "wall.json").is_file() else None
+    hist = {str(k): subs.count(k) for k in sorted(set(subs))}
+    return {"log": {"steps": len(times), "end_time_s": times[-1], "dt_cfd_s": dt,
+                    "subcycles_histogram": hist, "dem_steps": int(sum(subs)),
+                    "cpu_s": cpu[-1], "clock_s": clock[-1], "wall_s": wall,
+                    "n_particles": parcels[-1], "final_time_dir": last.name},
+            "t": rows[:, 0], "dp": rho * rows[:, 1] - rho * G * height,
+            "pos": q[:, :2].astype(np.float32),
+            "speed": np.linalg.norm(u, axis=1).astype(np.float32)}
+
+
+def save_dpmfoam_data(d: dict, source: str) -> None:
+    DATA.mkdir(exist_ok=True)
+    np.savez_compressed(DATA / "dpmfoam_series_and_particles.npz", t=d["t"], dp=d["dp"],
+                        pos=d["pos"], speed=d["speed"])
+    (DATA / "dpmfoam_log.json").write_text(json.dumps({**d["log"], "source": source},
+                                                      indent=1))
+
+
+def load_dpmfoam_data() -> dict:
+    with np.load(DATA / "dpmfoam_series_and_particles.npz") as z:
+        d = {k: z[k] for k in z.files}
+    d["log"] = json.loads((DATA / "dpmfoam_log.json").read_text())
+    return d
+
+
+def save_cfddem_data(name: str, d: dict) -> None:
+    DATA.mkdir(exist_ok=True)
+    np.savez_compressed(DATA / f"cfddem_{name}.npz", t=d["t"], dp=d["dp"], h=d["h"],
+                        pos=d["pos"], speed=d["speed"])
+
+
+def dpmfoam_figures(d: dict, win: dict, weight: float, r: float) -> dict:
+    lg = d["log"]
+    out = {"end_time_s": lg["end_time_s"], "cfd_steps": lg["steps"], "dt_cfd_s": lg["dt_cfd_s"],
+           "dem_steps": lg["dem_steps"], "subcycles_histogram": lg["subcycles_histogram"],
+           "mean_dt_dem_s": lg["end_time_s"] / lg["dem_steps"], "cpu_s": lg["cpu_s"],
+           "clock_s": lg["clock_s"], "wall_s": lg.get("wall_s"),
+           "sim_s_per_cpu_hour": 3600.0 * lg["end_time_s"] / lg["cpu_s"],
+           "n_particles": lg["n_particles"],
+           "bed_height_final_m": bed_height(d["pos"][:, 1].astype(np.float64), np.full(
+               len(d["pos"]), r)), "dp_final_Pa": float(d["dp"][-1])}
+    out.update(window_stats(d["t"], d["dp"], win, weight))
+    return out
+
+
+# ----------------------------------------------------------------------------- figures
+def plot_series(path, runs, dpm, win, weight):
+    fig, (a, b) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
+    a.plot(dpm["t"], dpm["dp"], lw=0.6, color="k", label="DPMFoam v1912 (every step)")
+    colours = ["tab:red", "tab:blue"]
+    for (label, d), c in zip(runs, colours, strict=False):
+        a.plot(d["t"], d["dp"], lw=0.8, color=c, label=f"cfddem, {label}")
+        b.plot(d["t"], 1e3 * d["h"], lw=0.8, color=c, label=f"cfddem, {label}")
+    b.plot([dpm["log"]["end_time_s"]], [1e3 * dpm["h_final"]], "ko", label="DPMFoam (final)")
+    for ax in (a, b):
+        ax.axvspan(win["t0"], win["t1"], color="0.9", zorder=0)
+    a.axhline(weight, color="0.4", ls="--", lw=0.8, label=f"bed weight {weight:.0f} Pa")
+    a.set_ylim(0, 2.2 * weight)
+    a.set_ylabel("pressure drop [Pa]")
+    a.legend(fontsize=7, loc="upper right")
+    b.set_ylabel("bed height (99 % of tops) [mm]")
+    b.set_xlabel("time [s] (shaded: averaging window, fixed from the inputs)")
+    b.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+def plot_snapshots(path, panels, r, width, height):
+    vmax = max(float(np.percentile(p["speed"], 99)) for _, p in panels)
+    fig, axes = plt.subplots(1, len(panels), figsize=(2.2 * len(panels) + 1, 6.5), sharey=True)
+    for ax, (title, p) in zip(axes, panels, strict=True):
+        sc = ax.scatter(p["pos"][:, 0], p["pos"][:, 1], s=0.8, c=p["speed"], cmap="viridis",
+                        vmin=0.0, vmax=vmax, linewidths=0)
+        ax.set_xlim(0, width)
+        ax.set_ylim(0, height)
+        ax.set_aspect("equal")
+        ax.set_title(title, fontsize=8)
+        ax.set_xlabel("x [m]")
+    axes[0].set_ylabel("height [m]")
+    fig.colorbar(sc, ax=list(axes), label="particle speed [m/s]", shrink=0.8)
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+# ----------------------------------------------------------------------------- main
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--end-time", type=float, default=0.3, help="simulated time [s]")
+    ap.add_argument("--threads", type=int, default=1, help="numba threads of the cfddem runs")
+    ap.add_argument("--run-dpmfoam", action="store_true", help="run DPMFoam (needs OpenFOAM)")
+    ap.add_argument("--dpmfoam-dir", type=Path, help="kept DPMFoam case folder to read "
+                    "(and copy into dpmfoam_goldschmidt_data/)")
+    ap.add_argument("--cfddem-dir", type=Path, help="earlier cfddem output (default DEM step)")
+    ap.add_argument("--cfddem-dpm-dir", type=Path, help="earlier cfddem output at DPMFoam's "
+                    "DEM step")
+    ap.add_argument("--out", type=Path, default=ROOT / "out" / "dpmfoam_goldschmidt",
+                    help="where the cfddem runs write")
+    ap.add_argument("--json", type=Path, default=HERE / "dpmfoam_goldschmidt.json")
+    a = ap.parse_args(argv)
+    sys.path.insert(0, str(ROOT))
+    case_dir, cfg = load_config()
+    win = averaging_window(case_dir, cfg)
+    startup = lattice_startup(case_dir, cfg)
+    weight = bed_weight(cfg)
+    load_start = os.getloadavg()
+    # DPMFoam: run, read a kept folder, or the committed copy
+    if a.run_dpmfoam:
+        a.dpmfoam_dir = run_dpmfoam(a.end_time)
+    if a.dpmfoam_dir is not None:
+        dpm = extract_dpmfoam(a.dpmfoam_dir, cfg["gas"]["rho"], cfg["domain"]["height"])
+        save_dpmfoam_data(dpm, f"kept DPMFoam folder {a.dpmfoam_dir}")
+    dpm = load_dpmfoam_data()
+    if abs(dpm["log"]["end_time_s"] - a.end_time) > 1e-9:
+        print(f"note: DPMFoam ran to {dpm['log']['end_time_s']:g} s, cfddem to {a.end_time:g} s",
+              file=sys.stderr)
+    r = 0.5 * cfg["particles"]["diameter"]
+    dpm["h_final"] = bed_height(dpm["pos"][:, 1].astype(np.float64), np.full(len(dpm["pos"]), r))
+    # cfddem: the default DEM step and DPMFoam's
+    runs = []
+    for name, label, given, overrides in (
+            ("default", "default DEM step", a.cfddem_dir, []),
+            ("dpmfoam_dem_step", "DPMFoam's DEM step", a.cfddem_dpm_dir, DPM_OVERRIDES)):
+        out = given if given is not None else run_cfddem(a.out / name, a.end_time, a.threads,
+                                                         overrides)
+        d = read_cfddem(out)
+        save_cfddem_data(name, d)
+        runs.append((name, label, d))
+    figs = {name: cfddem_figures(d, win, weight) for name, _, d in runs}
+    dpm_figs = dpmfoam_figures(dpm, win, weight, r)
+    speed = {name: f["sim_s_per_cpu_hour"] / dpm_figs["sim_s_per_cpu_hour"]
+             for name, f in figs.items()}
+    result = {
+        "case": "cases/goldschmidt vs OpenFOAM v1912 DPMFoam tutorial lagrangian/DPMFoam/"
+                "Goldschmidt", "end_time_s": a.end_time, "bed_weight_per_area_Pa": weight,
+        "window": win, "machine": {"cores": os.cpu_count(), "load_avg_script_start": load_start,
+                                   "load_avg_script_end": os.getloadavg()},
+        "cfddem": figs, "dpmfoam": dpm_figs,
+        "speed_ratio_cfddem_over_dpmfoam": speed,
+        "dem_step_ratio_dpmfoam_over_cfddem": {name: dpm_figs["mean_dt_dem_s"] / f["dt_dem_s"]
+                                               for name, f in figs.items()},
+        "startup": {**startup, "dpmfoam_dp_mean_Pa": _mean_to(dpm, STARTUP_WINDOW),
+                    **{f"cfddem_{name}_dp_mean_Pa": _mean_to(d, STARTUP_WINDOW)
+                       for name, _, d in runs}},
+        "targets": {"speed_30x_at_default": speed["default"] >= SPEED_TARGET,
+                    "dp_within_5pct": {"dpmfoam": dpm_figs["within_5pct"],
+                                       **{k: f["within_5pct"] for k, f in figs.items()}}},
+        "dpmfoam_source": dpm["log"].get("source"),
+    }
+    a.json.write_text(json.dumps(result, indent=1))
+    plot_series(HERE / "dpmfoam_goldschmidt.png", [(lbl, d) for _, lbl, d in runs], dpm, win,
+                weight)
+    panels = [(f"cfddem, {lbl}\nt = {d['summary']['time']:.3g} s", d) for _, lbl, d in runs]
+    panels.append((f"DPMFoam v1912\nt = {dpm['log']['end_time_s']:.3g} s", dpm))
+    plot_snapshots(HERE / "dpmfoam_goldschmidt_snapshot.png", panels, r,
+                   cfg["domain"]["width"], cfg["domain"]["height"])
+    print(json.dumps(result, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
