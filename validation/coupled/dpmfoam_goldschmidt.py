@@ -220,7 +220,7 @@ def read_cfddem(out: Path) -> dict:
     summary = json.loads((out / "summary.json").read_text())
     cpu = json.loads((out / "cpu.json").read_text())
     mon = read_monitors(out / "monitors.csv")
-    last = sorted(out.glob("particles_*.vtu"))[-1]
+    last = max(out.glob("particles_*.vtu"))
     mesh = meshio.read(last)
     v = mesh.point_data["velocity"]
     return {"summary": summary, "cpu": cpu, "t": mon["time"], "dp": mon["dp_bed"],
@@ -262,7 +262,7 @@ def run_dpmfoam(end_time: float) -> Path:
     text = ctl.read_text()
     for key, val in (("endTime", end_time), ("writeInterval", end_time),
                      ("writeFormat", "ascii")):
-        text = re.sub(rf"^{key}\s+.*;", f"{key} {val};", text, flags=re.M)
+        text = re.sub(rf"^{key}\s+.*;", f"{key} {val};", text, flags=re.MULTILINE)
     text = text.rstrip().rsplit("\n", 1)[0] + """
 functions
 {
@@ -302,14 +302,14 @@ def _foam_vectors(path: Path) -> np.ndarray:
 def extract_dpmfoam(work: Path, rho: float, height: float) -> dict:
     """Log figures, the pressure series and the final particles of a kept DPMFoam folder."""
     log = (work / "log.DPMFoam").read_text()
-    times = [float(t) for t in re.findall(r"^Time = ([0-9.eE+-]+)", log, re.M)]
+    times = [float(t) for t in re.findall(r"^Time = ([0-9.eE+-]+)", log, re.MULTILINE)]
     subs = [int(s) for s in re.findall(r"(\d+) move-collide subCycles", log)]
     cpu = [float(s) for s in re.findall(r"ExecutionTime = ([0-9.eE+-]+) s", log)]
     clock = [float(s) for s in re.findall(r"ClockTime = ([0-9.eE+-]+) s", log)]
     parcels = [int(s) for s in re.findall(r"Current number of parcels\s*=\s*(\d+)", log)]
     dt = float(re.search(r"^deltaT\s+([0-9.eE+-]+);",
-                         (work / "system" / "controlDict").read_text(), re.M).group(1))
-    pfile = sorted(work.glob("postProcessing/pBottom/*/surfaceFieldValue.dat"))[-1]
+                         (work / "system" / "controlDict").read_text(), re.MULTILINE).group(1))
+    pfile = max(work.glob("postProcessing/pBottom/*/surfaceFieldValue.dat"))
     rows = np.array([line.split()[:2] for line in pfile.read_text().splitlines()
                      if line.strip() and not line.startswith("#")], dtype=np.float64)
     tdirs = sorted((d for d in work.iterdir() if re.fullmatch(r"[0-9.eE+-]+", d.name)
@@ -317,6 +317,9 @@ def extract_dpmfoam(work: Path, rho: float, height: float) -> dict:
     last = tdirs[-1]
     cloud = last / "lagrangian" / "kinematicCloud"
     pos, u = _foam_vectors(cloud / "positions"), _foam_vectors(cloud / "U")
+    if not len(pos) == len(u) == parcels[-1]:
+        raise SystemExit(f"--dpmfoam-dir: {cloud} holds {len(pos)} positions and {len(u)} "
+                         f"velocities for {parcels[-1]} parcels")
     q = pos[:, DPM_AXES] - DPM_ORIGIN[list(DPM_AXES)]  # (width, up, depth)
     wall = json.loads((work / "wall.json").read_text())["wall_s"] if \
         (work / "wall.json").is_file() else None
