@@ -24,8 +24,11 @@ Figures of each code:
 
 - simulated seconds per CPU hour on one core: end time / process CPU time (DPMFoam: its
   ``ExecutionTime``, CPU seconds of the solver; cfddem: user + sys CPU of the ``cfddem run``
-  process on one numba thread, numba cache loading included, compilation included only if
-  the cache was cold: ``cpu.json`` says which);
+  process on one numba thread, start-up, numba cache loading and outputs included, numba
+  compilation not: the script first runs one CFD step (reported apart) so that the timed runs
+  load compiled kernels; for an earlier run read with ``--cfddem-dir`` that compiled, its
+  ``cpu.json`` gives ``compile_cpu_s``, the CPU of a one-step run on an empty cache minus that
+  of one on a warm cache, which is subtracted);
 - DEM steps: DPMFoam the sum of its move-collide sub-cycles, cfddem CFD steps x sub-steps;
 - the pressure drop against time and its mean over the window below. Both are the
   frictional drop: DPMFoam's bottom-patch mean of rho p (p = 0 at the top) minus the gas
@@ -40,7 +43,9 @@ Averaging window, fixed before running from the inputs alone: from ``t_fall`` to
 lattice z_top (highest particle top of the positions file) to the packed bed height
 ``H_0 = N V_p / (W D (1 - EPS_PACKED))``. Free fall is the fastest the loose lattice (solid
 fraction 0.30) can collapse onto the distributor (the gas only slows it), so before t_fall
-every code is still in the start-up collapse. For the tutorial: z_top = 0.297 m, H_0 = 0.150 m,
+every code is still in the start-up collapse. When the DPMFoam run read is shorter than the
+end time (a run still going), both codes are also compared over the window cut at its end
+(``window_common_to_both``). For the tutorial: z_top = 0.297 m, H_0 = 0.150 m,
 t_fall = 0.173 s: the window is 0.173-0.3 s. It is short (about one bubble period of this
 bed) because the DPMFoam run is 0.3 s; the spread of the signal over it is reported.
 
@@ -193,7 +198,8 @@ def window_stats(t, dp, win, weight) -> dict:
 
 # ----------------------------------------------------------------------------- cfddem
 def run_cfddem(out: Path, end_time: float, threads: int, overrides: list[str]) -> Path:
-    """``cfddem run cases/goldschmidt`` in a child process; writes ``out/cpu.json``."""
+    """``cfddem run cases/goldschmidt`` in a child process; writes ``out/cpu.json`` (the
+    caller warms numba's cache first: :func:`warm_up`)."""
     env = {**os.environ, "NUMBA_NUM_THREADS": str(threads), "OPENBLAS_NUM_THREADS": "1",
            "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
     cmd = [sys.executable, "-m", "cfddem.cli", "run", str(CASE), "--out", str(out), "--set",
@@ -209,6 +215,13 @@ def run_cfddem(out: Path, end_time: float, threads: int, overrides: list[str]) -
            "load_avg_start": load0[0], "load_avg_end": load1[0], "measured_by": "getrusage"}
     (out / "cpu.json").write_text(json.dumps(cpu, indent=1))
     return out
+
+
+def warm_up(out: Path, threads: int) -> dict:
+    """One CFD step of the case, so that the timed runs load compiled kernels (its CPU time,
+    compilation included when the cache was cold, is reported apart)."""
+    run_cfddem(out, 2e-4, threads, [])
+    return json.loads((out / "cpu.json").read_text())
 
 
 def read_cfddem(out: Path) -> dict:
@@ -229,13 +242,19 @@ def read_cfddem(out: Path) -> dict:
             "speed": np.linalg.norm(v, axis=1).astype(np.float32), "snapshot_file": last.name}
 
 
-def cfddem_figures(d: dict, win: dict, weight: float) -> dict:
+def cfddem_figures(d: dict, win: dict, weight: float, span: dict) -> dict:
+    """Figures of one cfddem run; CPU without numba compilation (``compile_cpu_s`` of cpu.json:
+    0 when the run found a warm cache), statistics over the window and over ``span`` (the
+    window cut at DPMFoam's end time when its run is shorter)."""
     s, cpu = d["summary"], d["cpu"]
-    cpu_s = cpu["user_s"] + cpu["sys_s"]
+    cpu_s = cpu["user_s"] + cpu["sys_s"] - cpu.get("compile_cpu_s", 0.0)
     out = {"status": s["status"], "end_time_s": s["time"], "cfd_steps": s["steps"],
            "dt_cfd_s": s["dt_cfd"], "dem_substeps": s["dem_substeps"], "dt_dem_s": s["dt_dem"],
            "dem_steps": s["steps"] * s["dem_substeps"], "cpu_s": cpu_s, "wall_s": cpu["wall_s"],
            "threads": cpu["threads"], "sim_s_per_cpu_hour": 3600.0 * s["time"] / cpu_s,
+           "cpu_s_process": cpu["user_s"] + cpu["sys_s"],
+           "compile_cpu_s_excluded": cpu.get("compile_cpu_s", 0.0),
+           "compile_note": cpu.get("compile_note", ""),
            "run_wall_s": s["wall_s"], "warmup_s": s["warmup_s"], "dem_s": s["dem_s"],
            "cfd_s": s["cfd_s"], "coupling_s": s["coupling_s"],
            "load_avg": [cpu.get("load_avg_start"), cpu.get("load_avg_end")],
@@ -244,6 +263,7 @@ def cfddem_figures(d: dict, win: dict, weight: float) -> dict:
            "bed_height_window_mean_m": float(np.mean(d["h"][d["t"] >= win["t0"]])),
            "dp_final_Pa": float(d["dp"][-1])}
     out.update(window_stats(d["t"], d["dp"], win, weight))
+    out["over_dpmfoam_span"] = {"t1": span["t1"], **window_stats(d["t"], d["dp"], span, weight)}
     return out
 
 
@@ -312,23 +332,32 @@ def extract_dpmfoam(work: Path, rho: float, height: float) -> dict:
     pfile = max(work.glob("postProcessing/pBottom/*/surfaceFieldValue.dat"))
     rows = np.array([line.split()[:2] for line in pfile.read_text().splitlines()
                      if line.strip() and not line.startswith("#")], dtype=np.float64)
+    ctl = (work / "system" / "controlDict").read_text()
+    end = float(re.search(r"^endTime\s+([0-9.eE+-]+);", ctl, re.MULTILINE).group(1))
     tdirs = sorted((d for d in work.iterdir() if re.fullmatch(r"[0-9.eE+-]+", d.name)
-                    and (d / "lagrangian").is_dir()), key=lambda d: float(d.name))
-    last = tdirs[-1]
-    cloud = last / "lagrangian" / "kinematicCloud"
-    pos, u = _foam_vectors(cloud / "positions"), _foam_vectors(cloud / "U")
-    if not len(pos) == len(u) == parcels[-1]:
-        raise SystemExit(f"--dpmfoam-dir: {cloud} holds {len(pos)} positions and {len(u)} "
-                         f"velocities for {parcels[-1]} parcels")
-    q = pos[:, DPM_AXES] - DPM_ORIGIN[list(DPM_AXES)]  # (width, up, depth)
+                    and (d / "lagrangian" / "kinematicCloud" / "positions").is_file()),
+                   key=lambda d: float(d.name))
+    last, q, u = None, np.zeros((0, 3)), np.zeros((0, 3))
+    if tdirs:  # a run still going has written no particles yet (writeInterval = endTime)
+        last = tdirs[-1]
+        cloud = last / "lagrangian" / "kinematicCloud"
+        pos, u = _foam_vectors(cloud / "positions"), _foam_vectors(cloud / "U")
+        if not len(pos) == len(u) == parcels[-1]:
+            raise SystemExit(f"--dpmfoam-dir: {cloud} holds {len(pos)} positions and {len(u)} "
+                             f"velocities for {parcels[-1]} parcels")
+        q = pos[:, DPM_AXES] - DPM_ORIGIN[list(DPM_AXES)]  # (width, up, depth)
     wall = json.loads((work / "wall.json").read_text())["wall_s"] if \
         (work / "wall.json").is_file() else None
     hist = {str(k): subs.count(k) for k in sorted(set(subs))}
-    return {"log": {"steps": len(times), "end_time_s": times[-1], "dt_cfd_s": dt,
+    n_log = min(len(times), len(cpu))  # a running log may end inside a step
+    times, subs = times[:n_log], subs[:n_log]
+    return {"log": {"steps": n_log, "end_time_s": times[-1], "dt_cfd_s": dt,
+                    "complete": abs(times[-1] - end) < 0.5 * dt, "endTime_s": end,
                     "subcycles_histogram": hist, "dem_steps": int(sum(subs)),
                     "cpu_s": cpu[-1], "clock_s": clock[-1], "wall_s": wall,
-                    "n_particles": parcels[-1], "final_time_dir": last.name},
-            "t": rows[:, 0], "dp": rho * rows[:, 1] - rho * G * height,
+                    "n_particles": parcels[-1],
+                    "final_time_dir": last.name if last is not None else None},
+            "t": rows[: n_log, 0], "dp": rho * rows[: n_log, 1] - rho * G * height,
             "pos": q[:, :2].astype(np.float32),
             "speed": np.linalg.norm(u, axis=1).astype(np.float32)}
 
@@ -362,8 +391,8 @@ def dpmfoam_figures(d: dict, win: dict, weight: float, r: float) -> dict:
            "clock_s": lg["clock_s"], "wall_s": lg.get("wall_s"),
            "sim_s_per_cpu_hour": 3600.0 * lg["end_time_s"] / lg["cpu_s"],
            "n_particles": lg["n_particles"],
-           "bed_height_final_m": bed_height(d["pos"][:, 1].astype(np.float64), np.full(
-               len(d["pos"]), r)), "dp_final_Pa": float(d["dp"][-1])}
+           "complete": lg.get("complete"), "bed_height_final_m": d["h_final"],
+           "dp_final_Pa": float(d["dp"][-1])}
     out.update(window_stats(d["t"], d["dp"], win, weight))
     return out
 
@@ -376,7 +405,8 @@ def plot_series(path, runs, dpm, win, weight):
     for (label, d), c in zip(runs, colours, strict=False):
         a.plot(d["t"], d["dp"], lw=0.8, color=c, label=f"cfddem, {label}")
         b.plot(d["t"], 1e3 * d["h"], lw=0.8, color=c, label=f"cfddem, {label}")
-    b.plot([dpm["log"]["end_time_s"]], [1e3 * dpm["h_final"]], "ko", label="DPMFoam (final)")
+    if dpm["h_final"] is not None:
+        b.plot([dpm["log"]["end_time_s"]], [1e3 * dpm["h_final"]], "ko", label="DPMFoam (final)")
     for ax in (a, b):
         ax.axvspan(win["t0"], win["t1"], color="0.9", zorder=0)
     a.axhline(weight, color="0.4", ls="--", lw=0.8, label=f"bed weight {weight:.0f} Pa")
@@ -440,9 +470,12 @@ def main(argv=None) -> int:
         print(f"note: DPMFoam ran to {dpm['log']['end_time_s']:g} s, cfddem to {a.end_time:g} s",
               file=sys.stderr)
     r = 0.5 * cfg["particles"]["diameter"]
-    dpm["h_final"] = bed_height(dpm["pos"][:, 1].astype(np.float64), np.full(len(dpm["pos"]), r))
+    dpm["h_final"] = (bed_height(dpm["pos"][:, 1].astype(np.float64), np.full(len(dpm["pos"]), r))
+                      if len(dpm["pos"]) else None)
     # cfddem: the default DEM step and DPMFoam's
-    runs = []
+    runs, warm = [], None
+    if a.cfddem_dir is None or a.cfddem_dpm_dir is None:
+        warm = warm_up(a.out / "warm_up", a.threads)
     for name, label, given, overrides in (
             ("default", "default DEM step", a.cfddem_dir, []),
             ("dpmfoam_dem_step", "DPMFoam's DEM step", a.cfddem_dpm_dir, DPM_OVERRIDES)):
@@ -451,14 +484,15 @@ def main(argv=None) -> int:
         d = read_cfddem(out)
         save_cfddem_data(name, d)
         runs.append((name, label, d))
-    figs = {name: cfddem_figures(d, win, weight) for name, _, d in runs}
-    dpm_figs = dpmfoam_figures(dpm, win, weight, r)
+    span = dict(win, t1=min(win["t1"], dpm["log"]["end_time_s"]))
+    figs = {name: cfddem_figures(d, win, weight, span) for name, _, d in runs}
+    dpm_figs = dpmfoam_figures(dpm, span, weight, r)
     speed = {name: f["sim_s_per_cpu_hour"] / dpm_figs["sim_s_per_cpu_hour"]
              for name, f in figs.items()}
     result = {
         "case": "cases/goldschmidt vs OpenFOAM v1912 DPMFoam tutorial lagrangian/DPMFoam/"
                 "Goldschmidt", "end_time_s": a.end_time, "bed_weight_per_area_Pa": weight,
-        "window": win, "machine": {"cores": os.cpu_count(), "load_avg_script_start": load_start,
+        "window": win, "window_common_to_both": span, "machine": {"cores": os.cpu_count(), "load_avg_script_start": load_start,
                                    "load_avg_script_end": os.getloadavg()},
         "cfddem": figs, "dpmfoam": dpm_figs,
         "speed_ratio_cfddem_over_dpmfoam": speed,
@@ -470,13 +504,14 @@ def main(argv=None) -> int:
         "targets": {"speed_30x_at_default": speed["default"] >= SPEED_TARGET,
                     "dp_within_5pct": {"dpmfoam": dpm_figs["within_5pct"],
                                        **{k: f["within_5pct"] for k, f in figs.items()}}},
-        "dpmfoam_source": dpm["log"].get("source"),
+        "dpmfoam_source": dpm["log"].get("source"), "cfddem_warm_up_run": warm,
     }
     a.json.write_text(json.dumps(result, indent=1))
     plot_series(HERE / "dpmfoam_goldschmidt.png", [(lbl, d) for _, lbl, d in runs], dpm, win,
                 weight)
     panels = [(f"cfddem, {lbl}\nt = {d['summary']['time']:.3g} s", d) for _, lbl, d in runs]
-    panels.append((f"DPMFoam v1912\nt = {dpm['log']['end_time_s']:.3g} s", dpm))
+    if len(dpm["pos"]):
+        panels.append((f"DPMFoam v1912\nt = {dpm['log']['end_time_s']:.3g} s", dpm))
     plot_snapshots(HERE / "dpmfoam_goldschmidt_snapshot.png", panels, r,
                    cfg["domain"]["width"], cfg["domain"]["height"])
     print(json.dumps(result, indent=1))
