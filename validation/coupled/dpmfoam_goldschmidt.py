@@ -489,6 +489,19 @@ def main(argv=None) -> int:
     dpm_figs = dpmfoam_figures(dpm, span, weight, r)
     speed = {name: f["sim_s_per_cpu_hour"] / dpm_figs["sim_s_per_cpu_hour"]
              for name, f in figs.items()}
+    # cfddem at exactly DPMFoam's DEM resolution: CPU = A + B x (DEM steps) through the two runs
+    # (same CFD steps), at DPMFoam's DEM steps per simulated second
+    f0, f1 = figs["default"], figs["dpmfoam_dem_step"]
+    n_dpm = dpm_figs["dem_steps"] / dpm_figs["end_time_s"] * f0["end_time_s"]
+    if f0["dem_steps"] != f1["dem_steps"] and f0["end_time_s"] == f1["end_time_s"]:
+        slope = (f0["cpu_s"] - f1["cpu_s"]) / (f0["dem_steps"] - f1["dem_steps"])
+        cpu_at = f1["cpu_s"] + slope * (n_dpm - f1["dem_steps"])
+        rate_at = 3600.0 * f0["end_time_s"] / cpu_at
+        speed["at_dpmfoam_mean_dem_step_interpolated"] = rate_at / dpm_figs["sim_s_per_cpu_hour"]
+        interp = {"dem_steps": n_dpm, "cpu_s": cpu_at, "cpu_s_per_dem_step": slope,
+                  "sim_s_per_cpu_hour": rate_at}
+    else:
+        interp = None
     result = {
         "case": "cases/goldschmidt vs OpenFOAM v1912 DPMFoam tutorial lagrangian/DPMFoam/"
                 "Goldschmidt", "end_time_s": a.end_time, "bed_weight_per_area_Pa": weight,
@@ -498,6 +511,7 @@ def main(argv=None) -> int:
         "speed_ratio_cfddem_over_dpmfoam": speed,
         "dem_step_ratio_dpmfoam_over_cfddem": {name: dpm_figs["mean_dt_dem_s"] / f["dt_dem_s"]
                                                for name, f in figs.items()},
+        "cfddem_at_dpmfoam_mean_dem_step": interp,
         "startup": {**startup, "dpmfoam_dp_mean_Pa": _mean_to(dpm, STARTUP_WINDOW),
                     **{f"cfddem_{name}_dp_mean_Pa": _mean_to(d, STARTUP_WINDOW)
                        for name, _, d in runs}},
