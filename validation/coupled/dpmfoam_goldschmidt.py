@@ -166,7 +166,9 @@ def lattice_startup(case_dir, cfg, t_end=STARTUP_WINDOW) -> dict:
 
     dp_par = brentq(lambda dp: np.mean([col_u(c, dp) for c in cols]) - u, 1.0, 1e5)
     inside = alpha[:, :, : int(top / dz)]
+    h0 = len(x) * v_p / (dom["width"] * dom["depth"] * (1.0 - EPS_PACKED))
     return {"lattice_voidage": eps0, "lattice_top_m": top, "ergun_dp_uniform_Pa": uniform,
+            "ergun_dp_packed_bed_Pa": ergun_gradient(EPS_PACKED, u, d, rho, mu) * h0,
             "dpmfoam_cell_alpha_range": [float(inside.min()), float(inside.max())],
             "ergun_dp_parallel_columns_Pa": dp_par, "window_s": [0.0, t_end]}
 
