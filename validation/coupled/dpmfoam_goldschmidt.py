@@ -403,7 +403,7 @@ def dpmfoam_figures(d: dict, win: dict, weight: float, r: float) -> dict:
 def plot_series(path, runs, dpm, win, weight):
     fig, (a, b) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
     a.plot(dpm["t"], dpm["dp"], lw=0.6, color="k", label="DPMFoam v1912 (every step)")
-    colours = ["tab:red", "tab:blue"]
+    colours = ["tab:red", "tab:blue", "tab:green", "tab:orange"]
     for (label, d), c in zip(runs, colours, strict=False):
         a.plot(d["t"], d["dp"], lw=0.8, color=c, label=f"cfddem, {label}")
         b.plot(d["t"], 1e3 * d["h"], lw=0.8, color=c, label=f"cfddem, {label}")
@@ -412,7 +412,7 @@ def plot_series(path, runs, dpm, win, weight):
     for ax in (a, b):
         ax.axvspan(win["t0"], win["t1"], color="0.9", zorder=0)
     a.axhline(weight, color="0.4", ls="--", lw=0.8, label=f"bed weight {weight:.0f} Pa")
-    a.set_ylim(0, 2.2 * weight)
+    a.set_ylim(0, 2.8 * weight)
     a.set_ylabel("pressure drop [Pa]")
     a.legend(fontsize=7, loc="upper right")
     b.set_ylabel("bed height (99 % of tops) [mm]")
@@ -451,6 +451,9 @@ def main(argv=None) -> int:
     ap.add_argument("--cfddem-dir", type=Path, help="earlier cfddem output (default DEM step)")
     ap.add_argument("--cfddem-dpm-dir", type=Path, help="earlier cfddem output at DPMFoam's "
                     "DEM step")
+    ap.add_argument("--extra", action="append", default=[], metavar="LABEL=DIR",
+                    help="another cfddem output folder of this case to plot and summarise "
+                    "beside the two (e.g. a run from perturbed positions); repeatable")
     ap.add_argument("--out", type=Path, default=ROOT / "out" / "dpmfoam_goldschmidt",
                     help="where the cfddem runs write")
     ap.add_argument("--json", type=Path, default=HERE / "dpmfoam_goldschmidt.json")
@@ -486,6 +489,14 @@ def main(argv=None) -> int:
         d = read_cfddem(out)
         save_cfddem_data(name, d)
         runs.append((name, label, d))
+    from cfddem.io.records import read_monitors
+
+    extras = []
+    for item in a.extra:
+        label, _, folder = item.partition("=")
+        mon = read_monitors(Path(folder) / "monitors.csv")
+        extras.append((label, {"t": mon["time"], "dp": mon["dp_bed"], "h": mon["bed_height"],
+                               "folder": folder}))
     span = dict(win, t1=min(win["t1"], dpm["log"]["end_time_s"]))
     figs = {name: cfddem_figures(d, win, weight, span) for name, _, d in runs}
     dpm_figs = dpmfoam_figures(dpm, span, weight, r)
@@ -514,6 +525,13 @@ def main(argv=None) -> int:
         "dem_step_ratio_dpmfoam_over_cfddem": {name: dpm_figs["mean_dt_dem_s"] / f["dt_dem_s"]
                                                for name, f in figs.items()},
         "cfddem_at_dpmfoam_mean_dem_step": interp,
+        "cfddem_extra_runs": {label: {"folder": d["folder"], "end_time_s": float(d["t"][-1]),
+                                      "bed_height_final_m": float(d["h"][-1]),
+                                      "over_window": window_stats(d["t"], d["dp"], dict(
+                                          win, t1=min(win["t1"], float(d["t"][-1]))), weight),
+                                      "over_dpmfoam_span": window_stats(d["t"], d["dp"], span,
+                                                                        weight)}
+                              for label, d in extras},
         "startup": {**startup, "dpmfoam_dp_mean_Pa": _mean_to(dpm, STARTUP_WINDOW),
                     **{f"cfddem_{name}_dp_mean_Pa": _mean_to(d, STARTUP_WINDOW)
                        for name, _, d in runs}},
@@ -523,8 +541,8 @@ def main(argv=None) -> int:
         "dpmfoam_source": dpm["log"].get("source"), "cfddem_warm_up_run": warm,
     }
     a.json.write_text(json.dumps(result, indent=1))
-    plot_series(HERE / "dpmfoam_goldschmidt.png", [(lbl, d) for _, lbl, d in runs], dpm, win,
-                weight)
+    plot_series(HERE / "dpmfoam_goldschmidt.png", [(lbl, d) for _, lbl, d in runs] + extras,
+                dpm, win, weight)
     panels = [(f"cfddem, {lbl}\nt = {d['summary']['time']:.3g} s", d) for _, lbl, d in runs]
     if len(dpm["pos"]):
         panels.append((f"DPMFoam v1912\nt = {dpm['log']['end_time_s']:.3g} s", dpm))
