@@ -425,14 +425,14 @@ def plot_series(path, runs, dpm, win, weight):
 
 def plot_snapshots(path, panels, r, width, height):
     vmax = max(float(np.percentile(p["speed"], 99)) for _, p in panels)
-    fig, axes = plt.subplots(1, len(panels), figsize=(2.2 * len(panels) + 1, 6.5), sharey=True)
+    fig, axes = plt.subplots(1, len(panels), figsize=(2.6 * len(panels) + 1, 6.5), sharey=True)
     for ax, (title, p) in zip(axes, panels, strict=True):
         sc = ax.scatter(p["pos"][:, 0], p["pos"][:, 1], s=0.8, c=p["speed"], cmap="viridis",
                         vmin=0.0, vmax=vmax, linewidths=0)
         ax.set_xlim(0, width)
         ax.set_ylim(0, height)
         ax.set_aspect("equal")
-        ax.set_title(title, fontsize=8)
+        ax.set_title(title, fontsize=7)
         ax.set_xlabel("x [m]")
     axes[0].set_ylabel("height [m]")
     fig.colorbar(sc, ax=list(axes), label="particle speed [m/s]", shrink=0.8)
@@ -495,8 +495,15 @@ def main(argv=None) -> int:
     for item in a.extra:
         label, _, folder = item.partition("=")
         mon = read_monitors(Path(folder) / "monitors.csv")
-        extras.append((label, {"t": mon["time"], "dp": mon["dp_bed"], "h": mon["bed_height"],
-                               "folder": folder}))
+        extra = {"t": mon["time"], "dp": mon["dp_bed"], "h": mon["bed_height"], "folder": folder}
+        vtus = list(Path(folder).glob("particles_*.vtu"))
+        if vtus:
+            import meshio
+
+            mesh = meshio.read(max(vtus))
+            extra["pos"] = mesh.points[:, :2].astype(np.float32)
+            extra["speed"] = np.linalg.norm(mesh.point_data["velocity"], axis=1)
+        extras.append((label, extra))
     span = dict(win, t1=min(win["t1"], dpm["log"]["end_time_s"]))
     figs = {name: cfddem_figures(d, win, weight, span) for name, _, d in runs}
     dpm_figs = dpmfoam_figures(dpm, span, weight, r)
@@ -544,6 +551,8 @@ def main(argv=None) -> int:
     plot_series(HERE / "dpmfoam_goldschmidt.png", [(lbl, d) for _, lbl, d in runs] + extras,
                 dpm, win, weight)
     panels = [(f"cfddem, {lbl}\nt = {d['summary']['time']:.3g} s", d) for _, lbl, d in runs]
+    panels += [(f"cfddem, {label}\nt = {d['t'][-1]:.3g} s".replace(", DPMFoam's DEM step", ""),
+                d) for label, d in extras if "pos" in d]
     if len(dpm["pos"]):
         panels.append((f"DPMFoam v1912\nt = {dpm['log']['end_time_s']:.3g} s", dpm))
     plot_snapshots(HERE / "dpmfoam_goldschmidt_snapshot.png", panels, r,
