@@ -88,8 +88,9 @@ SCHEMA = {
         "file": Key("initial_bed.npz", "", "shipped settled-bed file, relative to the case "
                     "directory (read if its hash matches, never written)", type=str),
         "positions_file": Key("", "", "initial positions for method = 'file', relative to the "
-                              "case directory (or absolute): an OpenFOAM vector list (kinematicCloudPositions, "
-                              "may be gzipped), a CSV with a header x, y, z [, r or d] or an npz "
+                              "case directory (or absolute): an OpenFOAM vector list "
+                              "(kinematicCloudPositions, may be gzipped), a CSV with a header "
+                              "x, y, z [, r or d] or an npz "
                               "(positions, radii); in metres; without radii the diameters are "
                               "particles.diameter / diameter_sd", type=str),
         "positions_format": Key("auto", "", "format of bed.positions_file (auto: .npz, .csv or "
