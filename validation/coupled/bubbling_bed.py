@@ -10,9 +10,13 @@ signal, its spectrum, the bubble tracks) and bubbling_bed.json.
 Averaging window, fixed before running from the inputs alone: the statistics start at
 ``t_start = t_ramp + 3 H_0 / (U - u_mf)`` (``--t-start`` overrides): the inlet ramp, then
 three bed-expansion times, the time the excess gas U - u_mf takes to sweep the settled bed
-height H_0 (bed height of the initial state, Wen & Yu u_mf). The first of them lifts the bed
-as a slug, the second lets it fall back (the start-up eruption), the third is margin. For
-the shipped case (H_0 = 27.0 mm, U = 0.9 m/s, u_mf = 0.546 m/s): 0.05 + 3 x 0.076 = 0.28 s.
+height H_0 (bed height of the initial state, Wen & Yu u_mf). For the shipped case (H_0 = 27.0
+mm, U = 0.9 m/s, u_mf = 0.546 m/s) one expansion time is 0.076 s and the window starts at
+0.05 + 5 x 0.076 = 0.43 s. Why five: with three (0.28 s) the 0.4 s run of issue 13 showed
+the start-up slug rising to 55 mm at 0.21 s and only back at 39 mm at 0.28 s, i.e. lift and
+fall-back alone took the three expansion times and the window began at the end of the
+collapse with no margin; two more expansion times are that margin, and a 1.5 s run still
+leaves more than 1 s of window. (This count was fixed before any 1.5 s run was analysed.)
 The earlier fixed 0.15 s was ramp + 1.4 expansion times: the window then began inside the
 eruption, whose pressure dip pulled the mean 12.5 % below the bed weight.
 
@@ -56,7 +60,7 @@ HERE = Path(__file__).parent
 CASE = HERE.parents[1] / "cases" / "bubbling_bed"
 EPS_BUBBLE = 0.8
 MIN_CELLS = 2
-EXPANSION_TIMES = 3
+EXPANSION_TIMES = 5
 G = 9.81
 
 
