@@ -123,6 +123,7 @@ def run_point(case_dir: str, scene: str, config: dict, folder: str, threads) -> 
     out.mkdir(parents=True, exist_ok=True)
     tb.write_json(out / "config.resolved.json", config)
     t0, started = time.perf_counter(), time.time()
+    load_start = os.getloadavg()  # the machine's load beside the point's timing
     status, error, summary = "done", None, None
     with open(out / "log.txt", "a") as log, _log_to(log):
         try:
@@ -133,7 +134,8 @@ def run_point(case_dir: str, scene: str, config: dict, folder: str, threads) -> 
             status, error = "failed", f"{type(exc).__name__}: {exc}"
     return {"status": status, "wall_s": time.perf_counter() - t0,
             "summary": tb._jsonable(summary), "error": error,
-            "threads": numba.get_num_threads(), "started": started, "ended": time.time()}
+            "threads": numba.get_num_threads(), "started": started, "ended": time.time(),
+            "load_start": list(load_start), "load_end": list(os.getloadavg())}
 
 
 def _local_cluster(n_workers: int, threads: int):

@@ -32,7 +32,20 @@ frames; frequency = tracks crossing half the settled bed height per second.
 
 Pass: the coupling (void fraction, interpolation, exchange) costs < 20 % of the DEM, and the mean
 pressure drop over the window is within 10 % of the bed weight per area. The bubble figures
-are reported, not judged. Timings depend on the machine load (2 cores shared): the JSON records
+are reported, not judged.
+
+Ensemble (``--ensemble N``, issue 13): the bed is chaotic, so one run is one draw.
+``--ensemble N`` runs the case for ``particles.seed`` = 1..N as one cfddem.sweep
+(validation/coupled/ensemble.py: seed 1 reuses the shipped initial_bed.npz, every other seed
+inserts and settles its own bed, so H_0 and with it the window start differ slightly between
+realisations; each window follows the rule above from its own H_0). Each realisation is
+analysed as a single run; the ensemble reports the mean, sd and 95 % interval of the dp mean,
+dp sd, spectral peak and bubble figures, the peak of the realisations' averaged Welch
+spectrum (common segment length), and passes the dp check when |mean of the realisations'
+relative errors| < 10 % (also reported: whether the 95 % interval lies inside, and how many
+realisations pass alone) and every realisation's coupling share < 20 % of the DEM. Seed 1
+writes the single-run files (bubbling_bed.json, the figures); the ensemble writes
+bubbling_bed_ensemble.json / .png. Timings depend on the machine load (2 cores shared): the JSON records
 them as measured.
 """
 
@@ -61,6 +74,7 @@ CASE = HERE.parents[1] / "cases" / "bubbling_bed"
 EPS_BUBBLE = 0.8
 MIN_CELLS = 2
 EXPANSION_TIMES = 5
+TOL_DP = 0.1
 G = 9.81
 
 
@@ -183,36 +197,114 @@ def main(argv=None) -> int:
                     help="simulated time, s (default 1.5; the case file says 0.5)")
     ap.add_argument("--frame-every", type=float, default=0.005, metavar="S",
                     help="gas/particle frame interval for the bubble tracking, s")
+    ap.add_argument("--ensemble", type=int, default=None, metavar="N",
+                    help="run N realisations (particles.seed = 1..N) as one sweep and report "
+                         "the mean and spread (module docstring)")
+    ap.add_argument("--sweep-dir", default=str(HERE / "out" / "bubbling_bed.sweep"),
+                    help="run folders of the ensemble (not committed; a re-run resumes)")
+    ap.add_argument("--jobs", type=int, default=1,
+                    help="ensemble realisations side by side (default 1)")
+    ap.add_argument("--threads", type=int, default=None,
+                    help="numba threads per realisation (default: cores // jobs)")
     args = ap.parse_args(argv)
+    overrides = ["run.progress=false", f"run.end_time={args.end_time}",
+                 f"output.vtk_every={{time = {args.frame_every}}}"] + args.overrides
+    if args.ensemble is not None:
+        return main_ensemble(args, overrides)
     if args.output:
         out = Path(args.output)
         cfg = json.loads((out / "config.resolved.json").read_text())
         summary = json.loads((out / "summary.json").read_text())
     else:
-        _, _, scene, cfg = load_case(CASE, ["run.progress=false",
-                                            f"run.end_time={args.end_time}",
-                                            f"output.vtk_every={{time = {args.frame_every}}}"]
-                                     + args.overrides)
+        _, _, scene, cfg = load_case(CASE, overrides)
         out = Path(tempfile.mkdtemp(prefix="bubbling_bed_"))
         summary = scene.run(CASE, cfg, out)
+    res = analyse(out, cfg, summary, args.t_start)
+    res["command"] = command(cfg, args)
+    figures(out, cfg, res)
+    write_json(HERE / "bubbling_bed.json", res)
+    print(json.dumps(public(res)))
+    return 0 if res["pass_coupling_overhead"] and res["pass_dp_mean"] else 1
+
+
+def command(cfg: dict, args, ensemble: int | None = None) -> str:
+    """The command line that reproduces the run (or the ensemble)."""
+    return ("python validation/coupled/bubbling_bed.py"
+            + (f" --ensemble {ensemble}" if ensemble else "")
+            + f" --end-time {cfg['run']['end_time']:g}"
+            f" --frame-every {cfg['output']['vtk_every']['time']:g}"
+            + "".join(f" --set {o}" for o in args.overrides)
+            + (f" --t-start {args.t_start:g}" if args.t_start is not None else ""))
+
+
+def public(res: dict) -> dict:
+    """``res`` without the arrays kept for the figures (keys starting with '_')."""
+    return {k: v for k, v in res.items() if not k.startswith("_")}
+
+
+def write_json(path: Path, res: dict) -> None:
+    path.write_text(json.dumps(public(res), indent=1) + "\n")
+
+
+def welch(t: np.ndarray, dp: np.ndarray, nperseg: int | None = None):
+    """Welch spectrum of the dp fluctuation (scipy.signal.welch; default segment: half the
+    samples, at least 16), its frequencies and the peak above the zero bin."""
+    fs = 1.0 / float(np.mean(np.diff(t)))
+    if nperseg is None:
+        nperseg = min(dp.size, max(16, dp.size // 2))
+    freqs, psd = signal.welch(dp - dp.mean(), fs=fs, nperseg=nperseg)
+    return freqs, psd, float(freqs[1 + np.argmax(psd[1:])]), nperseg
+
+
+def analyse(out: Path, cfg: dict, summary: dict, t_start_override: float | None = None) -> dict:
+    """The figures of one run folder: window, dp mean / sd / spectrum, bubbles, timings. Keys
+    starting with '_' hold the arrays for the figures."""
     mon = read_monitors(out / "monitors.csv")
     t, dp, hb = mon["time"], mon["dp_bed"], mon["bed_height"]
     h0 = float(hb[0])
     rule_t_start = window_start(cfg, h0, summary["u_mf_wen_yu"])
-    t_start = rule_t_start if args.t_start is None else args.t_start
+    t_start = rule_t_start if t_start_override is None else t_start_override
     w = summary["bed_weight_per_area"]
     late = t > t_start
     if np.count_nonzero(late) < 8:
         raise SystemExit(f"the run ends at {t[-1]:.3g} s, before the window start "
                          f"{t_start:.3g} s leaves 8 monitor samples: run longer (--end-time)")
     dp_mean, dp_std = float(np.mean(dp[late])), float(np.std(dp[late]))
-    late_t, late_dp = t[late], dp[late]
-    fs = 1.0 / float(np.mean(np.diff(late_t)))
-    freqs, psd = signal.welch(late_dp - late_dp.mean(), fs=fs,
-                              nperseg=min(late_dp.size, max(16, late_dp.size // 2)))
-    f_dom = float(freqs[1 + np.argmax(psd[1:])])
+    freqs, psd, f_dom, nperseg = welch(t[late], dp[late])
     bubbles = bubble_statistics(out, cfg, mon, t_start, h0)
     tracks = bubbles.pop("_tracks")
+    timed = summary["dem_s"] + summary["cfd_s"] + summary["coupling_s"]
+    return {"n_particles": summary["n_particles"], "simulated_s": summary["time"],
+            "wall_s": summary["wall_s"], "warmup_s": summary["warmup_s"],
+            "sim_seconds_per_wall_hour": summary["sim_seconds_per_wall_hour"],
+            "dem_s": summary["dem_s"], "cfd_s": summary["cfd_s"],
+            "coupling_s": summary["coupling_s"], "output_s": summary["output_s"],
+            "share_dem": summary["dem_s"] / timed, "share_cfd": summary["cfd_s"] / timed,
+            "share_coupling": summary["coupling_s"] / timed,
+            "coupling_over_dem": summary["coupling_over_dem"],
+            "dem_substeps": summary["dem_substeps"], "dt_cfd": summary["dt_cfd"],
+            "gas_iterations_per_step": summary["gas_iterations_per_step"],
+            "t_start": t_start, "t_start_rule": rule_t_start, "settled_bed_height_m": h0,
+            "window_rule": f"t_ramp + {EXPANSION_TIMES} H_0 / (U - u_mf)",
+            "window_s": float(t[-1] - t_start),
+            "dp_mean_after_t_start": dp_mean, "dp_std_after_t_start": dp_std,
+            "dp_dominant_frequency_hz": f_dom,
+            "dp_spectrum": f"Welch, scipy.signal.welch, {nperseg}-sample segments "
+                           f"(resolution {freqs[1]:.2g} Hz)",
+            "bubbles": bubbles,
+            "bed_weight_per_area": w, "rel_dp_mean_minus_weight": dp_mean / w - 1,
+            "pass_coupling_overhead": bool(summary["coupling_over_dem"] < 0.2),
+            "pass_dp_mean": bool(abs(dp_mean / w - 1) < TOL_DP),
+            "_t": t, "_dp": dp, "_hb": hb, "_freqs": freqs, "_psd": psd, "_tracks": tracks}
+
+
+def figures(out: Path, cfg: dict, res: dict) -> None:
+    """bubbling_bed.png (dp, bed height, six frames), bubbling_bed_bubbles.png and the
+    snapshot of one run folder."""
+    t, dp, hb = res["_t"], res["_dp"], res["_hb"]
+    t_start, w = res["t_start"], res["bed_weight_per_area"]
+    dp_mean, dp_std, f_dom = (res["dp_mean_after_t_start"], res["dp_std_after_t_start"],
+                              res["dp_dominant_frequency_hz"])
     gas_r = pv.get_reader(str(out / "gas.pvd"))
     part_r = pv.get_reader(str(out / "particles.pvd"))
     times = np.array(gas_r.time_values)
@@ -227,7 +319,7 @@ def main(argv=None) -> int:
     ax1.axhline(w, color="k", lw=0.8, label=f"bed weight / area {w:.0f} Pa")
     ax1.set_xlabel("t [s]")
     ax1.set_ylabel("pressure drop across the bed [Pa]")
-    ax1.set_title(f"after {t_start:g} s: mean {dp_mean:.0f} Pa, sd {dp_std:.0f} Pa, "
+    ax1.set_title(f"after {t_start:.3g} s: mean {dp_mean:.0f} Pa, sd {dp_std:.0f} Pa, "
                   f"peak {f_dom:.1f} Hz", fontsize=8)
     ax1.legend(fontsize=7, loc="lower right")
     ax2 = ax1.twinx()
@@ -256,37 +348,167 @@ def main(argv=None) -> int:
             ax.set_ylabel("y [mm]; gas void fraction grey (white = 1)")
     fig.colorbar(sc, cax=fig.add_subplot(gs[8]), label="particle vertical velocity [m/s]")
     fig.savefig(HERE / "bubbling_bed.png", dpi=120)
-    plot_bubbles(t, dp, w, t_start, freqs, psd, f_dom, tracks, bubbles, h0)
+    plt.close(fig)
+    plot_bubbles(t, dp, w, t_start, res["_freqs"], res["_psd"], f_dom, res["_tracks"],
+                 res["bubbles"], res["settled_bed_height_m"])
     if (out / "bed.png").is_file():
         shutil.copy(out / "bed.png", HERE / "bubbling_bed_snapshot.png")
-    timed = summary["dem_s"] + summary["cfd_s"] + summary["coupling_s"]
-    res = {"n_particles": summary["n_particles"], "simulated_s": summary["time"],
-           "wall_s": summary["wall_s"], "warmup_s": summary["warmup_s"],
-           "sim_seconds_per_wall_hour": summary["sim_seconds_per_wall_hour"],
-           "dem_s": summary["dem_s"], "cfd_s": summary["cfd_s"],
-           "coupling_s": summary["coupling_s"], "output_s": summary["output_s"],
-           "share_dem": summary["dem_s"] / timed, "share_cfd": summary["cfd_s"] / timed,
-           "share_coupling": summary["coupling_s"] / timed,
-           "coupling_over_dem": summary["coupling_over_dem"],
-           "dem_substeps": summary["dem_substeps"], "dt_cfd": summary["dt_cfd"],
-           "gas_iterations_per_step": summary["gas_iterations_per_step"],
-           "t_start": t_start, "t_start_rule": rule_t_start, "settled_bed_height_m": h0,
-           "window_rule": f"t_ramp + {EXPANSION_TIMES} H_0 / (U - u_mf)",
-           "window_s": float(t[-1] - t_start),
-           "dp_mean_after_t_start": dp_mean, "dp_std_after_t_start": dp_std,
-           "dp_dominant_frequency_hz": f_dom, "dp_spectrum": "Welch, scipy.signal.welch",
-           "bubbles": bubbles,
-           "bed_weight_per_area": w, "rel_dp_mean_minus_weight": dp_mean / w - 1,
-           "pass_coupling_overhead": bool(summary["coupling_over_dem"] < 0.2),
-           "pass_dp_mean": bool(abs(dp_mean / w - 1) < 0.1),
-           "command": "python validation/coupled/bubbling_bed.py"
-                      f" --end-time {cfg['run']['end_time']:g}"
-                      f" --frame-every {cfg['output']['vtk_every']['time']:g}"
-                      + "".join(f" --set {o}" for o in args.overrides)
-                      + (f" --t-start {args.t_start:g}" if args.t_start is not None else "")}
-    (HERE / "bubbling_bed.json").write_text(json.dumps(res, indent=1) + "\n")
-    print(json.dumps(res))
-    return 0 if res["pass_coupling_overhead"] and res["pass_dp_mean"] else 1
+
+
+def main_ensemble(args, overrides: list[str]) -> int:
+    """``--ensemble N``: the realisations as one sweep, each analysed; seed 1 (the shipped
+    bed) also writes the single-run figures and bubbling_bed.json; the ensemble goes to
+    bubbling_bed_ensemble.json / .png."""
+    sys.path.insert(0, str(HERE))
+    import ensemble
+
+    sweep_dir = Path(args.sweep_dir)
+    sweep_dir.mkdir(parents=True, exist_ok=True)
+    (sweep_dir / ".gitignore").write_text("*\n")
+    rows = ensemble.run(CASE, overrides, args.ensemble, sweep_dir, jobs=args.jobs,
+                        threads=args.threads)
+    runs = []
+    for r in rows:
+        if r["status"] != "done":
+            runs.append({"seed": r["seed"], "failed": r["error"]})
+            continue
+        res = analyse(r["folder"], r["config"], r["summary"], args.t_start)
+        res.update({"seed": r["seed"], "point": r["folder"].name, "_cfg": r["config"],
+                    "load_start": r["load_start"], "load_end": r["load_end"],
+                    "threads": r["threads"]})
+        if r["seed"] == 1:
+            res["command"] = command(r["config"], args)
+            res["ensemble_point"] = f"seed 1 of {command(r['config'], args, args.ensemble)}"
+            figures(r["folder"], r["config"], res)
+            write_json(HERE / "bubbling_bed.json", res)
+        runs.append(res)
+    ok = [x for x in runs if "failed" not in x]
+    if not ok:
+        print(json.dumps({"realisations_done": 0, "failed": [x["failed"] for x in runs]}))
+        return 1
+    # one spectrum for the ensemble: every realisation's window with the shortest one's
+    # segment length, so that the frequencies coincide, and the PSDs averaged
+    nseg = min(x["_dp"][x["_t"] > x["t_start"]].size // 2 for x in ok)
+    psds = []
+    for x in ok:
+        late = x["_t"] > x["t_start"]
+        freqs, psd, _, _ = welch(x["_t"][late], x["_dp"][late], max(16, nseg))
+        psds.append(psd)
+    psd_mean = np.mean(psds, axis=0)
+    f_peak = float(freqs[1 + np.argmax(psd_mean[1:])])
+    b = [x["bubbles"] for x in ok]
+
+    def key(k):
+        return ensemble.stats([bb[k] for bb in b])
+
+    judge = ensemble.judge([x["rel_dp_mean_minus_weight"] for x in ok], TOL_DP)
+    coupling = ensemble.stats([x["coupling_over_dem"] for x in ok])
+    pooled_tracks = sum(bb["tracks_3_frames_or_more"] for bb in b)
+    pooled_d = [bb["d_eq_mean_m"] * bb["tracks_3_frames_or_more"] for bb in b
+                if bb["d_eq_mean_m"] is not None]
+    pooled_u = [bb["rise_velocity_mean_m_s"] * bb["tracks_3_frames_or_more"] for bb in b
+                if bb["rise_velocity_mean_m_s"] is not None]
+    out = {"realisations_requested": args.ensemble, "realisations_done": len(ok),
+           "seeds": [x["seed"] for x in ok], "seed_key": ensemble.SEED_KEY,
+           "simulated_s": [x["simulated_s"] for x in ok],
+           "window_rule": ok[0]["window_rule"], "t_start": ensemble.stats(
+               [x["t_start"] for x in ok]), "window_s": ensemble.stats(
+               [x["window_s"] for x in ok]),
+           "settled_bed_height_m": ensemble.stats([x["settled_bed_height_m"] for x in ok]),
+           "bed_weight_per_area": ok[0]["bed_weight_per_area"],
+           "dp_mean_after_t_start": ensemble.stats([x["dp_mean_after_t_start"] for x in ok]),
+           "dp_std_after_t_start": ensemble.stats([x["dp_std_after_t_start"] for x in ok]),
+           "rel_dp_mean_minus_weight": judge,
+           "dp_dominant_frequency_hz": ensemble.stats(
+               [x["dp_dominant_frequency_hz"] for x in ok]),
+           "dp_peak_of_mean_spectrum_hz": f_peak,
+           "mean_spectrum": f"Welch PSDs of the {len(ok)} windows ({max(16, nseg)}-sample "
+                            f"segments, resolution {freqs[1]:.2g} Hz), averaged",
+           "bubbles": {"d_eq_m": key("d_eq_mean_m"),
+                       "rise_velocity_m_s": key("rise_velocity_mean_m_s"),
+                       "rise_over_sqrt_g_d": key("rise_over_sqrt_g_d"),
+                       "frequency_hz_at_half_h0": key("frequency_hz_at_half_h0"),
+                       "bubbles_per_frame": key("bubbles_per_frame"),
+                       "jet_components_per_frame": key("jet_components_per_frame"),
+                       "erupting_components_per_frame": key("erupting_components_per_frame"),
+                       "tracks_3_frames_or_more": key("tracks_3_frames_or_more"),
+                       "pooled_tracks_3_frames_or_more": pooled_tracks,
+                       "pooled_d_eq_m": sum(pooled_d) / pooled_tracks if pooled_tracks
+                       else None,
+                       "pooled_rise_velocity_m_s": sum(pooled_u) / pooled_tracks
+                       if pooled_tracks else None,
+                       "detection": f"eps > {EPS_BUBBLE:g} below the bed surface, "
+                                    "scipy.ndimage.label (4-connected), "
+                                    f">= {MIN_CELLS} cells, not touching the "
+                                    "distributor row or the surface; tracked frame to frame "
+                                    "(module docstring); per-realisation means, then their "
+                                    "mean and sd over the realisations; pooled: over all "
+                                    "tracks of >= 3 frames"},
+           "coupling_over_dem": coupling,
+           "pass_dp_mean": judge["pass"], "pass_dp_mean_ci95": judge["pass_ci95"],
+           "pass_coupling_overhead": bool(all(x["pass_coupling_overhead"] for x in ok)),
+           "sim_seconds_per_wall_hour": ensemble.stats(
+               [x["sim_seconds_per_wall_hour"] for x in ok]),
+           "timing": ensemble.timing(rows),
+           "command": command(ok[0]["_cfg"], args, args.ensemble),
+           "runs": [public(x) for x in ok] + [x for x in runs if "failed" in x]}
+    shipped = not args.overrides and args.t_start is None
+    if shipped:
+        (HERE / "bubbling_bed_ensemble.json").write_text(json.dumps(out, indent=1) + "\n")
+        plot_ensemble(ok, freqs, psds, psd_mean, f_peak, out, HERE / "bubbling_bed_ensemble.png")
+    print(json.dumps({k: out[k] for k in ("realisations_done", "dp_mean_after_t_start",
+                                          "rel_dp_mean_minus_weight",
+                                          "dp_peak_of_mean_spectrum_hz", "pass_dp_mean",
+                                          "pass_coupling_overhead")}))
+    return 0 if (out["pass_dp_mean"] and out["pass_coupling_overhead"]
+                 and len(ok) == args.ensemble) else 1
+
+
+def plot_ensemble(ok, freqs, psds, psd_mean, f_peak, out, figure: Path) -> None:
+    """dp signals of every realisation, their spectra and the mean spectrum, and the
+    per-realisation dp means and bubble figures."""
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
+    ax = axes[0]
+    w = out["bed_weight_per_area"]
+    for k, x in enumerate(ok):
+        ax.plot(x["_t"], x["_dp"], lw=0.5, alpha=0.7, color=f"C{k % 10}",
+                label=f"seed {x['seed']}: mean {x['dp_mean_after_t_start']:.0f} Pa "
+                      f"({100 * x['rel_dp_mean_minus_weight']:+.1f} %)")
+        ax.axvline(x["t_start"], color=f"C{k % 10}", lw=0.6, ls="--")
+    ax.axhline(w, color="k", lw=0.8)
+    j = out["rel_dp_mean_minus_weight"]
+    ax.set_title(f"{len(ok)} realisations; window from the dashed lines; mean "
+                 f"{100 * j['mean']:+.1f} % of the weight {w:.0f} Pa, sd "
+                 f"{100 * (j['sd'] or 0):.1f} %", fontsize=8)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("pressure drop [Pa]")
+    ax.legend(fontsize=6, loc="lower right")
+    ax = axes[1]
+    for k, psd in enumerate(psds):
+        ax.semilogy(freqs[1:], psd[1:], lw=0.5, alpha=0.6, color=f"C{k % 10}")
+    ax.semilogy(freqs[1:], psd_mean[1:], "k", lw=1.4, label=f"mean, peak {f_peak:.1f} Hz")
+    ax.set_xlim(0, min(freqs[-1], 60))
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("PSD of the pressure drop [Pa^2/Hz]")
+    ax.legend(fontsize=7)
+    ax = axes[2]
+    names = [("d_eq_mean_m", 1e3, "D_eq [mm]"), ("rise_velocity_mean_m_s", 100,
+                                                  "u_b [cm/s]"),
+             ("frequency_hz_at_half_h0", 1, "f [Hz]"), ("bubbles_per_frame", 10,
+                                                        "bubbles/frame x10")]
+    for i, (k, scale, label) in enumerate(names):
+        vals = [x["bubbles"][k] for x in ok]
+        v = np.array([np.nan if a is None else a for a in vals], dtype=float) * scale
+        ax.plot(np.full(v.size, i), v, "o", mfc="none", color=f"C{i}")
+        if np.isfinite(v).sum():
+            m, sd = np.nanmean(v), (np.nanstd(v, ddof=1) if np.isfinite(v).sum() > 1 else 0)
+            ax.errorbar(i + 0.15, m, yerr=sd, fmt="s", color=f"C{i}", capsize=4)
+            ax.annotate(f"{m:.3g} +- {sd:.2g}", (i + 0.2, m), fontsize=7)
+    ax.set_xticks(range(len(names)), [n[2] for n in names], fontsize=7)
+    ax.set_title("bubbles per realisation (o) and mean +- sd (square)", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(figure, dpi=120)
+    plt.close(fig)
 
 
 def plot_bubbles(t, dp, w, t_start, freqs, psd, f_dom, tracks, bubbles, h0):
@@ -319,6 +541,7 @@ def plot_bubbles(t, dp, w, t_start, freqs, psd, f_dom, tracks, bubbles, h0):
     ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(HERE / "bubbling_bed_bubbles.png", dpi=120)
+    plt.close(fig)
 
 
 if __name__ == "__main__":

@@ -15,6 +15,17 @@ Definitions (stated, not tuned):
 - references: Ergun's u_mf at eps_packed and Wen & Yu's (cfddem.physics.single_sphere).
 Pass: |plateau/W - 1| < 3 % and |u_mf/u_mf_ergun - 1| < 15 %.
 
+Ensemble (``--ensemble N``, issue 13): the bed is chaotic, so one run is one draw (the same
+commit gave u_mf 0.834 m/s on one machine and 0.812 on another). ``--ensemble N`` runs the
+case for ``particles.seed`` = 1..N as one cfddem.sweep (validation/coupled/ensemble.py: seed
+1 reuses the shipped initial_bed.npz, every other seed inserts and settles its own bed), and
+judges the ensemble: pass when |mean relative error| < tolerance for both u_mf (against each
+realisation's own Ergun value at its packed voidage) and the plateau; the JSON
+(min_fluidization_ensemble.json) also gives the sd, the standard error, the 95 % interval of
+the mean and whether it lies inside the tolerance, and how many realisations pass alone.
+Seed 1's run is the single run and writes min_fluidization.json / .png as without
+``--ensemble``.
+
 Where the plateau's deficit goes (JSON ``support``, from the particle frames of the hold, every
 output.vtk_every): the fluid support ``F = (sum F_fluid,y - rho_f g V_solid) / A`` (drag plus
 pressure-gradient force minus buoyancy), the rate of change of the particles' vertical momentum
@@ -90,7 +101,17 @@ def main(argv=None) -> int:
     ap.add_argument("--json", action="store_true", help="print one JSON line")
     ap.add_argument("--set", dest="overrides", action="append", default=[],
                     help="case override, e.g. domain.nx=4 (for the speed/accuracy study)")
+    ap.add_argument("--ensemble", type=int, default=None, metavar="N",
+                    help="run N realisations (particles.seed = 1..N) and judge their mean")
+    ap.add_argument("--sweep-dir", default=str(HERE / "out" / "min_fluidization.sweep"),
+                    help="run folders of the ensemble (not committed; a re-run resumes)")
+    ap.add_argument("--jobs", type=int, default=1,
+                    help="ensemble realisations side by side (default 1)")
+    ap.add_argument("--threads", type=int, default=None,
+                    help="numba threads per realisation (default: cores // jobs)")
     args = ap.parse_args(argv)
+    if args.ensemble is not None:
+        return main_ensemble(args)
     _, _, scene, cfg = load_case(CASE, BASE_OVERRIDES + args.overrides)
     out = Path(tempfile.mkdtemp(prefix="min_fluidization_"))
     summary = scene.run(CASE, cfg, out)
@@ -101,6 +122,99 @@ def main(argv=None) -> int:
         (HERE / "min_fluidization.json").write_text(json.dumps(res, indent=1) + "\n")
     print(json.dumps(res) if args.json else json.dumps(res, indent=1))
     return 0 if res["pass"] else 1
+
+
+def main_ensemble(args) -> int:
+    """``--ensemble N``: the realisations as one sweep, each analysed, then the ensemble."""
+    sys.path.insert(0, str(HERE))
+    import ensemble
+
+    sweep_dir = Path(args.sweep_dir)
+    sweep_dir.mkdir(parents=True, exist_ok=True)
+    (sweep_dir / ".gitignore").write_text("*\n")
+    rows = ensemble.run(CASE, BASE_OVERRIDES + args.overrides, args.ensemble, sweep_dir,
+                        jobs=args.jobs, threads=args.threads)
+    shipped = not args.overrides
+    runs, curves = [], []
+    for r in rows:
+        if r["status"] != "done":
+            runs.append({"seed": r["seed"], "failed": r["error"]})
+            continue
+        fig = HERE / "min_fluidization.png" if shipped and r["seed"] == 1 else None
+        res = analyse(r["folder"], r["config"], r["summary"], fig)
+        res.update({"seed": r["seed"], "point": r["folder"].name, "overrides": args.overrides})
+        if fig is not None:
+            res["ensemble_point"] = "seed 1 of the ensemble (the shipped bed)"
+            (HERE / "min_fluidization.json").write_text(json.dumps(res, indent=1) + "\n")
+        runs.append(res)
+        mon = read_monitors(r["folder"] / "monitors.csv")
+        curves.append((r["seed"], mon["time"], mon["inlet_velocity"], mon["dp_bed"], res))
+    ok = [x for x in runs if "failed" not in x]
+    e_umf = ensemble.judge([x["rel_error_u_mf_vs_ergun"] for x in ok], TOL_UMF)
+    e_pl = ensemble.judge([x["rel_error_plateau"] for x in ok], TOL_PLATEAU)
+    out = {"realisations_requested": args.ensemble, "realisations_done": len(ok),
+           "seeds": [x["seed"] for x in ok], "seed_key": ensemble.SEED_KEY,
+           "u_mf": ensemble.stats([x["u_mf"] for x in ok]),
+           "u_mf_ergun": ensemble.stats([x["u_mf_ergun"] for x in ok]),
+           "u_mf_wen_yu": ok[0]["u_mf_wen_yu"] if ok else None,
+           "plateau_dp": ensemble.stats([x["plateau_dp"] for x in ok]),
+           "bed_weight_per_area": ok[0]["bed_weight_per_area"] if ok else None,
+           "eps_packed": ensemble.stats([x["eps_packed"] for x in ok]),
+           "rel_error_u_mf_vs_ergun": e_umf, "rel_error_plateau": e_pl,
+           "pass": bool(e_umf["pass"] and e_pl["pass"]),
+           "pass_ci95": bool(e_umf["pass_ci95"] and e_pl["pass_ci95"]),
+           "timing": ensemble.timing(rows), "overrides": args.overrides,
+           "command": f"python validation/coupled/min_fluidization.py --ensemble {args.ensemble}"
+                      + "".join(f" --set {o}" for o in args.overrides),
+           "runs": runs}
+    if shipped:
+        (HERE / "min_fluidization_ensemble.json").write_text(json.dumps(out, indent=1) + "\n")
+        plot_ensemble(curves, out, HERE / "min_fluidization_ensemble.png")
+    brief = {k: out[k] for k in ("realisations_done", "u_mf", "plateau_dp",
+                                 "rel_error_u_mf_vs_ergun", "rel_error_plateau", "pass",
+                                 "pass_ci95")}
+    print(json.dumps(brief) if args.json else json.dumps(brief, indent=1))
+    return 0 if out["pass"] and len(ok) == args.ensemble else 1
+
+
+def plot_ensemble(curves, out: dict, figure: Path) -> None:
+    """dp against U of every realisation (down ramps) and the per-realisation figures."""
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for k, (seed, t, u, dp, res) in enumerate(curves):
+        c = f"C{k % 10}"
+        ax.plot(u, dp, "-", color=c, lw=0.6, alpha=0.8,
+                label=f"seed {seed}: u_mf {res['u_mf']:.3f}, plateau {res['plateau_dp']:.0f}")
+        ax.axvline(res["u_mf"], color=c, lw=0.6, ls="--")
+    w = out["bed_weight_per_area"]
+    ax.axhline(w, color="k", lw=0.8)
+    ax.set_xlabel("superficial gas velocity U [m/s]")
+    ax.set_ylabel("frictional pressure drop [Pa]")
+    ax.set_title("every realisation, up and down ramps; dashed: u_mf of each", fontsize=8)
+    ax.legend(fontsize=6, loc="lower right")
+    e_u, e_p = out["rel_error_u_mf_vs_ergun"], out["rel_error_plateau"]
+    for j, (e, tol, name) in enumerate(((e_u, out["rel_error_u_mf_vs_ergun"]["tolerance"],
+                                         "u_mf vs Ergun"),
+                                        (e_p, out["rel_error_plateau"]["tolerance"],
+                                         "plateau vs weight"))):
+        vals = [r["rel_error_u_mf_vs_ergun" if j == 0 else "rel_error_plateau"]
+                for *_, r in curves]
+        bx.plot(np.full(len(vals), j), 100 * np.array(vals), "o", mfc="none", color=f"C{j}")
+        if e["mean"] is not None:
+            bx.errorbar(j + 0.15, 100 * e["mean"],
+                        yerr=100 * e["ci95"] if e["ci95"] is not None else None,
+                        fmt="s", color=f"C{j}", capsize=4,
+                        label=f"{name}: mean {100 * e['mean']:+.1f} %, sd "
+                              f"{100 * (e['sd'] or 0):.1f} %, {e['realisations_passing']}/"
+                              f"{e['realisations']} pass")
+        bx.hlines([-100 * tol, 100 * tol], j - 0.3, j + 0.45, color=f"C{j}", lw=0.8, ls=":")
+    bx.axhline(0, color="k", lw=0.6)
+    bx.set_xticks([0, 1], ["u_mf / Ergun - 1", "plateau / weight - 1"])
+    bx.set_ylabel("relative error [%]; o realisations, square: mean +- 95 % interval")
+    bx.set_title(f"{out['realisations_done']} realisations; dotted: tolerances", fontsize=8)
+    bx.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(figure, dpi=120)
+    plt.close(fig)
 
 
 def analyse(out: Path, cfg: dict, summary: dict, figure: Path | None) -> dict:
