@@ -52,6 +52,6 @@ def test_tracks_give_the_rise_velocity():
 
 def test_window_rule():
     cfg = {"inlet": {"velocity": 0.9, "ramp_time": 0.05}}
-    assert bb.window_start(cfg, 0.027, 0.546) == pytest.approx(0.05 + 3 * 0.027 / 0.354)
+    assert bb.window_start(cfg, 0.027, 0.546) == pytest.approx(0.05 + 5 * 0.027 / 0.354)
     with pytest.raises(ValueError, match="inlet.velocity"):
         bb.window_start(cfg, 0.027, 1.0)

@@ -523,6 +523,7 @@ def plot_bubbles(t, dp, w, t_start, freqs, psd, f_dom, tracks, bubbles, h0):
     ax = axes[1]
     ax.semilogy(freqs[1:], psd[1:])
     ax.axvline(f_dom, color="r", lw=0.8, label=f"peak {f_dom:.1f} Hz")
+    ax.set_xlim(0, min(freqs[-1], 60.0))
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("PSD of the pressure drop [Pa^2/Hz]")
     ax.legend(fontsize=7)

@@ -14,7 +14,7 @@ cell column and the cell size stay those of the case, so the cost per particle a
 is compared at the same physics. The beds start as the insertion lattice at rest
 (``bed.method = "place"``, fill 0.45, no settling run: a settled 50,000-particle bed would
 cost more than the chart) under the full inlet velocity (``inlet.ramp_time`` 1 ms), and run
-``--end-time`` (0.02 s, 100 CFD steps, 4,400 DEM steps); the lattice falls onto the
+``--end-time`` (0.01 s: 50 CFD steps, 48 of them timed, 2,112 DEM steps); the lattice falls onto the
 distributor meanwhile. One reference point runs the shipped settled 2,500-particle bed over
 the same time, to show what the lattice start does to the cost.
 
@@ -93,7 +93,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--counts", type=int, nargs="+", default=COUNTS)
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
-    ap.add_argument("--end-time", type=float, default=0.02)
+    ap.add_argument("--end-time", type=float, default=0.01)
     ap.add_argument("--sweep-dir", default=str(HERE / "out" / "coupled_speed"))
     ap.add_argument("--json", default=None, help="write here (default: coupled_speed.json "
                     "and .png when the default counts and threads ran)")
@@ -133,7 +133,7 @@ def main(argv=None) -> int:
     res = {"command": "python validation/coupled/coupled_speed.py"
                       + ("" if full else f" --counts {' '.join(map(str, args.counts))}"
                          f" --threads {' '.join(map(str, args.threads))}")
-                      + (f" --end-time {args.end_time:g}" if args.end_time != 0.02 else ""),
+                      + (f" --end-time {args.end_time:g}" if args.end_time != 0.01 else ""),
            "end_time": args.end_time, "overrides": over, "rows": rows}
     if target is not None:
         target.write_text(json.dumps(res, indent=1) + "\n")
