@@ -155,6 +155,13 @@ def _local_cluster(n_workers: int, threads: int):
     ignore = handler is not None and threading.current_thread() is threading.main_thread()
     if ignore:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
+    # the nanny lets a variable already in os.environ win over pre-spawn-environ, and it
+    # writes pre-spawn-environ into os.environ when it spawns: without this, a second cluster
+    # in the same process (a 2-thread sweep after a 1-thread one) would inherit the first
+    # one's NUMBA_NUM_THREADS. Set them here for the spawn, and put the old values back after.
+    spawn_env = {k: str(v) for k, v in env.items() if v is not None}  # None: unset, for dask
+    saved = {k: os.environ.get(k) for k in spawn_env}
+    os.environ.update(spawn_env)
     try:
         with dask.config.set({"distributed.nanny.pre-spawn-environ": env}):
             # no dashboard; the scheduler's own HTTP server (health, metrics) on a free port
@@ -163,6 +170,11 @@ def _local_cluster(n_workers: int, threads: int):
                                 dashboard_address=None, silence_logs=logging.ERROR,
                                 scheduler_kwargs={"dashboard_address": ":0"})
     finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
         if ignore:
             signal.signal(signal.SIGINT, handler)
 

@@ -173,3 +173,19 @@ def test_cold_cache_runs_the_first_point_alone(client, tmp_path, monkeypatch):
     rec = [json.loads((out / p / "result.json").read_text()) for p in df["point"]]
     assert [r["status"] for r in rec] == ["done"] * 3
     assert min(r["started"] for r in rec[1:]) >= rec[0]["ended"]
+
+
+def test_a_second_sweep_in_the_same_process_gets_its_own_thread_count(tmp_path):
+    """The dask nanny writes its pre-spawn environment (NUMBA_NUM_THREADS) into os.environ
+    and lets os.environ win over it next time: a 2-thread sweep after a 1-thread one in the
+    same process used to run on 1 thread. Each must get its own, and os.environ is left as
+    it was."""
+    import os
+
+    before = os.environ.get("NUMBA_NUM_THREADS")
+    for i, th in enumerate((1, 2)):
+        out = tmp_path / f"t{i}"
+        df = cfddem.sweep(CASE, {"collision.e_c": [0.5]}, out=out, overrides=FAST, workers=1,
+                          threads=th, progress=False)
+        assert json.loads((out / df["point"][0] / "result.json").read_text())["threads"] == th
+    assert os.environ.get("NUMBA_NUM_THREADS") == before
