@@ -209,8 +209,9 @@ def plot_ensemble(curves, out: dict, figure: Path) -> None:
         bx.hlines([-100 * tol, 100 * tol], j - 0.3, j + 0.45, color=f"C{j}", lw=0.8, ls=":")
     bx.axhline(0, color="k", lw=0.6)
     bx.set_xticks([0, 1], ["u_mf / Ergun - 1", "plateau / weight - 1"])
-    bx.set_ylabel("relative error [%]; o realisations, square: mean +- 95 % interval")
-    bx.set_title(f"{out['realisations_done']} realisations; dotted: tolerances", fontsize=8)
+    bx.set_ylabel("relative error [%]")
+    bx.set_title(f"{out['realisations_done']} realisations (o), mean +- 95 % interval (square); "
+                 "dotted: tolerances", fontsize=8)
     bx.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(figure, dpi=120)
