@@ -37,7 +37,7 @@ from ..physics.contact import (
 from ..physics.near_contact import vdw_force
 from .layout import H_SX, H_SY, H_SZ
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def solid_contact(normal, tangential, rolling, pp, row, delta, r_eff, m_eff, enx, eny, enz, vn,
                   vrx, vry, vrz, wrx, wry, wrz, wlx, wly, wlz, sx, sy, sz, dt, f_adh):
     """Solid contact at overlap ``delta`` > 0 (scalars only, so it inlines into the loops).
@@ -74,7 +74,7 @@ def solid_contact(normal, tangential, rolling, pp, row, delta, r_eff, m_eff, enx
     return f_c, f_el, ftx, fty, ftz, sx, sy, sz, mrx, mry, mrz
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def contact_interaction(dx, dy, dz, d2, rsum, r_eff, m_eff, vrx, vry, vrz, wrx, wry, wrz,
                         wlx, wly, wlz, normal, tangential, rolling, pp, row, h_min, hamaker, z0,
                         sx, sy, sz, dt):
@@ -123,7 +123,7 @@ def contact_interaction(dx, dy, dz, d2, rsum, r_eff, m_eff, vrx, vry, vrz, wrx, 
     return enx, eny, enz, h, vn, delta, fn, ftx, fty, ftz, sx, sy, sz, mrx, mry, mrz
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def deposit_pair(f, t, i, j, ri, rj, enx, eny, enz, fn, ftx, fty, ftz, mrx, mry, mrz):
     """Add one pair contact's force and torques to particles i and j (convention above)."""
     fx = fn * enx + ftx
@@ -146,7 +146,7 @@ def deposit_pair(f, t, i, j, ri, rj, enx, eny, enz, fn, ftx, fty, ftz, mrx, mry,
     t[j, 2] += -rj * cz - mrz
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def store_elongation(hist, hrow, sx, sy, sz):
     """Write one contact's tangential spring elongation into ``hist[hrow]``."""
     hist[hrow, H_SX] = sx
