@@ -13,11 +13,15 @@ j - i of a listed pair, so a stripe's pairs only touch its own rows and the next
 ``pair_forces`` runs the even stripes in parallel, then the odd ones; within a stripe pairs
 are summed in list order. Every force sum is therefore taken in the same order whatever the
 number of threads, and results are bitwise identical for 1, 2 or more threads.
+
+Each step kernel has a serial twin (``*_serial``): the same Python function compiled without
+``parallel=True`` (:func:`_serial`), which the DEM calls whenever it runs on one thread.
 """
 
 from __future__ import annotations
 
 import math
+import types
 
 from numba import njit, prange
 
@@ -312,3 +316,26 @@ def run_steps(n_steps, x, v, w, f, t, radius, mass, inertia, mat, nl_start, nl_j
                               gx, gy, gz, tmask, rmask, dt, True, 1.0, k < n_steps - 1, x_ref,
                               lo, hi, max_overlap, flags, fvals, t_k, rec_p, ebuf, ecount)
     return n_steps, False
+
+
+def _serial(kernel, **replace):
+    """``kernel`` compiled again without ``parallel=True``, from the same Python function: its
+    ``prange`` loops run as plain loops, in the same order, so the bits are those of one
+    thread, without entering a parallel region (which costs more than the whole step of a
+    few particles: validation/bench/pair_step.py). ``replace`` names globals the twin sees in
+    place of the originals (the serial twins of the kernels it calls). A second qualname
+    keeps the two compilations apart in numba's cache."""
+    f = kernel.py_func
+    scope = dict(f.__globals__, **replace)
+    g = types.FunctionType(f.__code__, scope, f.__name__ + "_serial", f.__defaults__,
+                           f.__closure__)
+    g.__qualname__ = f.__qualname__ + "_serial"
+    g.__doc__ = f"Serial twin of :func:`{f.__name__}` (no parallel region, same bits)."
+    options = {k: v for k, v in kernel.targetoptions.items() if k != "parallel"}
+    return njit(**options)(g)
+
+
+pair_forces_serial = _serial(pair_forces)
+walls_kick_drift_serial = _serial(walls_kick_drift)
+run_steps_serial = _serial(run_steps, pair_forces=pair_forces_serial,
+                           walls_kick_drift=walls_kick_drift_serial)

@@ -9,7 +9,14 @@ import numpy as np
 
 from ..statedict import generic_state, load_generic_state
 from .flags import DEMFailure, check_flags, new_flags
-from .kernels import pair_forces, run_steps, walls_kick_drift
+from .kernels import (
+    pair_forces,
+    pair_forces_serial,
+    run_steps,
+    run_steps_serial,
+    walls_kick_drift,
+    walls_kick_drift_serial,
+)
 from .layout import (
     E_H_LOW,
     E_I,
@@ -181,17 +188,20 @@ class DEMSystem:
         if self._has_ext:
             st.f += self.f_ext
         st.t[:] = 0.0
-        pair_forces(st.x, st.v, st.w, st.f, st.t, st.radius, st.mass, st.mat, nl.start, nl.nbr,
-                    nl.stripe_start, nl.hist, m.pp, m.n_mat, m.ids, m.ncp, self.nct, dt,
-                    self.max_overlap, self.flags, self.fvals, self.time, self.rec_p, self.ebuf,
-                    self.ecount)
-        walls_kick_drift(st.x, st.v, st.w, st.f, st.t, st.radius, st.mass, st.inertia, st.mat,
-                         self.walls.normal, self.walls.offset, m.wall_material, self.whist,
-                         m.pp, m.n_mat, m.ids, m.ncp, self.nct, self.f_ext, self._has_ext,
-                         self.gravity[0], self.gravity[1], self.gravity[2], self.tmask,
-                         self.rmask, dt, True, 1.0 if with_kick else 0.0, False, self._x_ref,
-                         self.lo, self.hi, self.max_overlap, self.flags, self.fvals, self.time,
-                         self.rec_p, self.ebuf, self.ecount)
+        serial = numba.get_num_threads() == 1  # no parallel region (kernels docstring)
+        forces = pair_forces_serial if serial else pair_forces
+        kick = walls_kick_drift_serial if serial else walls_kick_drift
+        forces(st.x, st.v, st.w, st.f, st.t, st.radius, st.mass, st.mat, nl.start, nl.nbr,
+               nl.stripe_start, nl.hist, m.pp, m.n_mat, m.ids, m.ncp, self.nct, dt,
+               self.max_overlap, self.flags, self.fvals, self.time, self.rec_p, self.ebuf,
+               self.ecount)
+        kick(st.x, st.v, st.w, st.f, st.t, st.radius, st.mass, st.inertia, st.mat,
+             self.walls.normal, self.walls.offset, m.wall_material, self.whist,
+             m.pp, m.n_mat, m.ids, m.ncp, self.nct, self.f_ext, self._has_ext,
+             self.gravity[0], self.gravity[1], self.gravity[2], self.tmask,
+             self.rmask, dt, True, 1.0 if with_kick else 0.0, False, self._x_ref,
+             self.lo, self.hi, self.max_overlap, self.flags, self.fvals, self.time,
+             self.rec_p, self.ebuf, self.ecount)
 
     _has_ext = False
 
@@ -244,9 +254,10 @@ class DEMSystem:
         st, nl, m, dt = self.state, self.nlist, self.model, self.dt
         half_skin2 = (0.5 * self.skin) ** 2
         record = m.record
+        steps = run_steps_serial if numba.get_num_threads() == 1 else run_steps
         done = 0
         while done < n_steps:
-            k, rebuild = run_steps(
+            k, rebuild = steps(
                 n_steps - done, st.x, st.v, st.w, st.f, st.t, st.radius, st.mass, st.inertia,
                 st.mat, nl.start, nl.nbr, nl.stripe_start, nl.hist, self.walls.normal,
                 self.walls.offset, m.wall_material, self.whist, m.pp, m.n_mat, m.ids, m.ncp,

@@ -1,5 +1,6 @@
 """The force kernel sums every force in an order fixed by the neighbour list, not by the
-thread count (cfddem.dem.kernels): one and two threads give bitwise identical runs."""
+thread count (cfddem.dem.kernels): one and two threads give bitwise identical runs, and the
+serial twins the bits of the parallel kernels."""
 
 import numba
 import numpy as np
@@ -37,3 +38,23 @@ def test_one_and_two_threads_give_bitwise_identical_runs():
     assert np.array_equal(x1, x2) and np.array_equal(v1, v2) and np.array_equal(w1, w2)
     free_fall = 0.5 * 9.81 * 600 * 3e-6  # half the speed gained in free fall over the run
     assert np.max(np.abs(v1[:, 2])) > free_fall  # the lattice has been falling
+
+
+def test_serial_twins_give_the_bits_of_the_parallel_kernels(monkeypatch):
+    """One thread runs the serial twins (cfddem.dem.kernels._serial); forced onto the parallel
+    kernels at one thread, the same run gives the same bits."""
+    from cfddem.dem import kernels, system
+
+    runs = []
+    for parallel in (False, True):
+        if parallel:
+            for name in ("pair_forces", "walls_kick_drift", "run_steps"):
+                monkeypatch.setattr(system, name + "_serial", getattr(kernels, name))
+        dem = falling_lattice(1)
+        dem.advance(300)
+        order = np.argsort(dem.state.pid)
+        runs.append((dem.state.x[order], dem.state.v[order], dem.state.w[order],
+                     dem.nlist.builds))
+    (x1, v1, w1, b1), (x2, v2, w2, b2) = runs
+    assert b1 == b2 > 1
+    assert np.array_equal(x1, x2) and np.array_equal(v1, v2) and np.array_equal(w1, w2)
