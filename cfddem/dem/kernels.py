@@ -15,7 +15,9 @@ are summed in list order. Every force sum is therefore taken in the same order w
 number of threads, and results are bitwise identical for 1, 2 or more threads.
 
 Each step kernel has a serial twin (``*_serial``): the same Python function compiled without
-``parallel=True`` (:func:`_serial`), which the DEM calls whenever it runs on one thread.
+``parallel=True`` (:func:`_serial`), which the DEM calls for a few particles on one thread
+(``DEMSystem.SERIAL_BELOW``: the twins skip the parallel-region launch but, compiled outside
+a parfor, cost about 3x more per pair).
 """
 
 from __future__ import annotations
@@ -321,8 +323,8 @@ def run_steps(n_steps, x, v, w, f, t, radius, mass, inertia, mat, nl_start, nl_j
 def _serial(kernel, **replace):
     """``kernel`` compiled again without ``parallel=True``, from the same Python function: its
     ``prange`` loops run as plain loops, in the same order, so the bits are those of one
-    thread, without entering a parallel region (which costs more than the whole step of a
-    few particles: validation/bench/pair_step.py). ``replace`` names globals the twin sees in
+    thread, without entering a parallel region (which costs more than the whole step of one
+    or two particles: validation/bench/pair_step.py). ``replace`` names globals the twin sees in
     place of the originals (the serial twins of the kernels it calls). A second qualname
     keeps the two compilations apart in numba's cache."""
     f = kernel.py_func

@@ -94,6 +94,10 @@ class DEMSystem:
     """
 
     PARALLEL_MIN_PARTICLES = 2000
+    # on one thread, below this many particles the serial twins of the kernels run (no
+    # parallel region): measured on the settle bed, CPU per step serial / parallel kernels
+    # 1.3 / 3.9 us (1 particle), 4.4 / 4.6 us (8), 11.8 / 6.7 us (27), 55 / 16 us (125)
+    SERIAL_BELOW = 8
     CHUNK_STEPS = 200  # steps per thread-count choice (threads=None)
     EVENT_BUFFER_MIN = 4096  # room per thread beyond one step's worst case (record on)
 
@@ -180,6 +184,11 @@ class DEMSystem:
         before less room than this is left."""
         return self.nlist.n_slots + self.whist.shape[0] if self.model.record else 0
 
+    def _serial(self) -> bool:
+        """Run the serial twins of the kernels (cfddem.dem.kernels) rather than the parallel
+        ones: on one thread and below ``SERIAL_BELOW`` particles."""
+        return numba.get_num_threads() == 1 and self.state.n < self.SERIAL_BELOW
+
     def _forces(self, dt: float, with_kick: bool = True) -> None:
         """Total force at the current positions into ``state.f``, ``state.t``, then the
         closing half kick of the step (none with ``with_kick`` False, e.g. at set-up)."""
@@ -188,7 +197,7 @@ class DEMSystem:
         if self._has_ext:
             st.f += self.f_ext
         st.t[:] = 0.0
-        serial = numba.get_num_threads() == 1  # no parallel region (kernels docstring)
+        serial = self._serial()
         forces = pair_forces_serial if serial else pair_forces
         kick = walls_kick_drift_serial if serial else walls_kick_drift
         forces(st.x, st.v, st.w, st.f, st.t, st.radius, st.mass, st.mat, nl.start, nl.nbr,
@@ -254,7 +263,7 @@ class DEMSystem:
         st, nl, m, dt = self.state, self.nlist, self.model, self.dt
         half_skin2 = (0.5 * self.skin) ** 2
         record = m.record
-        steps = run_steps_serial if numba.get_num_threads() == 1 else run_steps
+        steps = run_steps_serial if self._serial() else run_steps
         done = 0
         while done < n_steps:
             k, rebuild = steps(

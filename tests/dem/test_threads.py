@@ -41,11 +41,12 @@ def test_one_and_two_threads_give_bitwise_identical_runs():
 
 
 def test_serial_twins_give_the_bits_of_the_parallel_kernels(monkeypatch):
-    """One thread runs the serial twins (cfddem.dem.kernels._serial); forced onto the parallel
-    kernels at one thread, the same run gives the same bits."""
+    """Small systems on one thread run the serial twins (cfddem.dem.kernels._serial): forced
+    onto the twins and onto the parallel kernels at one thread, a run gives the same bits."""
     from cfddem.dem import kernels, system
 
     runs = []
+    monkeypatch.setattr(system.DEMSystem, "SERIAL_BELOW", 10 ** 9)
     for parallel in (False, True):
         if parallel:
             for name in ("pair_forces", "walls_kick_drift", "run_steps"):
