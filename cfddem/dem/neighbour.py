@@ -57,35 +57,45 @@ def _cell_range(c, n):
     return max(c - 1, 0), min(c + 2, n)
 
 
+@njit(cache=True)
+def near_rows(i, x, radius, extra, cid, order, cell_start, dims, nbr, s):
+    """Every j > i with |x_i - x_j| < r_i + r_j + extra, from the 27 cells around i's cell:
+    written to ``nbr[s], nbr[s + 1], ...`` unless ``nbr`` is empty (then only counted).
+    Returns the slot after the last one found."""
+    nx, ny = dims[0], dims[1]
+    write = nbr.shape[0] > 0
+    c = cid[i]
+    cx = c % nx
+    cy = (c // nx) % ny
+    cz = c // (nx * ny)
+    x0, x1 = _cell_range(cx, nx)
+    y0, y1 = _cell_range(cy, ny)
+    z0, z1 = _cell_range(cz, dims[2])
+    for zz in range(z0, z1):
+        for yy in range(y0, y1):
+            for xx in range(x0, x1):
+                cc = xx + nx * (yy + ny * zz)
+                for q in range(cell_start[cc], cell_start[cc + 1]):
+                    j = order[q]
+                    if j <= i:
+                        continue
+                    lim = radius[i] + radius[j] + extra
+                    dx = x[i, 0] - x[j, 0]
+                    dy = x[i, 1] - x[j, 1]
+                    dz = x[i, 2] - x[j, 2]
+                    if dx * dx + dy * dy + dz * dz < lim * lim:
+                        if write:
+                            nbr[s] = j
+                        s += 1
+    return s
+
+
 @njit(cache=True, parallel=True)
 def count_pairs(x, radius, extra, cid, order, cell_start, dims, counts):
     """counts[i] = number of j > i with |x_i - x_j| < r_i + r_j + extra."""
-    n = x.shape[0]
-    nx, ny = dims[0], dims[1]
-    for i in prange(n):
-        c = cid[i]
-        cx = c % nx
-        cy = (c // nx) % ny
-        cz = c // (nx * ny)
-        k = 0
-        x0, x1 = _cell_range(cx, nx)
-        y0, y1 = _cell_range(cy, ny)
-        z0, z1 = _cell_range(cz, dims[2])
-        for zz in range(z0, z1):
-            for yy in range(y0, y1):
-                for xx in range(x0, x1):
-                    cc = xx + nx * (yy + ny * zz)
-                    for q in range(cell_start[cc], cell_start[cc + 1]):
-                        j = order[q]
-                        if j <= i:
-                            continue
-                        lim = radius[i] + radius[j] + extra
-                        dx = x[i, 0] - x[j, 0]
-                        dy = x[i, 1] - x[j, 1]
-                        dz = x[i, 2] - x[j, 2]
-                        if dx * dx + dy * dy + dz * dz < lim * lim:
-                            k += 1
-        counts[i] = k
+    none = np.zeros(0, dtype=np.int64)
+    for i in prange(x.shape[0]):
+        counts[i] = near_rows(i, x, radius, extra, cid, order, cell_start, dims, none, 0)
 
 
 @njit(cache=True, parallel=True)
@@ -93,32 +103,9 @@ def fill_pairs(x, radius, extra, cid, order, cell_start, dims, start, nbr, hist,
                old_start, old_nbr, old_hist):
     """Fill the half list (sorted by j within each i) and carry the history over."""
     n = x.shape[0]
-    nx, ny = dims[0], dims[1]
     nh = hist.shape[1]
     for i in prange(n):
-        c = cid[i]
-        cx = c % nx
-        cy = (c // nx) % ny
-        cz = c // (nx * ny)
-        s = start[i]
-        x0, x1 = _cell_range(cx, nx)
-        y0, y1 = _cell_range(cy, ny)
-        z0, z1 = _cell_range(cz, dims[2])
-        for zz in range(z0, z1):
-            for yy in range(y0, y1):
-                for xx in range(x0, x1):
-                    cc = xx + nx * (yy + ny * zz)
-                    for q in range(cell_start[cc], cell_start[cc + 1]):
-                        j = order[q]
-                        if j <= i:
-                            continue
-                        lim = radius[i] + radius[j] + extra
-                        dx = x[i, 0] - x[j, 0]
-                        dy = x[i, 1] - x[j, 1]
-                        dz = x[i, 2] - x[j, 2]
-                        if dx * dx + dy * dy + dz * dz < lim * lim:
-                            nbr[s] = j
-                            s += 1
+        s = near_rows(i, x, radius, extra, cid, order, cell_start, dims, nbr, start[i])
         # insertion sort by j (short lists): memory-order access in the force loop
         for a in range(start[i] + 1, s):
             v = nbr[a]
