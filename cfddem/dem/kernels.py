@@ -333,8 +333,9 @@ def _serial(kernel, **replace):
                            f.__closure__)
     g.__qualname__ = f.__qualname__ + "_serial"
     g.__doc__ = f"Serial twin of :func:`{f.__name__}` (no parallel region, same bits)."
-    options = {k: v for k, v in kernel.targetoptions.items() if k != "parallel"}
-    return njit(**options)(g)
+    options = {k: v for k, v in kernel.targetoptions.items()
+               if k not in ("parallel", "nopython")}  # njit implies nopython
+    return njit(cache=True, **options)(g)  # the decorator option cache is not a targetoption
 
 
 pair_forces_serial = _serial(pair_forces)
