@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from cfddem.bed.initial import BED_KEYS, GAS_ONLY, bed_hash
+from cfddem.bed.initial import BED_KEYS, FILE_ONLY, GAS_ONLY, bed_hash
 from cfddem.bed.schema import SCHEMA as BED
 from cfddem.config.keys import Key, resolve
 from cfddem.config.typed import section_class, typed
@@ -35,7 +35,8 @@ def test_sections_mirror_the_schema_and_are_frozen(schema):
 
 def test_bed_hash_is_the_hash_of_the_resolved_sections():
     resolved = resolve({"case": {"scene": "bed"}, "particles": {"count": 10}}, BED)
-    sub = {k: {kk: v for kk, v in resolved[k].items() if kk not in GAS_ONLY.get(k, ())}
+    skip = {**GAS_ONLY, "bed": FILE_ONLY}  # the grid and bed.method = 'file' keys shape no settled bed
+    sub = {k: {kk: v for kk, v in resolved[k].items() if kk not in skip.get(k, ())}
            for k in BED_KEYS}
     want = hashlib.sha256(json.dumps(sub, sort_keys=True, default=str).encode()).hexdigest()
     assert bed_hash(typed(resolved, BED)) == want[:16]

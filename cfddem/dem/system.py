@@ -9,7 +9,14 @@ import numpy as np
 
 from ..statedict import generic_state, load_generic_state
 from .flags import MAX_OVERLAP, DEMFailure, check_flags, new_flags
-from .kernels import pair_forces, run_steps, walls_kick_drift
+from .kernels import (
+    pair_forces,
+    pair_forces_serial,
+    run_steps,
+    run_steps_serial,
+    walls_kick_drift,
+    walls_kick_drift_serial,
+)
 from .layout import (
     E_H_LOW,
     E_I,
@@ -88,6 +95,10 @@ class DEMSystem:
     """
 
     PARALLEL_MIN_PARTICLES = 2000
+    # on one thread, below this many particles the serial twins of the kernels run (no
+    # parallel region): measured on the settle bed, CPU per step serial / parallel kernels
+    # 1.3 / 3.9 us (1 particle), 4.4 / 4.6 us (8), 11.8 / 6.7 us (27), 55 / 16 us (125)
+    SERIAL_BELOW = 8
     CHUNK_STEPS = 200  # steps per thread-count choice (threads=None)
     EVENT_BUFFER_MIN = 4096  # room per thread beyond one step's worst case (record on)
 
@@ -174,6 +185,11 @@ class DEMSystem:
         before less room than this is left."""
         return self.nlist.n_slots + self.whist.shape[0] if self.model.record else 0
 
+    def _serial(self) -> bool:
+        """Run the serial twins of the kernels (cfddem.dem.kernels) rather than the parallel
+        ones: on one thread and below ``SERIAL_BELOW`` particles."""
+        return numba.get_num_threads() == 1 and self.state.n < self.SERIAL_BELOW
+
     def _forces(self, dt: float, with_kick: bool = True) -> None:
         """Total force at the current positions into ``state.f``, ``state.t``, then the
         closing half kick of the step (none with ``with_kick`` False, e.g. at set-up)."""
@@ -182,17 +198,20 @@ class DEMSystem:
         if self._has_ext:
             st.f += self.f_ext
         st.t[:] = 0.0
-        pair_forces(st.x, st.v, st.w, st.f, st.t, st.radius, st.mass, st.mat, nl.start, nl.nbr,
-                    nl.stripe_start, nl.hist, m.pp, m.n_mat, m.ids, m.ncp, self.nct, dt,
-                    self.max_overlap, self.flags, self.fvals, self.time, self.rec_p, self.ebuf,
-                    self.ecount)
-        walls_kick_drift(st.x, st.v, st.w, st.f, st.t, st.radius, st.mass, st.inertia, st.mat,
-                         self.walls.normal, self.walls.offset, m.wall_material, self.whist,
-                         m.pp, m.n_mat, m.ids, m.ncp, self.nct, self.f_ext, self._has_ext,
-                         self.gravity[0], self.gravity[1], self.gravity[2], self.tmask,
-                         self.rmask, dt, True, 1.0 if with_kick else 0.0, False, self._x_ref,
-                         self.lo, self.hi, self.max_overlap, self.flags, self.fvals, self.time,
-                         self.rec_p, self.ebuf, self.ecount)
+        serial = self._serial()
+        forces = pair_forces_serial if serial else pair_forces
+        kick = walls_kick_drift_serial if serial else walls_kick_drift
+        forces(st.x, st.v, st.w, st.f, st.t, st.radius, st.mass, st.mat, nl.start, nl.nbr,
+               nl.stripe_start, nl.hist, m.pp, m.n_mat, m.ids, m.ncp, self.nct, dt,
+               self.max_overlap, self.flags, self.fvals, self.time, self.rec_p, self.ebuf,
+               self.ecount)
+        kick(st.x, st.v, st.w, st.f, st.t, st.radius, st.mass, st.inertia, st.mat,
+             self.walls.normal, self.walls.offset, m.wall_material, self.whist,
+             m.pp, m.n_mat, m.ids, m.ncp, self.nct, self.f_ext, self._has_ext,
+             self.gravity[0], self.gravity[1], self.gravity[2], self.tmask,
+             self.rmask, dt, True, 1.0 if with_kick else 0.0, False, self._x_ref,
+             self.lo, self.hi, self.max_overlap, self.flags, self.fvals, self.time,
+             self.rec_p, self.ebuf, self.ecount)
 
     _has_ext = False
 
@@ -245,9 +264,10 @@ class DEMSystem:
         st, nl, m, dt = self.state, self.nlist, self.model, self.dt
         half_skin2 = (0.5 * self.skin) ** 2
         record = m.record
+        steps = run_steps_serial if self._serial() else run_steps
         done = 0
         while done < n_steps:
-            k, rebuild = run_steps(
+            k, rebuild = steps(
                 n_steps - done, st.x, st.v, st.w, st.f, st.t, st.radius, st.mass, st.inertia,
                 st.mat, nl.start, nl.nbr, nl.stripe_start, nl.hist, self.walls.normal,
                 self.walls.offset, m.wall_material, self.whist, m.pp, m.n_mat, m.ids, m.ncp,

@@ -10,6 +10,8 @@ import numpy as np
 import pytest
 
 from cfddem.bed.initial import bed_hash
+from cfddem.bed.schema import SCHEMA
+from cfddem.config.typed import typed
 from cfddem.scenes import load_case
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -53,6 +55,6 @@ def test_seed_one_is_the_shipped_bed_and_other_seeds_are_not(case):
     hashes = []
     for seed in (1, 2, 3):
         cfg = load_case(ROOT / "cases" / case, [f"{ens.SEED_KEY}={seed}"])[3]
-        hashes.append(bed_hash(cfg))
+        hashes.append(bed_hash(typed(cfg, SCHEMA)))
     assert hashes[0] == shipped
     assert len(set(hashes)) == 3  # every other seed: a bed of its own
