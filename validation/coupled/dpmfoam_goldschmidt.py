@@ -108,11 +108,14 @@ def load_config():
 
 def averaging_window(case_dir, cfg) -> dict:
     """The window of the module docstring, from the case inputs alone."""
+    from cfddem.bed.build import depth
     from cfddem.bed.initial import file_positions
+    from cfddem.bed.schema import SCHEMA
+    from cfddem.config.typed import typed
 
     p, dom = cfg["particles"], cfg["domain"]
     n = p["count"]
-    x, r = file_positions(case_dir, cfg, n)
+    x, r = file_positions(case_dir, typed(cfg, SCHEMA), n, depth(cfg))
     z_top = float(np.max(x[:, 2] + r))
     v_solid = float(np.sum(4.0 / 3.0 * math.pi * r ** 3))
     h0 = v_solid / (dom["width"] * dom["depth"] * (1.0 - EPS_PACKED))
@@ -137,11 +140,14 @@ def lattice_startup(case_dir, cfg, t_end=STARTUP_WINDOW) -> dict:
     no cross-flow: a lower bound of the drop through a non-uniform bed)."""
     from scipy.optimize import brentq
 
+    from cfddem.bed.build import depth
     from cfddem.bed.initial import file_positions
+    from cfddem.bed.schema import SCHEMA
+    from cfddem.config.typed import typed
 
     p, dom, gas = cfg["particles"], cfg["domain"], cfg["gas"]
     d, rho, mu, u = p["diameter"], gas["rho"], gas["mu"], cfg["inlet"]["velocity"]
-    x, r = file_positions(case_dir, cfg, p["count"])  # DEM frame (width, depth, up)
+    x, r = file_positions(case_dir, typed(cfg, SCHEMA), p["count"], depth(cfg))  # DEM frame (width, depth, up)
     top = float(np.max(x[:, 2] + r))
     v_p = math.pi / 6.0 * d ** 3
     eps0 = 1.0 - len(x) * v_p / (dom["width"] * dom["depth"] * top)
