@@ -326,7 +326,10 @@ def _serial(kernel, **replace):
     thread, without entering a parallel region (which costs more than the whole step of one
     or two particles: validation/bench/pair_step.py). ``replace`` names globals the twin sees in
     place of the originals (the serial twins of the kernels it calls). A second qualname
-    keeps the two compilations apart in numba's cache."""
+    keeps the two compilations apart in numba's cache. With NUMBA_DISABLE_JIT the kernel is
+    already a plain function: it is its own twin."""
+    if not hasattr(kernel, "py_func"):
+        return kernel
     f = kernel.py_func
     scope = dict(f.__globals__, **replace)
     g = types.FunctionType(f.__code__, scope, f.__name__ + "_serial", f.__defaults__,
