@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import resource
 import shutil
@@ -165,7 +166,7 @@ def main(argv=None) -> int:
     runs: dict = {}
     for rep in range(args.repeats):
         for size in args.sizes:
-            nx, ny, nz = (int(s) for s in size.split("x"))
+            nx, ny, nz = lattice(size)
             order = active[rep % len(active):] + active[:rep % len(active)]
             for name in order:
                 rec = run_one(table[name][0], nx, ny, nz, args.steps)
@@ -174,7 +175,7 @@ def main(argv=None) -> int:
                                   "particle_steps_per_s": rec["particle_steps_per_s"],
                                   "per_cpu_s": rec["particle_steps_per_cpu_s"],
                                   "load": rec["loadavg_1m_before"]}), file=sys.stderr)
-    result = {size: {name: dict(summarise(rs), n=nx_n(size)) for name, rs in per.items()}
+    result = {size: {name: dict(summarise(rs), n=math.prod(lattice(size))) for name, rs in per.items()}
               for size, per in runs.items()}
     out = {"steps": args.steps, "repeats": args.repeats, "skipped": skipped,
            "results": result, "checks": checks(result), "runs": runs,
@@ -186,9 +187,10 @@ def main(argv=None) -> int:
     return 0
 
 
-def nx_n(size: str) -> int:
+def lattice(size: str) -> tuple[int, int, int]:
+    """NX x NY x NZ of a size argument such as '20x20x20'."""
     nx, ny, nz = (int(s) for s in size.split("x"))
-    return nx * ny * nz
+    return nx, ny, nz
 
 
 if __name__ == "__main__":

@@ -106,16 +106,21 @@ def load_config():
     return case_dir, cfg
 
 
-def averaging_window(case_dir, cfg) -> dict:
-    """The window of the module docstring, from the case inputs alone."""
+def case_positions(case_dir, cfg, n):
+    """The case's bed.positions_file in the DEM frame, read as the scene reads it."""
     from cfddem.bed.build import depth
     from cfddem.bed.initial import file_positions
     from cfddem.bed.schema import SCHEMA
     from cfddem.config.typed import typed
 
+    return file_positions(case_dir, typed(cfg, SCHEMA), n, depth(cfg))
+
+
+def averaging_window(case_dir, cfg) -> dict:
+    """The window of the module docstring, from the case inputs alone."""
     p, dom = cfg["particles"], cfg["domain"]
     n = p["count"]
-    x, r = file_positions(case_dir, typed(cfg, SCHEMA), n, depth(cfg))
+    x, r = case_positions(case_dir, cfg, n)
     z_top = float(np.max(x[:, 2] + r))
     v_solid = float(np.sum(4.0 / 3.0 * math.pi * r ** 3))
     h0 = v_solid / (dom["width"] * dom["depth"] * (1.0 - EPS_PACKED))
@@ -140,14 +145,9 @@ def lattice_startup(case_dir, cfg, t_end=STARTUP_WINDOW) -> dict:
     no cross-flow: a lower bound of the drop through a non-uniform bed)."""
     from scipy.optimize import brentq
 
-    from cfddem.bed.build import depth
-    from cfddem.bed.initial import file_positions
-    from cfddem.bed.schema import SCHEMA
-    from cfddem.config.typed import typed
-
     p, dom, gas = cfg["particles"], cfg["domain"], cfg["gas"]
     d, rho, mu, u = p["diameter"], gas["rho"], gas["mu"], cfg["inlet"]["velocity"]
-    x, r = file_positions(case_dir, typed(cfg, SCHEMA), p["count"], depth(cfg))  # DEM frame (width, depth, up)
+    x, r = case_positions(case_dir, cfg, p["count"])  # DEM frame (width, depth, up)
     top = float(np.max(x[:, 2] + r))
     v_p = math.pi / 6.0 * d ** 3
     eps0 = 1.0 - len(x) * v_p / (dom["width"] * dom["depth"] * top)
