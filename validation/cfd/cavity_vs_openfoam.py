@@ -16,7 +16,7 @@ depend on either):
 
 - ``like_for_like``: OpenFOAM's relaxation 0.9, our default of at most 3 sweeps;
 - ``more_sweeps``: relaxation 0.95 and up to 6 sweeps: fewer outer iterations than OpenFOAM
-  (1,098 against 1,174), each dearer; in our runs not faster than ``like_for_like``.
+  (1,098 against 1,174), each dearer; faster than ``like_for_like`` in three of four sessions.
 
 The runs alternate (like-for-like, more sweeps, OpenFOAM, like-for-like, ...) ``REPEATS``
 times; medians of the wall times (ours: the steady solve; OpenFOAM: the solver process alone,
