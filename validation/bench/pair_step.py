@@ -37,7 +37,7 @@ CASES = {
 def config_for(table: dict, st: float) -> dict:
     """The pair configuration of ``table`` with v0 set for Stokes number ``st``."""
     base = {"case": {"scene": "pair"}, **{k: dict(v) for k, v in table.items()}}
-    model = scene.build(resolve(base, scene.SCHEMA))["model"]
+    model = scene.build(resolve(base, scene.SCHEMA)).model
     base.setdefault("collision", {})["v0"] = st * model.stokes_scale / model.m_eff
     return resolve(base, scene.SCHEMA)
 
