@@ -1,20 +1,21 @@
 """cfddem against OpenFOAM's DPMFoam on the Goldschmidt column (tutorial
 lagrangian/DPMFoam/Goldschmidt, OpenFOAM v1912 from Debian's openfoam / openfoam-examples).
 
-``python validation/coupled/dpmfoam_goldschmidt.py`` runs ``cases/goldschmidt`` twice over the
-simulated time of the DPMFoam run (0.3 s): at cfddem's default DEM step and at DPMFoam's (its
+``python validation/coupled/dpmfoam_goldschmidt.py`` runs ``cases/goldschmidt`` twice over
+``--end-time`` (default 0.3 s; the kept DPMFoam run reached 0.35 s, the cfddem runs 0.4 s): at cfddem's default DEM step and at DPMFoam's (its
 mean move-collide sub-step, ``DPM_DT_DEM``), each on ``--threads`` numba threads (default 1),
 reads DPMFoam's results and prints both codes' figures side by side as JSON
 (``dpmfoam_goldschmidt.json``), with ``dpmfoam_goldschmidt.png`` (pressure drop and bed height
 against time) and ``dpmfoam_goldschmidt_snapshot.png`` (final particles coloured by speed).
 
-Where DPMFoam's results come from: ``--run-dpmfoam`` runs the tutorial (needs OpenFOAM; about
-1.5 CPU hours for 0.3 s) unchanged except ``endTime``, ``writeInterval`` = end time, ASCII
+Where DPMFoam's results come from: ``--run-dpmfoam`` runs the tutorial (needs OpenFOAM; measured 7,703 CPU s
+for the first 0.25 s and 4,237 for the next 0.1 s, 3.3 CPU hours for 0.35 s) unchanged except ``endTime``, ``writeInterval`` = end time, ASCII
 output and a bottom-patch area average of p written every step (the set-up of
 ``../shared/bench/run_dpmfoam_goldschmidt.sh``), and keeps its case folder;
 ``--dpmfoam-dir DIR`` reads such a kept folder (log.DPMFoam,
-postProcessing/pBottom/*/surfaceFieldValue.dat, the final time's lagrangian positions and
-U); without either, the copy committed in ``dpmfoam_goldschmidt_data/`` (extracted from the
+postProcessing/pBottom/*/surfaceFieldValue.dat, the latest written time's lagrangian
+positions and U; a run continued from a written time with ``startFrom latestTime`` adds a
+``log.DPMFoam.restart*`` and a pressure folder per segment, which are joined); without either, the copy committed in ``dpmfoam_goldschmidt_data/`` (extracted from the
 kept folder by ``--dpmfoam-dir``: the pressure series, the log figures and the final
 particles) is used, so the figures can be rebuilt without OpenFOAM. ``--cfddem-dir`` /
 ``--cfddem-dpm-dir`` read earlier cfddem output folders instead of running (their
@@ -46,8 +47,9 @@ fraction 0.30) can collapse onto the distributor (the gas only slows it), so bef
 every code is still in the start-up collapse. When the DPMFoam run read is shorter than the
 end time (a run still going), both codes are also compared over the window cut at its end
 (``window_common_to_both``). For the tutorial: z_top = 0.297 m, H_0 = 0.150 m,
-t_fall = 0.173 s: the window is 0.173-0.3 s. It is short (about one bubble period of this
-bed) because the DPMFoam run is 0.3 s; the spread of the signal over it is reported.
+t_fall = 0.173 s: the window is 0.173 s to the end. The rule proved too early for this bed
+(the gas slows the collapse: the lattice lands at 0.21-0.26 s and DPMFoam's packed plug
+lifts after that); it is kept as fixed, and the spread of the signal over it is reported.
 
 Targets (reported, not tuned): cfddem >= 30x DPMFoam's simulated seconds per CPU hour at its
 default DEM step, and the ratio at DPMFoam's DEM step; mean pressure drop within 5 % of the
@@ -327,26 +329,58 @@ def _foam_vectors(path: Path) -> np.ndarray:
     return np.array(rows, dtype=np.float64)
 
 
+def _log_segments(work: Path) -> list[str]:
+    """The solver logs of a kept folder in run order: ``log.DPMFoam``, then the logs of runs
+    continued from its latest time (``log.DPMFoam.restart*``, OpenFOAM's ``startFrom
+    latestTime``), ordered by their first time step."""
+    logs = [work / "log.DPMFoam", *work.glob("log.DPMFoam.restart*")]
+    texts = [f.read_text() for f in logs if f.is_file()]
+    first = [float(re.search(r"^Time = ([0-9.eE+-]+)", t, re.MULTILINE).group(1))
+             for t in texts]
+    return [t for _, t in sorted(zip(first, texts))]
+
+
+def _pressure_rows(work: Path) -> np.ndarray:
+    """(time, bottom-patch mean kinematic p) of every step, over all run segments (one
+    ``postProcessing/pBottom/<start time>/`` folder each)."""
+    files = sorted(work.glob("postProcessing/pBottom/*/surfaceFieldValue.dat"),
+                   key=lambda f: float(f.parent.name))
+    rows = [line.split()[:2] for f in files for line in f.read_text().splitlines()
+            if line.strip() and not line.startswith("#")]
+    return np.array(rows, dtype=np.float64)
+
+
 def extract_dpmfoam(work: Path, rho: float, height: float) -> dict:
-    """Log figures, the pressure series and the final particles of a kept DPMFoam folder."""
-    log = (work / "log.DPMFoam").read_text()
-    times = [float(t) for t in re.findall(r"^Time = ([0-9.eE+-]+)", log, re.MULTILINE)]
-    subs = [int(s) for s in re.findall(r"(\d+) move-collide subCycles", log)]
-    cpu = [float(s) for s in re.findall(r"ExecutionTime = ([0-9.eE+-]+) s", log)]
-    clock = [float(s) for s in re.findall(r"ClockTime = ([0-9.eE+-]+) s", log)]
-    parcels = [int(s) for s in re.findall(r"Current number of parcels\s*=\s*(\d+)", log)]
+    """Log figures, the pressure series and the final particles of a kept DPMFoam folder.
+
+    A run continued from a written time (``startFrom latestTime``) adds a log and a pressure
+    folder per segment: steps and sub-cycles are concatenated, CPU and clock times summed
+    (each segment's ``ExecutionTime`` starts at 0). The continued segment starts from the
+    fields and particles as written (``writePrecision`` 6 digits): a perturbation of the
+    chaotic bed of relative size 1e-6, not a bit-exact continuation."""
+    segments = _log_segments(work)
+    times, subs, cpu, clock, parcels = [], [], 0.0, 0.0, []
+    for k, log in enumerate(segments):
+        t_k = [float(t) for t in re.findall(r"^Time = ([0-9.eE+-]+)", log, re.MULTILINE)]
+        s_k = [int(s) for s in re.findall(r"(\d+) move-collide subCycles", log)]
+        c_k = [float(s) for s in re.findall(r"ExecutionTime = ([0-9.eE+-]+) s", log)]
+        w_k = [float(s) for s in re.findall(r"ClockTime = ([0-9.eE+-]+) s", log)]
+        n_k = min(len(t_k), len(c_k))  # a running log may end inside a step
+        times += t_k[:n_k]
+        subs += s_k[:n_k]
+        cpu += c_k[n_k - 1]
+        clock += w_k[n_k - 1]
+        parcels += [int(s) for s in re.findall(r"Current number of parcels\s*=\s*(\d+)", log)]
     dt = float(re.search(r"^deltaT\s+([0-9.eE+-]+);",
                          (work / "system" / "controlDict").read_text(), re.MULTILINE).group(1))
-    pfile = max(work.glob("postProcessing/pBottom/*/surfaceFieldValue.dat"))
-    rows = np.array([line.split()[:2] for line in pfile.read_text().splitlines()
-                     if line.strip() and not line.startswith("#")], dtype=np.float64)
+    rows = _pressure_rows(work)
     ctl = (work / "system" / "controlDict").read_text()
     end = float(re.search(r"^endTime\s+([0-9.eE+-]+);", ctl, re.MULTILINE).group(1))
     tdirs = sorted((d for d in work.iterdir() if re.fullmatch(r"[0-9.eE+-]+", d.name)
                     and (d / "lagrangian" / "kinematicCloud" / "positions").is_file()),
                    key=lambda d: float(d.name))
     last, q, u = None, np.zeros((0, 3)), np.zeros((0, 3))
-    if tdirs:  # a run still going has written no particles yet (writeInterval = endTime)
+    if tdirs:  # a run still going may have written no particles yet
         last = tdirs[-1]
         cloud = last / "lagrangian" / "kinematicCloud"
         pos, u = _foam_vectors(cloud / "positions"), _foam_vectors(cloud / "U")
@@ -354,26 +388,33 @@ def extract_dpmfoam(work: Path, rho: float, height: float) -> dict:
             raise SystemExit(f"--dpmfoam-dir: {cloud} holds {len(pos)} positions and {len(u)} "
                              f"velocities for {parcels[-1]} parcels")
         q = pos[:, DPM_AXES] - DPM_ORIGIN[list(DPM_AXES)]  # (width, up, depth)
+    # the up coordinate of the particles at every written time, for the bed height
+    up_written = [(float(d.name), _foam_vectors(d / "lagrangian" / "kinematicCloud" /
+                                                "positions")[:, DPM_AXES[1]]) for d in tdirs]
     wall = json.loads((work / "wall.json").read_text())["wall_s"] if \
         (work / "wall.json").is_file() else None
     hist = {str(k): subs.count(k) for k in sorted(set(subs))}
-    n_log = min(len(times), len(cpu))  # a running log may end inside a step
-    times, subs = times[:n_log], subs[:n_log]
+    n_log = len(times)
     return {"log": {"steps": n_log, "end_time_s": times[-1], "dt_cfd_s": dt,
                     "complete": abs(times[-1] - end) < 0.5 * dt, "endTime_s": end,
+                    "segments": len(segments),
                     "subcycles_histogram": hist, "dem_steps": int(sum(subs)),
-                    "cpu_s": cpu[-1], "clock_s": clock[-1], "wall_s": wall,
+                    "cpu_s": cpu, "clock_s": clock, "wall_s": wall,
                     "n_particles": parcels[-1],
-                    "final_time_dir": last.name if last is not None else None},
+                    "final_time_dir": last.name if last is not None else None,
+                    "particles_time_s": float(last.name) if last is not None else None},
             "t": rows[: n_log, 0], "dp": rho * rows[: n_log, 1] - rho * G * height,
             "pos": q[:, :2].astype(np.float32),
-            "speed": np.linalg.norm(u, axis=1).astype(np.float32)}
+            "speed": np.linalg.norm(u, axis=1).astype(np.float32),
+            "written_t": np.array([t for t, _ in up_written]),
+            "written_up": np.array([z for _, z in up_written], dtype=np.float32)}
 
 
 def save_dpmfoam_data(d: dict, source: str) -> None:
     DATA.mkdir(exist_ok=True)
     np.savez_compressed(DATA / "dpmfoam_series_and_particles.npz", t=d["t"], dp=d["dp"],
-                        pos=d["pos"], speed=d["speed"])
+                        pos=d["pos"], speed=d["speed"], written_t=d["written_t"],
+                        written_up=d["written_up"])
     (DATA / "dpmfoam_log.json").write_text(json.dumps({**d["log"], "source": source},
                                                       indent=1))
 
@@ -400,6 +441,8 @@ def dpmfoam_figures(d: dict, win: dict, weight: float, r: float) -> dict:
            "sim_s_per_cpu_hour": 3600.0 * lg["end_time_s"] / lg["cpu_s"],
            "n_particles": lg["n_particles"],
            "complete": lg.get("complete"), "bed_height_final_m": d["h_final"],
+           "bed_height_at_written_times_m": {f"{t:g}": float(h) for t, h in
+                                             zip(d["written_t"], d["h_written"])},
            "dp_final_Pa": float(d["dp"][-1])}
     out.update(window_stats(d["t"], d["dp"], win, weight))
     return out
@@ -413,8 +456,9 @@ def plot_series(path, runs, dpm, win, weight):
     for (label, d), c in zip(runs, colours, strict=False):
         a.plot(d["t"], d["dp"], lw=0.8, color=c, label=f"cfddem, {label}")
         b.plot(d["t"], 1e3 * d["h"], lw=0.8, color=c, label=f"cfddem, {label}")
-    if dpm["h_final"] is not None:
-        b.plot([dpm["log"]["end_time_s"]], [1e3 * dpm["h_final"]], "ko", label="DPMFoam (final)")
+    if len(dpm["h_written"]):
+        b.plot(dpm["written_t"], 1e3 * dpm["h_written"], "ko",
+               label="DPMFoam (written particles)")
     for ax in (a, b):
         ax.axvspan(win["t0"], win["t1"], color="0.9", zorder=0)
     a.axhline(weight, color="0.4", ls="--", lw=0.8, label=f"bed weight {weight:.0f} Pa")
@@ -483,6 +527,11 @@ def main(argv=None) -> int:
     r = 0.5 * cfg["particles"]["diameter"]
     dpm["h_final"] = (bed_height(dpm["pos"][:, 1].astype(np.float64), np.full(len(dpm["pos"]), r))
                       if len(dpm["pos"]) else None)
+    if "written_t" not in dpm:  # data extracted before the heights were kept
+        dpm["written_t"] = np.zeros(0)
+        dpm["written_up"] = np.zeros((0, 0))
+    dpm["h_written"] = np.array([bed_height(z.astype(np.float64), np.full(len(z), r))
+                                 for z in dpm["written_up"]])
     # cfddem: the default DEM step and DPMFoam's
     runs, warm = [], None
     if a.cfddem_dir is None or a.cfddem_dpm_dir is None:
@@ -560,7 +609,8 @@ def main(argv=None) -> int:
     panels += [(f"cfddem, {label}\nt = {d['t'][-1]:.3g} s".replace(", DPMFoam's DEM step", ""),
                 d) for label, d in extras if "pos" in d]
     if len(dpm["pos"]):
-        panels.append((f"DPMFoam v1912\nt = {dpm['log']['end_time_s']:.3g} s", dpm))
+        t_p = dpm["log"].get("particles_time_s") or dpm["log"]["end_time_s"]
+        panels.append((f"DPMFoam v1912\nt = {t_p:.3g} s", dpm))
     plot_snapshots(HERE / "dpmfoam_goldschmidt_snapshot.png", panels, r,
                    cfg["domain"]["width"], cfg["domain"]["height"])
     print(json.dumps(result, indent=1))
