@@ -22,9 +22,9 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-from tqdm import tqdm
 
 from . import signals
+from .callbacks import Callback, Checkpointer, Progress, Writer
 from .errors import Interrupted, NumericalFailure, SimulationStopped
 from .io.schedule import Schedule
 
@@ -57,6 +57,12 @@ class Simulation:
         DEM steps per CFD step.
     end_time : float
         Simulated time to reach [s].
+    max_steps : int or None
+        Stop cleanly after this many CFD steps of one :meth:`run` call (``run.max_steps``).
+    max_wall_time : float or None
+        Stop cleanly after the first CFD step that ends this many wall seconds after
+        ``wall_start`` (``run.max_wall_time`` [s]; ``wall_start``: a ``time.perf_counter``
+        reading, default the start of :meth:`run`).
     set_inlet : callable or None
         ``set_inlet(t, eps)`` is called before every gas step with the new time and the cell
         void fraction (so a superficial inlet velocity can be turned into the interstitial one).
@@ -73,30 +79,63 @@ class Simulation:
     t: float = 0.0
     step: int = 0
     timers: Timers = field(default_factory=Timers)
-    writers: list = field(default_factory=list)
+    callbacks: list = field(default_factory=list)
     last_info: object = None
     fluid_force: np.ndarray | None = None
     gas_iterations: int = 0
-    checkpoint: Callable | None = None
-    checkpoint_schedule: Schedule | None = None
-    last_checkpoint: object = None
+    checkpointer: Checkpointer | None = None
+    max_steps: int | None = None
+    max_wall_time: float | None = None
+    wall_start: float | None = None
+    stopped_by: str | None = None
 
-    def add_writer(self, name: str, schedule: Schedule, fn: Callable) -> None:
-        """Call ``fn(sim)`` whenever ``schedule`` is due, and once more at the end."""
-        self.writers.append([name, schedule, fn, -1])
+    def add(self, cb: Callback) -> Callback:
+        """Add a writer or callback (run in the order added) or the checkpointer (run after
+        them all: :mod:`cfddem.callbacks`); names are unique (their state's key)."""
+        if any(c.name == cb.name for c in self._all()):
+            raise ValueError(f"a callback named {cb.name!r} is already added")
+        if isinstance(cb, Checkpointer):
+            self.checkpointer = cb
+        else:
+            self.callbacks.append(cb)
+        return cb
 
-    def _write(self, final: bool = False) -> None:
+    def add_writer(self, name: str, schedule: Schedule, fn: Callable, state=None) -> Writer:
+        """Add a :class:`~cfddem.callbacks.Writer`: ``fn(sim)`` whenever ``schedule`` is due,
+        and once more at the end."""
+        return self.add(Writer(name, schedule, fn, state))
+
+    def _all(self) -> list:
+        return self.callbacks + ([self.checkpointer] if self.checkpointer is not None else [])
+
+    @property
+    def last_checkpoint(self):
+        """Path of the last checkpoint written (None: none yet)."""
+        return None if self.checkpointer is None else self.checkpointer.result
+
+    def output(self, final: bool = False) -> None:
+        """The writers and callbacks due at this step, in the order added, then the
+        checkpointer (so that a checkpoint records the files of its step). ``final``: the
+        run's end, where every writer writes once more (the checkpointer does not: see
+        :meth:`stop_outputs`)."""
         t0 = _time.perf_counter()
-        for w in self.writers:
-            _name, sched, fn, last = w
-            if last != self.step and (sched.due(self.step, self.t, self.dt) or final):
-                fn(self)
-                w[3] = self.step
-        # the checkpoint comes after the writers, so it records their files of this step
-        if (self.checkpoint is not None and not final
-                and self.checkpoint_schedule.due(self.step, self.t, self.dt)):
-            self.last_checkpoint = self.checkpoint(self)
+        for cb in self.callbacks:
+            if cb.due(self, final):
+                cb(self)
+        if self.checkpointer is not None and not final and self.checkpointer.due(self):
+            self.checkpointer(self)
         self.timers.output += _time.perf_counter() - t0
+
+    def stop_outputs(self) -> None:
+        """Outputs of a run that stops (end time, step or wall-time limit, signal): the
+        checkpoint first (unless one was written at this step), recording the writers as on
+        schedule, then the writers' end-of-run writes, which a restart from it cuts off."""
+        ck = self.checkpointer
+        if ck is not None and ck.last != self.step:
+            t0 = _time.perf_counter()
+            ck(self)
+            self.timers.output += _time.perf_counter() - t0
+        self.output(final=True)
 
     def advance(self) -> None:
         """One CFD step with its DEM sub-steps (module docstring)."""
@@ -139,71 +178,84 @@ class Simulation:
             tm.steps_timed += 1
 
     def run(self, progress: bool = True) -> dict:
-        """Run to ``end_time``; returns the run figures. Raises :class:`SimulationStopped`
-        (a :class:`NumericalFailure`) or :class:`Interrupted` (SIGINT / SIGTERM, polled after
-        every CFD step: the writers run once more first, so the outputs end at that step)."""
+        """Run to ``end_time``, or until ``max_steps`` CFD steps of this call or
+        ``max_wall_time`` wall seconds since ``wall_start`` (default: the call) have passed:
+        a clean stop (checkpoint, then the end-of-run writes: :meth:`stop_outputs`) that sets
+        ``stopped_by`` to the key (``run.max_steps`` / ``run.max_wall_time``; None when the end
+        time is reached). Returns the run figures. Raises :class:`SimulationStopped` (a
+        :class:`NumericalFailure`) or :class:`Interrupted` (SIGINT / SIGTERM, polled after
+        every CFD step: the outputs end at that step, as at a clean stop)."""
         n_steps = max(1, math.ceil(self.end_time / self.dt - 1e-9))
         self.n_steps = n_steps
+        wall0 = _time.perf_counter()
+        wall_start = wall0 if self.wall_start is None else self.wall_start
+        self.stopped_by = None
+        bar = Progress(progress)
+        self.callbacks.insert(0, bar)
+        try:
+            return self._loop(bar, wall0, wall_start)
+        finally:
+            bar.end(self)
+            self.callbacks.remove(bar)
+
+    def _stop_reason(self, step0: int, wall_start: float) -> str | None:
+        """The limit reached after this step (None: go on); checked only before the end."""
+        if self.max_steps is not None and self.step - step0 >= self.max_steps:
+            return "run.max_steps"
+        if self.max_wall_time is not None \
+                and _time.perf_counter() - wall_start >= self.max_wall_time:
+            return "run.max_wall_time"
+        return None
+
+    def _loop(self, bar, wall0: float, wall_start: float) -> dict:
+        n_steps = self.n_steps
+        bar.begin(self)
         if self.step == 0:
             with signals.deferred():  # a signal here is taken after the first step
-                self._write()
-        wall0 = _time.perf_counter()
-        bar = tqdm(total=n_steps * self.dt, unit="s(sim)", disable=not progress,
-                   bar_format="{l_bar}{bar}| t = {n:.4g}/{total:.4g} s [{elapsed}<{remaining}"
-                              "{postfix}]")
-        bar.update(self.step * self.dt)
+                self.output()
         step0 = self.step
         try:
             with signals.deferred():
                 while self.step < n_steps:
                     self.advance()
-                    self._write()
-                    bar.update(self.dt)
-                    if self.step % 10 == 0:
-                        el = _time.perf_counter() - wall0
-                        bar.set_postfix_str(f"{(self.step - step0) / el:.1f} steps/s",
-                                            refresh=False)
+                    self.output()
                     if signals.pending() is not None:
                         raise Interrupted(signals.pending(), self.where())
+                    if self.step < n_steps:
+                        self.stopped_by = self._stop_reason(step0, wall_start)
+                        if self.stopped_by is not None:
+                            break
         except NumericalFailure as exc:  # DivergenceError, DEMFailure, NonFiniteDrag
-            bar.close()
-            self._write(final=True)
+            bar.end(self)
+            self.output(final=True)
             raise SimulationStopped(f"unstable at t = {self.t:.6g} s (CFD step {self.step}): "
                                     f"{exc}", key=exc.key,
                                     where=f"t = {self.t:.6g} s, CFD step {self.step}") from exc
         except Interrupted:
-            bar.close()
-            # checkpoint first, so that it records the writers as on schedule; the final
-            # writes after it (a restart trims them off again)
-            if self.checkpoint is not None:
-                self.last_checkpoint = self.checkpoint(self)
-            self._write(final=True)
+            bar.end(self)
+            self.stop_outputs()
             raise
-        bar.close()
-        self._write(final=True)
-        if self.checkpoint is not None:
-            self.last_checkpoint = self.checkpoint(self)
+        bar.end(self)
+        self.stop_outputs()
         return self.figures(_time.perf_counter() - wall0)
 
     def state_dict(self) -> dict:
         """Everything that evolves, for an exact restart: the clock, the step, the per-run
-        counters, the last fluid force, each writer's last step and schedule, and the state
-        of the gas, the DEM and the coupler (their ``state_dict``). Timers are left out (wall
-        time is not part of the result)."""
+        counters, the last fluid force, each writer's and callback's state (its
+        ``state_dict``: last step, schedule, how far its files reached) and the state of the
+        gas, the DEM and the coupler (their ``state_dict``). Timers are left out (wall time
+        is not part of the result)."""
         info = self.last_info
         return {"t": self.t, "step": self.step, "gas_iterations": self.gas_iterations,
                 "fluid_force": None if self.fluid_force is None else self.fluid_force.copy(),
                 "last_info": None if info is None else dict(vars(info)),
-                "writers": {w[0]: {"last": w[3], "schedule": w[1].state_dict()}
-                            for w in self.writers},
-                "checkpoint_schedule": None if self.checkpoint_schedule is None
-                else self.checkpoint_schedule.state_dict(),
+                "callbacks": {c.name: c.state_dict() for c in self._all() if c.restart},
                 "gas": self.gas.state_dict(), "dem": self.dem.state_dict(),
                 "coupler": self.coupler.state_dict()}
 
     def load_state_dict(self, d: dict) -> None:
         """Restore :meth:`state_dict` into a simulation built from the same configuration
-        (the writers added, with the same names)."""
+        (the same writers and callbacks added, with the same names)."""
         import types
 
         self.t, self.step = float(d["t"]), int(d["step"])
@@ -211,12 +263,14 @@ class Simulation:
         self.fluid_force = None if d["fluid_force"] is None else np.array(d["fluid_force"])
         self.last_info = None if d["last_info"] is None else \
             types.SimpleNamespace(**d["last_info"])
-        for w in self.writers:
-            saved = d["writers"][w[0]]
-            w[3] = int(saved["last"])
-            w[1].load_state_dict(saved["schedule"])
-        if self.checkpoint_schedule is not None and d["checkpoint_schedule"] is not None:
-            self.checkpoint_schedule.load_state_dict(d["checkpoint_schedule"])
+        saved = d["callbacks"]
+        mine = {c.name for c in self._all() if c.restart}
+        if set(saved) != mine:
+            raise ValueError(f"checkpoint holds the callbacks {sorted(saved)}, this run "
+                             f"{sorted(mine)}")
+        for c in self._all():
+            if c.restart:
+                c.load_state_dict(saved[c.name])
         self.gas.load_state_dict(d["gas"])
         self.dem.load_state_dict(d["dem"])
         self.coupler.load_state_dict(d["coupler"])

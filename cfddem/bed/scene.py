@@ -22,6 +22,7 @@ from ..cfd.solver import GasSolver
 from ..coupling.coupler import Coupler
 from ..coupling.substeps import dem_substeps
 from ..agglomeration.recorder import BedRecorder
+from ..callbacks import Callback, Checkpointer, Writer
 from ..dem import ContactModel, DEMSystem, NearContact, ParticleState, SolidMaterial, Walls
 from ..io import checkpoint
 from ..io.records import MonitorLog, write_json
@@ -210,12 +211,15 @@ def _simulation(cfg: dict, ph: build.Physics, dem: DEMSystem,
 
 
 def _add_writers(sim: Simulation, cfg: dict, ph: build.Physics, out: Path, inlet: _Inlet, ck):
-    """Monitors, passage record and agglomerates, VTK series and checkpoints on their
-    schedules (resumed from the checkpoint ``ck``); returns the BedRecorder or None."""
+    """Monitors, passage record and agglomerates, VTK series (writers, in that order) and the
+    checkpointer on their schedules (:mod:`cfddem.callbacks`), their files resumed from the
+    checkpoint ``ck`` as far as its writers' state says; returns the BedRecorder or None."""
     scheds = build.schedules(cfg)
     dem, grid = sim.dem, sim.gas.grid
+    saved = ck["state"] if ck else None
+    resume = Callback.saved_output(saved, "monitors")
     monitors = MonitorLog(out / "monitors.csv", MONITOR_COLUMNS,
-                          resume_rows=ck["extras"]["monitor_rows"] if ck else None)
+                          resume_rows=resume["rows"] if resume else None)
 
     def write_monitors(s):
         info = s.last_info
@@ -229,31 +233,30 @@ def _add_writers(sim: Simulation, cfg: dict, ph: build.Physics, out: Path, inlet
             "continuity": info.continuity if info else 0.0,
             "eps_min": float(np.min(s.gas.eps)), "clipped_cells": s.coupler.n_clipped})
 
-    sim.add_writer("monitors", scheds["monitors"], write_monitors)
+    sim.add(Writer("monitors", scheds["monitors"], write_monitors,
+                   state=lambda: {"rows": monitors.rows}))
     recorder = None
     if dem.model.record:
         recorder = BedRecorder(out, dem, build.pair_setting(cfg, ph),
                                cfg["agglomerates"]["persistence"],
-                               resume=ck["extras"]["recorder"] if ck else None)
-        sim.add_writer("passages", scheds["passages"], recorder.write_passages)
-        sim.add_writer("agglomerates", scheds["agglomerates"], recorder.sample_agglomerates)
+                               resume=Callback.saved_output(saved, "passages"))
+        # one recorder, two writers: its state (both files) rides on the first
+        sim.add(Writer("passages", scheds["passages"], recorder.write_passages,
+                       state=recorder.state_dict))
+        sim.add(Writer("agglomerates", scheds["agglomerates"], recorder.sample_agglomerates))
     if cfg["output"]["vtk"]:
         parts, gas_series = VtkSeries(out, "particles"), VtkSeries(out, "gas")
-        if ck:
-            parts.resume(ck["extras"]["vtk_entries"][0])
-            gas_series.resume(ck["extras"]["vtk_entries"][1])
-        sim.add_writer("vtk", scheds["vtk"],
+        resume = Callback.saved_output(saved, "vtk")
+        if resume:
+            parts.resume(resume["entries"][0])
+            gas_series.resume(resume["entries"][1])
+        sim.add(Writer("vtk", scheds["vtk"],
                        lambda s: (parts.write(s.t, _particle_mesh(s, recorder)),
-                                  gas_series.write(s.t, _gas_mesh(s, grid))))
-
-    def save_checkpoint(s):
-        vtk = [len(parts.entries), len(gas_series.entries)] if cfg["output"]["vtk"] else [0, 0]
-        extras = {"monitor_rows": monitors.rows, "vtk_entries": vtk}
-        if recorder is not None:
-            extras["recorder"] = recorder.state_dict()
-        return checkpoint.save_checkpoint(out, s.step, s.state_dict(), extras, cfg)
-
-    sim.checkpoint, sim.checkpoint_schedule = save_checkpoint, scheds["checkpoint"]
+                                  gas_series.write(s.t, _gas_mesh(s, grid))),
+                       state=lambda: {"entries": [len(parts.entries),
+                                                  len(gas_series.entries)]}))
+    sim.add(Checkpointer("checkpoint", scheds["checkpoint"],
+                         lambda s: checkpoint.save_checkpoint(out, s.step, s.state_dict(), cfg)))
     return recorder
 
 
@@ -286,11 +289,14 @@ def _summary(sim: Simulation, cfg: dict, ph: build.Physics, out: Path, recorder,
 def run(case_dir, config: dict, out_dir, restart: str | None = None) -> dict:
     """Run the case; returns the summary (also written to ``summary.json``). ``restart``:
     continue from a checkpoint (a path, or ``latest`` in ``out_dir``; ``cfddem.io.checkpoint``)
-    so that the outputs equal those of the uninterrupted run.
+    so that the outputs equal those of the uninterrupted run. A run stopped cleanly by
+    ``run.max_steps`` or ``run.max_wall_time`` returns its summary with status ``stopped``
+    (the message names the key, the step and the checkpoint to continue from).
 
     Steps: check the configuration, load the checkpoint, write the resolved configuration,
     the initial state (:func:`_initial_state`), the coupled loop (:func:`_simulation`), its
     writers (:func:`_add_writers`), the run, the summary (:func:`_summary`)."""
+    wall_start = time.perf_counter()  # run.max_wall_time counts set-up and settling too
     cfg = config
     ph = build.check(cfg)
     out = Path(out_dir)
@@ -314,9 +320,17 @@ def run(case_dir, config: dict, out_dir, restart: str | None = None) -> dict:
     recorder = _add_writers(sim, cfg, ph, out, inlet, ck)
     if ck:
         sim.load_state_dict(ck["state"])
+    rc = cfg["run"]
+    sim.max_steps, sim.max_wall_time, sim.wall_start = (rc["max_steps"], rc["max_wall_time"],
+                                                        wall_start)
     status, message, interrupted = "completed", "", None
     try:
         figures = sim.run(progress=cfg["run"]["progress"])
+        if sim.stopped_by is not None:  # a clean stop before run.end_time
+            key = sim.stopped_by
+            status = "stopped"
+            message = (f"stopped by {key} = {rc[key.split('.')[1]]:g} {sim.where()}; "
+                       f"checkpoint {sim.last_checkpoint}")
     except SimulationStopped as exc:
         status, message = "unstable", str(exc)
         figures = sim.figures(time.perf_counter() - t_start)
@@ -329,6 +343,8 @@ def run(case_dir, config: dict, out_dir, restart: str | None = None) -> dict:
         raise Interrupted(interrupted.signum, f"{interrupted.where or sim.where()}; checkpoint "
                           f"{sim.last_checkpoint}; outputs up to there are in {out} "
                           "(summary.json status 'interrupted'); continue with --restart")
+    if status == "stopped":  # the CLI says how to continue (cfddem.commands.run)
+        return summary
     if status != "completed":
         log(f"STOPPED: {message}")
         raise SimulationStopped(f"{message} (outputs up to the stop are in {out})")

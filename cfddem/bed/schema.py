@@ -219,6 +219,13 @@ SCHEMA = {
     "run": {
         "end_time": Key(0.5, "s", "simulated time", lo=0.0, lo_open=True, hi=1e4),
         "dt_cfd": Key(2e-4, "s", "gas (coupling) time step", lo=0.0, lo_open=True, hi=0.01),
+        "max_steps": Key(None, "-", "stop cleanly after this many CFD steps of one invocation "
+                         "(checkpoint written; cfddem run CASE --restart goes on for as many "
+                         "more); unset: no limit", type=int, lo=1, hi=10**9, nullable=True),
+        "max_wall_time": Key(None, "s", "stop cleanly after the first CFD step that ends this "
+                             "many wall seconds after the invocation started (set-up "
+                             "included; checkpoint written, continue with --restart); unset: "
+                             "no limit", lo=0.0, lo_open=True, hi=1e7, nullable=True),
         "progress": Key(True, "", "progress bar (simulated time, steps/s, ETA)", type=bool),
         "gas_max_iter": Key(30, "-", "SIMPLE iterations per gas step", type=int, lo=1,
                             hi=1000),

@@ -2,14 +2,20 @@
 
 The output folder is locked for the run (a second run into it is refused, naming the other
 process) and cleared of an earlier run's outputs (said on screen; ``cfddem.io.outdir``).
-SIGINT / SIGTERM stop the run cleanly at the next CFD step (``cfddem.signals``). Whatever
-stops the run, ``summary.json`` says how: ``completed``, ``unstable``, ``interrupted`` or
-``failed``.
+SIGINT / SIGTERM stop the run cleanly at the next CFD step (``cfddem.signals``);
+``run.max_steps`` and ``run.max_wall_time`` stop it cleanly too, with one line saying which
+limit stopped it and the command that continues it. Whatever stops the run, ``summary.json``
+says how: ``completed``, ``stopped``, ``unstable``, ``interrupted`` or ``failed``.
+
+Exit codes: 0 completed (end time reached); 3 stopped by run.max_steps or run.max_wall_time
+(continue with the printed command); 1 unstable; 2 bad input or an output error; 130 / 143
+SIGINT / SIGTERM (``cfddem.cli``).
 """
 
 from __future__ import annotations
 
 import inspect
+import shlex
 import sys
 from pathlib import Path
 
@@ -55,6 +61,20 @@ def _summary_status(out: Path, status: str, message: str) -> None:
             pass  # the disk may be what failed; the CLI line still says why
 
 
+EXIT_STOPPED = 3  # a clean stop by run.max_steps / run.max_wall_time before run.end_time
+
+
+def continue_command(args) -> str:
+    """The command line that continues this run from its newest checkpoint: the same case,
+    output folder and overrides, with ``--restart``."""
+    words = ["cfddem", "run", str(args.case)]
+    if args.out:
+        words += ["--out", str(args.out)]
+    for o in args.overrides:
+        words += ["--set", o]
+    return shlex.join(words + ["--restart"])
+
+
 def main(args) -> int:
     case_dir, _, scene, config = load_case(args.case, args.overrides)
     if args.restart is not None and "restart" not in inspect.signature(scene.run).parameters:
@@ -76,9 +96,9 @@ def main(args) -> int:
                                                   "case": str(case_dir)})
             try:
                 if args.restart is not None:
-                    scene.run(case_dir, config, out_dir, restart=args.restart)
+                    summary = scene.run(case_dir, config, out_dir, restart=args.restart)
                 else:
-                    scene.run(case_dir, config, out_dir)
+                    summary = scene.run(case_dir, config, out_dir)
             except Interrupted as exc:
                 if not exc.where:
                     done = _read_status(out_dir) in ("completed", "unstable")
@@ -91,4 +111,8 @@ def main(args) -> int:
                 raise
     finally:
         signals.restore(previous)
+    if isinstance(summary, dict) and summary.get("status") == "stopped":
+        print(f"cfddem run: {summary['message']}; continue with: {continue_command(args)}",
+              file=sys.stderr)
+        return EXIT_STOPPED
     return 0

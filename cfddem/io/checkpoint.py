@@ -2,8 +2,8 @@
 (:mod:`cfddem.io.atomic`), the last ``KEEP`` kept.
 
 A checkpoint holds the simulation's ``state_dict`` (:mod:`cfddem.statedict` encoding: arrays
-by name, the rest as JSON), the scene's extras (rows and frames written so far), the resolved
-configuration, a hash of the configuration without the keys a restart may change
+by name, the rest as JSON; each writer's state in it says how far its files reached), the
+resolved configuration, a hash of the configuration without the keys a restart may change
 (``RESTART_FREE_KEYS``), and the cfddem version and source hash. :func:`load_checkpoint`
 refuses a checkpoint of another case, configuration or version with one line naming it.
 """
@@ -23,8 +23,10 @@ from .atomic import atomic_path
 
 KEEP = 2
 PATTERN = re.compile(r"checkpoint_(\d+)\.npz$")
-# keys a restart may change: how far to run and whether to draw a progress bar
-RESTART_FREE_KEYS = (("run", "end_time"), ("run", "progress"))
+# keys a restart may change: how far to run (end time, step and wall-time limits of one
+# invocation) and whether to draw a progress bar
+RESTART_FREE_KEYS = (("run", "end_time"), ("run", "max_steps"), ("run", "max_wall_time"),
+                     ("run", "progress"))
 
 
 def case_key(cfg: dict) -> str:
@@ -52,10 +54,10 @@ def list_checkpoints(out_dir) -> list[Path]:
     return [p for _, p in sorted(found)]
 
 
-def save_checkpoint(out_dir, step: int, state: dict, extras: dict, cfg: dict) -> Path:
+def save_checkpoint(out_dir, step: int, state: dict, cfg: dict) -> Path:
     """Write ``checkpoint_<step>.npz`` atomically and delete all but the newest ``KEEP``."""
     version, source = _version()
-    meta = {"state": state, "extras": extras, "config": json.loads(json.dumps(cfg, default=str)),
+    meta = {"state": state, "config": json.loads(json.dumps(cfg, default=str)),
             "case_key": case_key(cfg), "version": version, "source_hash": source,
             "step": step}
     text, arrays = dumps(meta)

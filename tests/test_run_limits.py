@@ -1,0 +1,97 @@
+"""Run limits (issue 9): a bed_2d run stopped by ``run.max_steps`` (a clean stop: checkpoint,
+summary status ``stopped``) and continued with ``--restart`` until it completes gives the same
+monitors.csv bytes, VTK frames, final state and summary as one uninterrupted run; the CLI says
+which limit stopped the run, prints the command that continues it and exits with 3; a
+``run.max_wall_time`` stop continued by that printed command completes the same run."""
+
+import json
+import shlex
+
+import meshio
+import numpy as np
+import pytest
+
+from cfddem.cli import main
+from cfddem.commands.run import EXIT_STOPPED
+from cfddem.config import ConfigError
+from cfddem.io.checkpoint import list_checkpoints
+from cfddem.scenes import load_case
+from tests.test_restart import CASE, SETS, TIMERS, _assert_equal, _final_state, _run
+
+N_STEPS = 12  # run.end_time 2.4e-3 s / run.dt_cfd 2e-4 s
+
+
+def _same_outputs(full, split):
+    assert (split / "monitors.csv").read_bytes() == (full / "monitors.csv").read_bytes()
+    for series in ("particles", "gas"):
+        assert (split / f"{series}.pvd").read_bytes() == (full / f"{series}.pvd").read_bytes()
+        frames = sorted(p.name for p in full.glob(f"{series}_*.vtu"))
+        assert frames == sorted(p.name for p in split.glob(f"{series}_*.vtu")) and frames
+        for name in frames:
+            a, b = meshio.read(full / name), meshio.read(split / name)
+            assert np.array_equal(a.points, b.points), name
+            for k in a.point_data:
+                assert np.array_equal(a.point_data[k], b.point_data[k]), (name, k)
+            for k in a.cell_data:
+                assert np.array_equal(a.cell_data[k][0], b.cell_data[k][0]), (name, k)
+    _assert_equal(_final_state(full), _final_state(split))
+
+
+@pytest.fixture(scope="module")
+def straight(tmp_path_factory):
+    out = tmp_path_factory.mktemp("straight")
+    return out, _run(out)
+
+
+def test_max_steps_stops_cleanly_and_restarts_equal_the_straight_run(tmp_path, straight):
+    full, s_full = straight
+    split = tmp_path / "split"
+    sets = SETS + ["run.max_steps=5"]
+    steps = []
+    for i in range(3):  # steps 1-5, 6-10 (max_steps counts per invocation), 11-12
+        s = _run(split, sets=sets, restart="latest" if i else None)
+        steps.append((s["status"], s["steps"]))
+        if s["status"] == "stopped":
+            assert s["message"].startswith(f"stopped by run.max_steps = 5 at t = {s['time']:.6g}"
+                                           f" s (CFD step {s['steps']} of {N_STEPS})")
+            ck = list_checkpoints(split)[-1]
+            assert s["message"].endswith(f"checkpoint {ck}") and ck.name.endswith(
+                f"{s['steps']:09d}.npz")
+            assert json.loads((split / "summary.json").read_text())["status"] == "stopped"
+    assert steps == [("stopped", 5), ("stopped", 10), ("completed", N_STEPS)]
+    _same_outputs(full, split)
+    a = {k: v for k, v in s_full.items() if k not in TIMERS}
+    b = {k: v for k, v in s.items() if k not in TIMERS}
+    assert a == b
+
+
+def test_cli_wall_time_stop_prints_the_command_that_continues_it(tmp_path, straight, capsys):
+    """max_wall_time = 1 us: an invocation stops after its first CFD step (the limit is
+    checked after each step, set-up included), exits with 3 and prints the command that
+    continues it; that command goes one step further, and a restart without the limit
+    completes the run, equal to the straight run."""
+    full, _ = straight
+    out = tmp_path / "cli"
+    base = ["run", str(CASE), "--out", str(out)] + [w for s in SETS for w in ("--set", s)]
+    argv = base + ["--set", "run.max_wall_time=1e-6"]
+    for step in (1, 2):
+        assert main(argv) == EXIT_STOPPED
+        err = capsys.readouterr().err.splitlines()
+        line = [x for x in err if x.startswith("cfddem run: stopped by")]
+        assert len(line) == 1, err
+        assert line[0].startswith(f"cfddem run: stopped by run.max_wall_time = 1e-06 at t = "
+                                  f"{step * 2e-4:.6g} s (CFD step {step} of {N_STEPS}); "
+                                  "checkpoint "), line[0]
+        words = shlex.split(line[0].split("; continue with: ")[1])
+        assert words == ["cfddem"] + argv + ([] if step > 1 else ["--restart"])
+        argv = words[1:]
+    assert main(base + ["--restart"]) == 0
+    _same_outputs(full, out)
+
+
+def test_limits_are_checked_keys():
+    for bad, key in (("run.max_steps=0", "run.max_steps"), ("run.max_steps=2.5", "run.max_steps"),
+                     ("run.max_wall_time=-1", "run.max_wall_time")):
+        with pytest.raises(ConfigError) as info:
+            load_case(CASE, [bad])
+        assert info.value.key == key, bad
