@@ -1,4 +1,4 @@
-"""Bed monitors: pressure drop across the bed, bed height, largest overlap."""
+"""Bed monitors: pressure drop across the bed, bed height, largest overlap over radius."""
 
 from __future__ import annotations
 
@@ -22,11 +22,12 @@ def bed_height(state) -> float:
     return float(np.percentile(state.x[:, 2] + state.radius, 99.0))
 
 
-def max_overlap(dem) -> float:
-    """Largest geometric overlap (from touching surfaces) over particle pairs and walls,
-    relative to the smaller radius. Not the quantity ``contact.max_overlap`` limits, which is
-    measured from h_min, where the solid contact engages: the two differ by h_min / R when the
-    near-contact sub-model is on."""
+def overlap_max_over_r(dem) -> float:
+    """Largest geometric overlap (r_i + r_j - |x_i - x_j|, from touching surfaces) over
+    particle pairs and walls, divided by the smaller radius [-]: the ``overlap_max_over_r``
+    column of monitors.csv. Not the limit ``contact.max_overlap``, which is measured from
+    h_min, where the solid contact engages: the two differ by h_min / R when the near-contact
+    sub-model is on."""
     st, nl = dem.state, dem.nlist
     x, r = st.x, st.radius
     worst = 0.0

@@ -35,14 +35,19 @@ from ..simulation import Simulation, SimulationStopped
 from . import build
 from .initial import initial_bed
 from .preflight import preflight
-from .monitors import bed_height, max_overlap, pressure_drop
+from .monitors import bed_height, overlap_max_over_r, pressure_drop
 from .schema import SCHEMA
 
 __all__ = ["SCHEMA", "describe", "run"]
 
 MONITOR_COLUMNS = ["time", "inlet_velocity", "dp_bed", "bed_height", "kinetic_energy",
-                   "max_overlap", "gas_iterations", "residual_u", "residual_v", "continuity",
-                   "eps_min", "clipped_cells"]
+                   "overlap_max_over_r", "gas_iterations", "residual_u", "residual_v",
+                   "continuity", "eps_g_min", "clipped_cells"]
+"""monitors.csv columns: time [s], superficial inlet velocity [m/s], bed pressure drop [Pa],
+bed height [m], particle kinetic energy [J], largest overlap / smaller radius [-] (measured;
+``contact.max_overlap`` is the limit), SIMPLE iterations, residuals and continuity of the last
+gas step, smallest cell void fraction eps_g [-] (after the floor ``coupling.eps_min``), cells
+held at that floor."""
 
 
 def describe(config: dict, case_dir=None) -> list[str]:
@@ -226,12 +231,13 @@ def _add_writers(sim: Simulation, cfg: dict, ph: build.Physics, out: Path, inlet
         monitors.write({
             "time": s.t, "inlet_velocity": inlet.U,
             "dp_bed": pressure_drop(s.gas, ph.rho_f), "bed_height": bed_height(s.dem.state),
-            "kinetic_energy": s.dem.state.kinetic_energy(), "max_overlap": max_overlap(s.dem),
+            "kinetic_energy": s.dem.state.kinetic_energy(),
+            "overlap_max_over_r": overlap_max_over_r(s.dem),
             "gas_iterations": info.iterations if info else 0,
             "residual_u": info.residual_u if info else 0.0,
             "residual_v": info.residual_v if info else 0.0,
             "continuity": info.continuity if info else 0.0,
-            "eps_min": float(np.min(s.gas.eps)), "clipped_cells": s.coupler.n_clipped})
+            "eps_g_min": float(np.min(s.gas.eps)), "clipped_cells": s.coupler.n_clipped})
 
     sim.add(Writer("monitors", scheds["monitors"], write_monitors,
                    state=lambda: {"rows": monitors.rows}))

@@ -122,8 +122,9 @@ SCHEMA = {
         "rolling": Key("none", "", "rolling resistance", type=str,
                        choices=ROLLING_IDS.choices()),
         "max_overlap": Key(MAX_OVERLAP, "-", "largest allowed overlap (measured from h_min) / "
-                           "smaller radius before the run stops; the max_overlap monitor is "
-                           "the geometric overlap (from touching surfaces)",
+                           "smaller radius before the run stops (a limit; the monitor "
+                           "overlap_max_over_r is the measured geometric overlap, from "
+                           "touching surfaces, over the smaller radius)",
                            lo=0.0, lo_open=True, hi=0.5),
         "dt_dem": Key(None, "s", "DEM time step (default: the smallest automatic limit, "
                       f"e.g. the Hertz contact time / {STEPS_PER_CONTACT:g}; "
