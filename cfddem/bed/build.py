@@ -1,5 +1,6 @@
 """Turn a resolved ``bed`` configuration into the physical set-up: materials, the active physics
-(with the reason for each choice), the gas solver, the DEM system and the coupler.
+(with the reason for each choice), the gas solver, the DEM system and the coupler. Every
+function takes the typed configuration (:data:`CaseConfig`), not the resolved dict.
 
 Axes: the gas grid is (x, y) with gravity along -y; the DEM is 3D with x across, y through the
 depth (front and back walls at y = 0 and y = depth) and z up. ``COUPLING_AXES`` maps DEM axes
@@ -14,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..config import ConfigError
+from ..config.typed import section_class
 from ..io.schedule import Schedule
 from ..physics.constants import G
 from ..physics.materials import fluid, material
@@ -26,6 +28,11 @@ from ..physics.single_sphere import (
     min_fluidization_wen_yu,
     terminal_velocity,
 )
+from .schema import SCHEMA
+
+CaseConfig = section_class(SCHEMA)
+"""The typed, frozen bed configuration (``cfddem.config.typed.typed(config, SCHEMA)``): what
+every function here takes as ``cfg`` (``cfg.particles.diameter``; no raw dicts)."""
 
 COUPLING_AXES = (0, 2, 1)
 MAX_PARTICLES = 10_000_000  # the upper bound of particles.count
@@ -58,60 +65,60 @@ class Physics:
     reasons: list[str] = field(default_factory=list)
 
 
-def particle_count(cfg: dict, rho_p: float) -> int:
+def particle_count(cfg: CaseConfig, rho_p: float) -> int:
     """Number of particles from ``particles.count`` or ``particles.bed_mass``."""
-    p = cfg["particles"]
-    if (p["count"] is None) == (p["bed_mass"] is None):
+    p = cfg.particles
+    if (p.count is None) == (p.bed_mass is None):
         raise ConfigError("particles: give exactly one of particles.count or particles.bed_mass")
-    if p["count"] is not None:
-        return int(p["count"])
-    d, sd = p["diameter"], p["diameter_sd"]
+    if p.count is not None:
+        return int(p.count)
+    d, sd = p.diameter, p.diameter_sd
     mean_d3 = d ** 3 + 3.0 * d * sd ** 2  # E[d^3] of a normal distribution (truncation aside)
-    n = max(1, round(p["bed_mass"] / (rho_p * math.pi / 6.0 * mean_d3)))
+    n = max(1, round(p.bed_mass / (rho_p * math.pi / 6.0 * mean_d3)))
     if n > MAX_PARTICLES:
-        raise ConfigError(f"particles.bed_mass = {p['bed_mass']:g} kg makes {n} particles of "
+        raise ConfigError(f"particles.bed_mass = {p.bed_mass:g} kg makes {n} particles of "
                           f"particles.diameter = {d:g} m; allowed: at most {MAX_PARTICLES} "
                           "(the bound of particles.count)")
     return n
 
 
-def physics(cfg: dict) -> Physics:
+def physics(cfg: CaseConfig) -> Physics:
     """Material constants and the active physics of a resolved configuration."""
-    gas_cfg, p = cfg["gas"], cfg["particles"]
-    gas = fluid(gas_cfg["fluid"], rho_f=gas_cfg["rho"], mu=gas_cfg["mu"], l0=gas_cfg["l0"])
-    mat = material(p["material"], rho_p=p["rho_p"], young=p["young"], poisson=p["poisson"])
-    d = p["diameter"]
+    gas_cfg, p = cfg.gas, cfg.particles
+    gas = fluid(gas_cfg.fluid, rho_f=gas_cfg.rho, mu=gas_cfg.mu, l0=gas_cfg.l0)
+    mat = material(p.material, rho_p=p.rho_p, young=p.young, poisson=p.poisson)
+    d = p.diameter
     r = 0.5 * d
     n = particle_count(cfg, mat.rho_p)
     u_t = terminal_velocity(d, mat.rho_p, gas.rho_f, gas.mu)
     u_mf_wy = min_fluidization_wen_yu(d, mat.rho_p, gas.rho_f, gas.mu)
     u_mf_er = min_fluidization_ergun(d, mat.rho_p, gas.rho_f, gas.mu, EPS_MF_NOMINAL)
-    nc_cfg = cfg["near_contact"]
+    nc_cfg = cfg.near_contact
     h_min = near_gap(cfg, mat.roughness_over_r * r)
-    hamaker = mat.hamaker if nc_cfg["hamaker"] is None else nc_cfg["hamaker"]
+    hamaker = mat.hamaker if nc_cfg.hamaker is None else nc_cfg.hamaker
     reasons = [
-        f"particles: {n} x {p['material']} d = {d:g} m (sd {p['diameter_sd']:g} m), "
+        f"particles: {n} x {p.material} d = {d:g} m (sd {p.diameter_sd:g} m), "
         f"rho_p = {mat.rho_p:g} kg/m3, E = {mat.young:.3g} Pa"
-        + (" (softened from the preset)" if p["young"] is not None else ""),
-        (f"gas: {gas_cfg['fluid']} rho = {gas.rho_f:g} kg/m3, mu = {gas.mu:.3g} Pa s; "
+        + (" (softened from the preset)" if p.young is not None else ""),
+        (f"gas: {gas_cfg.fluid} rho = {gas.rho_f:g} kg/m3, mu = {gas.mu:.3g} Pa s; "
         f"u_t = {u_t:.3g} m/s (Schiller-Naumann), u_mf = {u_mf_wy:.3g} m/s (Wen & Yu), "
         f"{u_mf_er:.3g} m/s (Ergun at eps {EPS_MF_NOMINAL:g})"),
     ]
     law, vdw = near_contact_choice(cfg, mat, gas, h_min, hamaker, u_t, reasons)
     if vdw:
-        bo = bond_number(d, mat.rho_p, hamaker, h_min, cfg["near_contact"]["z0"])
+        bo = bond_number(d, mat.rho_p, hamaker, h_min, cfg.near_contact.z0)
         reasons.append(f"cohesion: Bond number F_vdW(h_min) / (m g) = {bo:.3g} (eq. 17 at "
                        f"h_min = {h_min:.3g} m)")
-    c = cfg["coupling"]
-    reasons.append(f"drag: {c['drag']}, {c['scheme'].replace('_', '-')} in the gas momentum "
-                   f"equation; void fraction: {c['void_fraction']}"
-                   + (f" (kernel width {c['kernel_width']:g} m)" if c["kernel_width"] else "")
-                   + f", floor eps_min = {c['eps_min']:g}")
+    c = cfg.coupling
+    reasons.append(f"drag: {c.drag}, {c.scheme.replace('_', '-')} in the gas momentum "
+                   f"equation; void fraction: {c.void_fraction}"
+                   + (f" (kernel width {c.kernel_width:g} m)" if c.kernel_width else "")
+                   + f", floor eps_min = {c.eps_min:g}")
     reasons.append("pressure-gradient force (model A) with buoyancy through the gas "
                    "hydrostatic pressure: on")
-    if cfg["domain"]["mode"] == "pseudo3d":
+    if cfg.domain.mode == "pseudo3d":
         reasons.append("mode: pseudo-3D: DEM 3D between front/back walls "
-                       f"{cfg['domain']['depth']:g} m apart, gas 2D with that depth "
+                       f"{cfg.domain.depth:g} m apart, gas 2D with that depth "
                        "(domain.mode = 'pseudo3d')")
     else:
         reasons.append("mode: 2D (domain.mode = '2d'): particles move in the x-up plane and "
@@ -131,17 +138,17 @@ def bond_number(d: float, rho_p: float, hamaker: float, h_min: float, z0: float)
     return vdw_force(h_min, 0.25 * d, hamaker, z0) / (rho_p * math.pi * d ** 3 / 6.0 * G)
 
 
-def near_gap(cfg: dict, preset: float) -> float:
+def near_gap(cfg: CaseConfig, preset: float) -> float:
     """The roughness-limited minimum gap h_min [m]: near_contact.h_min, or h_min_over_r x R,
     or the material preset ``preset``."""
-    nc_cfg = cfg["near_contact"]
-    if nc_cfg["h_min"] is not None and nc_cfg["h_min_over_r"] is not None:
+    nc_cfg = cfg.near_contact
+    if nc_cfg.h_min is not None and nc_cfg.h_min_over_r is not None:
         raise ConfigError("near_contact: give near_contact.h_min or near_contact.h_min_over_r, "
                           "not both")
-    if nc_cfg["h_min"] is not None:
-        return nc_cfg["h_min"]
-    if nc_cfg["h_min_over_r"] is not None:
-        return nc_cfg["h_min_over_r"] * 0.5 * cfg["particles"]["diameter"]
+    if nc_cfg.h_min is not None:
+        return nc_cfg.h_min
+    if nc_cfg.h_min_over_r is not None:
+        return nc_cfg.h_min_over_r * 0.5 * cfg.particles.diameter
     return preset
 
 
@@ -150,44 +157,44 @@ def near_on(ph: Physics) -> bool:
     return ph.near_law != "none" or ph.hamaker > 0.0
 
 
-def recording(cfg: dict, ph: Physics) -> bool:
+def recording(cfg: CaseConfig, ph: Physics) -> bool:
     """The passage record (and agglomerate sampling) is on: passages.record, by default
     where the near-contact forces are on."""
-    rec = cfg["passages"]["record"]
+    rec = cfg.passages.record
     return near_on(ph) if rec is None else rec
 
 
-def d_min(cfg: dict) -> float:
+def d_min(cfg: CaseConfig) -> float:
     """Smallest particle diameter [m] (normal sizes truncated at 2 sd)."""
-    p = cfg["particles"]
-    return p["diameter"] - 2.0 * p["diameter_sd"]
+    p = cfg.particles
+    return p.diameter - 2.0 * p.diameter_sd
 
 
-def bond_gap(cfg: dict, ph: Physics) -> float:
+def bond_gap(cfg: CaseConfig, ph: Physics) -> float:
     """Bond gap of the agglomerate graph [m]: agglomerates.bond_gap_over_hmin x h_min, which
     must lie inside the near-contact range h0 of the smallest particle."""
-    gap = cfg["agglomerates"]["bond_gap_over_hmin"] * ph.h_min
-    h0 = cfg["near_contact"]["h0_over_r"] * 0.5 * d_min(cfg)
+    gap = cfg.agglomerates.bond_gap_over_hmin * ph.h_min
+    h0 = cfg.near_contact.h0_over_r * 0.5 * d_min(cfg)
     if gap > h0:
         raise ConfigError(f"agglomerates.bond_gap_over_hmin = "
-                          f"{cfg['agglomerates']['bond_gap_over_hmin']:g} gives a bond gap of "
+                          f"{cfg.agglomerates.bond_gap_over_hmin:g} gives a bond gap of "
                           f"{gap:.3g} m, beyond the near-contact range h0 = {h0:.3g} m; allowed: "
                           f"<= {h0 / ph.h_min:.3g}")
     return gap
 
 
-def collision_velocities(cfg: dict, u_t: float) -> tuple[float, float, str, str]:
+def collision_velocities(cfg: CaseConfig, u_t: float) -> tuple[float, float, str, str]:
     """(v_lo, v_hi, why v_lo, why v_hi) [m/s]: the range of collision velocities at which
     ``auto`` judges the near-contact physics."""
-    nc_cfg, d = cfg["near_contact"], cfg["particles"]["diameter"]
-    if nc_cfg["v_collision_min"] is not None:
-        v_lo, why_lo = nc_cfg["v_collision_min"], "near_contact.v_collision_min"
+    nc_cfg, d = cfg.near_contact, cfg.particles.diameter
+    if nc_cfg.v_collision_min is not None:
+        v_lo, why_lo = nc_cfg.v_collision_min, "near_contact.v_collision_min"
     else:
         v_lo, why_lo = math.sqrt(G * d), "sqrt(g d): the impact speed of a fall through one radius"
-    inl = cfg["inlet"]
-    u_in = max([inl["velocity"], inl["jet_velocity"]] + [float(v) for _t, v in inl["profile"]])
-    if nc_cfg["v_collision_max"] is not None:
-        v_hi, why_hi = nc_cfg["v_collision_max"], "near_contact.v_collision_max"
+    inl = cfg.inlet
+    u_in = max([inl.velocity, inl.jet_velocity] + [float(v) for _t, v in inl.profile])
+    if nc_cfg.v_collision_max is not None:
+        v_hi, why_hi = nc_cfg.v_collision_max, "near_contact.v_collision_max"
     else:
         v_hi = max(u_t, u_in)
         why_hi = "u_t" if u_t >= u_in else "the largest inlet velocity"
@@ -198,7 +205,8 @@ def collision_velocities(cfg: dict, u_t: float) -> tuple[float, float, str, str]
     return v_lo, v_hi, why_lo, why_hi
 
 
-def near_contact_choice(cfg, mat, gas, h_min, hamaker, u_t, reasons) -> tuple[str, bool]:
+def near_contact_choice(cfg: CaseConfig, mat, gas, h_min, hamaker, u_t,
+                        reasons) -> tuple[str, bool]:
     """(law, van der Waals on) for ``near_contact.law``, appending the reasons.
 
     ``auto``: the Stokes number (eq. 20) at the slowest expected collision v_lo decides
@@ -206,9 +214,9 @@ def near_contact_choice(cfg, mat, gas, h_min, hamaker, u_t, reasons) -> tuple[st
     whether van der Waals changes the isolated-pair outcome are judged at both ends of the
     range [v_lo, v_hi] (:func:`collision_velocities`), and the stronger verdict wins
     (attraction matters most at v_lo)."""
-    nc_cfg = cfg["near_contact"]
-    law = nc_cfg["law"]
-    d = cfg["particles"]["diameter"]
+    nc_cfg = cfg.near_contact
+    law = nc_cfg.law
+    d = cfg.particles.diameter
     r = 0.5 * d
     m = mat.rho_p * math.pi * d ** 3 / 6.0
     if law == "auto":
@@ -222,41 +230,41 @@ def near_contact_choice(cfg, mat, gas, h_min, hamaker, u_t, reasons) -> tuple[st
                            f"{STOKES_LUBRICATION_LIMIT:g}, lubrication negligible (Fig. 12)")
             return "none", False
         geo = PairGeometry(r, r, mat.rho_p, mat.rho_p)
-        h0 = nc_cfg["h0_over_r"] * r
+        h0 = nc_cfg.h0_over_r * r
         regs = [select_regime(geo, gas.mu, gas.l0, hamaker, h_min, h0, v,
-                              z0=nc_cfg["z0"]) for v in (v_lo, v_hi)]
+                              z0=nc_cfg.z0) for v in (v_lo, v_hi)]
         reg = max(regs, key=lambda g: (g.case, g.vdw))
-        vdw = any(g.vdw for g in regs) and nc_cfg["van_der_waals"]
+        vdw = any(g.vdw for g in regs) and nc_cfg.van_der_waals
         reasons.append(f"near contact: on: {judged}; St(v_lo) <= {STOKES_LUBRICATION_LIMIT:g} "
                        f"(Fig. 12); h_min = {h_min:.3g} m, A = {hamaker:.3g} J")
         for v, g in zip((v_lo, v_hi), regs, strict=True):
             reasons.append(f"  at {v:.3g} m/s: " + "; ".join(g.reasons))
         reasons.append(f"  chosen: Case {reg.case}, law {reg.law!r}, van der Waals "
                        + ("on" if vdw else "off")
-                       + ("" if nc_cfg["van_der_waals"] else
+                       + ("" if nc_cfg.van_der_waals else
                           " (near_contact.van_der_waals = false)"))
         return reg.law, vdw
     if law == "none":
         reasons.append("near contact: off (near_contact.law = 'none')")
         return "none", False
-    vdw = nc_cfg["van_der_waals"] and hamaker > 0.0
+    vdw = nc_cfg.van_der_waals and hamaker > 0.0
     reasons.append(f"near contact: law {law!r} (set in the case), h_min = {h_min:.3g} m, "
                    "van der Waals " + (f"on (A = {hamaker:.3g} J)" if vdw else "off"))
     return law, vdw
 
 
-def depth(cfg: dict) -> float:
+def depth(cfg: CaseConfig) -> float:
     """Thickness of the gas cells [m]: domain.depth, or one largest diameter in 2d mode."""
-    p = cfg["particles"]
-    if cfg["domain"]["mode"] == "2d":
-        return p["diameter"] + 2.0 * p["diameter_sd"]
-    return cfg["domain"]["depth"]
+    p = cfg.particles
+    if cfg.domain.mode == "2d":
+        return p.diameter + 2.0 * p.diameter_sd
+    return cfg.domain.depth
 
 
-def inlet_profile(cfg: dict):
+def inlet_profile(cfg: CaseConfig):
     """Superficial inlet velocity U(t) [m/s] as a function of time."""
-    inl = cfg["inlet"]
-    prof = inl["profile"]
+    inl = cfg.inlet
+    prof = inl.profile
     if prof:
         try:
             pts = np.array(prof, dtype=float)
@@ -270,17 +278,17 @@ def inlet_profile(cfg: dict):
             raise ConfigError("inlet.profile: expected [time s, velocity m/s] pairs with "
                               "increasing times and velocities >= 0")
         return lambda t: float(np.interp(t, pts[:, 0], pts[:, 1]))
-    u, ramp = inl["velocity"], inl["ramp_time"]
+    u, ramp = inl.velocity, inl.ramp_time
     return lambda t: u * min(1.0, t / ramp) if ramp > 0 else u
 
 
-def jet_faces(cfg: dict) -> np.ndarray:
+def jet_faces(cfg: CaseConfig) -> np.ndarray:
     """Boolean mask over the ``nx`` inlet faces: True in the central jet (``inlet.jet_width``)."""
-    dom = cfg["domain"]
-    dx = dom["width"] / dom["nx"]
-    xc = (np.arange(dom["nx"]) + 0.5) * dx
-    half = 0.5 * cfg["inlet"]["jet_width"]
-    off = np.abs(xc - 0.5 * dom["width"])
+    dom = cfg.domain
+    dx = dom.width / dom.nx
+    xc = (np.arange(dom.nx) + 0.5) * dx
+    half = 0.5 * cfg.inlet.jet_width
+    off = np.abs(xc - 0.5 * dom.width)
     mask = off < half
     if half > 0.0 and not mask.any():
         raise ConfigError(f"inlet.jet_width = {2 * half:g} m covers no gas cell centre (cells "
@@ -288,68 +296,68 @@ def jet_faces(cfg: dict) -> np.ndarray:
     return mask
 
 
-def jet_profile(cfg: dict):
+def jet_profile(cfg: CaseConfig):
     """Superficial jet velocity U_jet(t) [m/s]: inlet.jet_velocity ramped over ramp_time."""
-    u, ramp = cfg["inlet"]["jet_velocity"], cfg["inlet"]["ramp_time"]
+    u, ramp = cfg.inlet.jet_velocity, cfg.inlet.ramp_time
     return lambda t: u * min(1.0, t / ramp) if ramp > 0 else u
 
 
-def describe_inlet(cfg: dict, ph: Physics) -> str:
+def describe_inlet(cfg: CaseConfig, ph: Physics) -> str:
     """One line: the distributor's velocities and their ratio to u_mf."""
-    inl = cfg["inlet"]
-    if inl["profile"]:
-        u_max = max(float(v) for _t, v in inl["profile"])
+    inl = cfg.inlet
+    if inl.profile:
+        u_max = max(float(v) for _t, v in inl.profile)
         line = (f"inlet: piecewise-linear profile up to {u_max:g} m/s superficial "
                 f"({u_max / ph.u_mf_wen_yu:.2g} x u_mf of Wen & Yu)")
-    elif inl["velocity"] == 0.0 and inl["jet_velocity"] == 0.0:
+    elif inl.velocity == 0.0 and inl.jet_velocity == 0.0:
         return "inlet: none (inlet.velocity = 0: the gas moves only with the particles)"
     else:
-        line = (f"inlet: uniform {inl['velocity']:g} m/s superficial "
-                f"({inl['velocity'] / ph.u_mf_wen_yu:.2g} x u_mf of Wen & Yu)"
-                + (f", ramped over {inl['ramp_time']:g} s" if inl["ramp_time"] > 0 else ""))
+        line = (f"inlet: uniform {inl.velocity:g} m/s superficial "
+                f"({inl.velocity / ph.u_mf_wen_yu:.2g} x u_mf of Wen & Yu)"
+                + (f", ramped over {inl.ramp_time:g} s" if inl.ramp_time > 0 else ""))
     mask = jet_faces(cfg)
     if mask.any():
-        w = mask.sum() * cfg["domain"]["width"] / cfg["domain"]["nx"]
-        line += (f"; central jet {inl['jet_velocity']:g} m/s over {mask.sum()} cell(s) "
+        w = mask.sum() * cfg.domain.width / cfg.domain.nx
+        line += (f"; central jet {inl.jet_velocity:g} m/s over {mask.sum()} cell(s) "
                  f"({w:.3g} m)")
     return line
 
 
-def schedules(cfg: dict) -> dict[str, Schedule]:
+def schedules(cfg: CaseConfig) -> dict[str, Schedule]:
     """The output schedules (validated: a bad table is a ConfigError naming the key)."""
-    o = cfg["output"]
-    return {"vtk": Schedule.from_table("output.vtk_every", o["vtk_every"]),
-            "monitors": Schedule.from_table("output.monitors_every", o["monitors_every"]),
+    o = cfg.output
+    return {"vtk": Schedule.from_table("output.vtk_every", o.vtk_every),
+            "monitors": Schedule.from_table("output.monitors_every", o.monitors_every),
             "checkpoint": Schedule.from_table("output.checkpoint_every",
-                                              o["checkpoint_every"]),
+                                              o.checkpoint_every),
             "passages": Schedule.from_table("passages.write_every",
-                                            cfg["passages"]["write_every"]),
+                                            cfg.passages.write_every),
             "agglomerates": Schedule.from_table("agglomerates.every",
-                                                cfg["agglomerates"]["every"])}
+                                                cfg.agglomerates.every)}
 
 
-def pair_setting(cfg: dict, ph: Physics) -> PairSetting:
+def pair_setting(cfg: CaseConfig, ph: Physics) -> PairSetting:
     """The isolated pair of the bed's mean radius with the bed's near-contact law."""
     return PairSetting(radius=0.5 * ph.d, rho_p=ph.rho_p, mu=ph.mu, l0=ph.l0, law=ph.near_law,
-                       hamaker=ph.hamaker, z0=cfg["near_contact"]["z0"], h_min=ph.h_min,
-                       h0_over_r=cfg["near_contact"]["h0_over_r"],
-                       e_c=cfg["particles"]["restitution"])
+                       hamaker=ph.hamaker, z0=cfg.near_contact.z0, h_min=ph.h_min,
+                       h0_over_r=cfg.near_contact.h0_over_r,
+                       e_c=cfg.particles.restitution)
 
-def check(cfg: dict) -> Physics:
+def check(cfg: CaseConfig) -> Physics:
     """Every cross-key check that needs no heavy work; returns the physics."""
     ph = physics(cfg)
     schedules(cfg)
     inlet_profile(cfg)
     jet_faces(cfg)
-    dom = cfg["domain"]
-    dmax = ph.d + 2.0 * cfg["particles"]["diameter_sd"]
-    if dom["mode"] == "pseudo3d" and dom["depth"] < dmax:
-        raise ConfigError(f"domain.depth = {dom['depth']:g} m is thinner than the largest "
+    dom = cfg.domain
+    dmax = ph.d + 2.0 * cfg.particles.diameter_sd
+    if dom.mode == "pseudo3d" and dom.depth < dmax:
+        raise ConfigError(f"domain.depth = {dom.depth:g} m is thinner than the largest "
                           f"particle ({dmax:g} m)")
-    if cfg["particles"]["rolling_friction"] > 0 and cfg["contact"]["rolling"] == "none":
+    if cfg.particles.rolling_friction > 0 and cfg.contact.rolling == "none":
         raise ConfigError("particles.rolling_friction > 0 needs contact.rolling = 'cdt'")
-    cell = min(dom["width"] / dom["nx"], dom["height"] / dom["ny"])
-    if cfg["coupling"]["void_fraction"] == "centroid" and cell < 3.0 * dmax:
+    cell = min(dom.width / dom.nx, dom.height / dom.ny)
+    if cfg.coupling.void_fraction == "centroid" and cell < 3.0 * dmax:
         ph.reasons.append(f"warning: cells ({cell:g} m) are below 3 particle diameters: the "
                           "centroid void fraction will be noisy; 'divided' is smoother")
     return ph

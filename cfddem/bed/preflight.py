@@ -58,40 +58,40 @@ def machine_memory() -> float:
         return math.inf
 
 
-def memory_estimate(cfg: dict, n: int, reach: float) -> tuple[float, float]:
-    """(estimated peak bytes, neighbour-grid cells) of a run with ``n`` particles."""
+def memory_estimate(cfg, n: int, reach: float) -> tuple[float, float]:
+    """(estimated peak bytes, neighbour-grid cells) of a run with ``n`` particles (``cfg``:
+    the typed configuration)."""
     from .build import depth
 
-    dom, p, c = cfg["domain"], cfg["particles"], cfg["coupling"]
-    r_max = 0.5 * (p["diameter"] + 2.0 * p["diameter_sd"])
-    skin = cfg["contact"]["skin"] if cfg["contact"]["skin"] is not None else 0.4 * r_max
+    dom, p, c = cfg.domain, cfg.particles, cfg.coupling
+    r_max = 0.5 * (p.diameter + 2.0 * p.diameter_sd)
+    skin = cfg.contact.skin if cfg.contact.skin is not None else 0.4 * r_max
     width = 2.0 * r_max + reach + skin
-    spans = (dom["width"], depth(cfg), dom["height"])
+    spans = (dom.width, depth(cfg), dom.height)
     grid_cells = math.prod(max(1.0, math.floor(s / width)) for s in spans)
-    m = 1 if c["void_fraction"] == "centroid" else c["n_shells"] * c["n_directions"]
+    m = 1 if c.void_fraction == "centroid" else c.n_shells * c.n_directions
     total = (BASE_BYTES + n * (BYTES_PER_PARTICLE + BYTES_PER_SUBPOINT * m)
-             + dom["nx"] * dom["ny"] * BYTES_PER_GAS_CELL + grid_cells * BYTES_PER_GRID_CELL)
+             + dom.nx * dom.ny * BYTES_PER_GAS_CELL + grid_cells * BYTES_PER_GRID_CELL)
     return total, grid_cells
 
 
-def preflight(cfg: dict, ph, case_dir=None) -> list[str]:
-    """Run the checks of the module docstring; returns lines for ``describe``. ``case_dir``:
+def preflight(cfg, ph, case_dir=None) -> list[str]:
+    """Run the checks of the module docstring on the typed configuration ``cfg``
+    (:data:`cfddem.bed.build.CaseConfig`); returns lines for ``describe``. ``case_dir``:
     where ``bed.positions_file`` lies (bed.method = 'file'; None: that file is not checked)."""
     from .build import depth
-    from ..config.typed import typed
     from .initial import file_positions, insertion_lattice
-    from .schema import SCHEMA
     from .scene import _contact_model
 
-    dom, p, k, c = cfg["domain"], cfg["particles"], cfg["contact"], cfg["coupling"]
-    d, sd = p["diameter"], p["diameter_sd"]
+    dom, p, k, c = cfg.domain, cfg.particles, cfg.contact, cfg.coupling
+    d, sd = p.diameter, p.diameter_sd
     d_max, d_min = d + 2.0 * sd, max(d - 2.0 * sd, 0.05 * d)
-    dx, dy = dom["width"] / dom["nx"], dom["height"] / dom["ny"]
+    dx, dy = dom.width / dom.nx, dom.height / dom.ny
     cell = min(dx, dy)
     lines = []
     # --- contact model
-    if k["rolling"] != "none" and p["rolling_friction"] <= 0.0:
-        raise ConfigError(f"contact.rolling = {k['rolling']!r} needs particles.rolling_friction "
+    if k.rolling != "none" and p.rolling_friction <= 0.0:
+        raise ConfigError(f"contact.rolling = {k.rolling!r} needs particles.rolling_friction "
                           "> 0 (allowed: a number > 0, or contact.rolling = 'none')")
     try:
         model = _contact_model(cfg, ph)
@@ -107,8 +107,8 @@ def preflight(cfg: dict, ph, case_dir=None) -> list[str]:
                           f"gas cell ({cell:.3g} m); allowed: cell / diameter <= "
                           f"{MAX_CELLS_PER_DIAMETER:g} (raise domain.nx / domain.ny or the "
                           "diameter)")
-    if c["void_fraction"] == "divided" and c["kernel_width"] > KERNEL_MAX_CELLS * cell:
-        raise ConfigError(f"coupling.kernel_width = {c['kernel_width']:g} m is wider than "
+    if c.void_fraction == "divided" and c.kernel_width > KERNEL_MAX_CELLS * cell:
+        raise ConfigError(f"coupling.kernel_width = {c.kernel_width:g} m is wider than "
                           f"{KERNEL_MAX_CELLS:g} gas cells ({KERNEL_MAX_CELLS * cell:.3g} m): the "
                           "void fraction would leave [0, 1] at the walls; allowed: <= "
                           f"{KERNEL_MAX_CELLS * cell:.3g} m")
@@ -116,7 +116,7 @@ def preflight(cfg: dict, ph, case_dir=None) -> list[str]:
     n = ph.n
     mem, grid_cells = memory_estimate(cfg, n, model.reach(0.5 * d_max))
     avail = machine_memory()
-    lines.append(f"resources: {n} particles, {dom['nx'] * dom['ny']} gas cells, "
+    lines.append(f"resources: {n} particles, {dom.nx * dom.ny} gas cells, "
                  f"{grid_cells:.3g} neighbour-grid cells; memory estimate {mem / 1e9:.3g} GB "
                  f"of {avail / 1e9:.3g} GB on this machine")
     if mem > MEMORY_FRACTION * avail:
@@ -128,45 +128,45 @@ def preflight(cfg: dict, ph, case_dir=None) -> list[str]:
     # --- packing
     thick = depth(cfg)
     mean_d3 = d ** 3 + 3.0 * d * sd ** 2
-    solid = n * math.pi / 6.0 * mean_d3 / (dom["width"] * dom["height"] * thick)
-    limit = PACKING_LIMIT[dom["mode"]]
+    solid = n * math.pi / 6.0 * mean_d3 / (dom.width * dom.height * thick)
+    limit = PACKING_LIMIT[dom.mode]
     if solid > limit:
         raise ConfigError(f"particles: {n} particles fill {solid:.3g} of the column (solid "
                           f"volume / domain.width x domain.height x depth), above the packing "
                           f"limit {limit:g}; lower particles.count / particles.bed_mass or "
                           "raise domain.height")
-    if cfg["bed"]["method"] == "file":
+    if cfg.bed.method == "file":
         if case_dir is None:
             lines.append("bed: bed.positions_file not checked here (no case directory)")
         else:
-            x, _ = file_positions(case_dir, typed(cfg, SCHEMA), n, thick)
+            x, _ = file_positions(case_dir, cfg, n, thick)
             lines.append(f"bed: {n} particles from bed.positions_file, top centre at "
                          f"{x[:, 2].max():.4g} m (checked: inside the domain, overlaps <= "
-                         f"{cfg['bed']['positions_max_overlap']:g} R)")
-    elif cfg["bed"]["method"] == "settle" or cfg["bed"]["place_height"] is None:
-        insertion_lattice(n, dom["width"], thick, dom["height"], d_max, dom["mode"] == "2d",
-                          fill=cfg["bed"]["insert_fill"], seed=cfg["particles"]["seed"])
-    ph_top = cfg["bed"]["place_height"]
-    if ph_top is not None and ph_top + 0.5 * d_max > dom["height"]:
+                         f"{cfg.bed.positions_max_overlap:g} R)")
+    elif cfg.bed.method == "settle" or cfg.bed.place_height is None:
+        insertion_lattice(n, dom.width, thick, dom.height, d_max, dom.mode == "2d",
+                          fill=cfg.bed.insert_fill, seed=cfg.particles.seed)
+    ph_top = cfg.bed.place_height
+    if ph_top is not None and ph_top + 0.5 * d_max > dom.height:
         raise ConfigError(f"bed.place_height = {ph_top:g} m puts particles above "
-                          f"domain.height = {dom['height']:g} m")
+                          f"domain.height = {dom.height:g} m")
     # --- DEM step and sub-steps
     r = np.array([0.5 * d_min, 0.5 * d_max])
     mass = ph.rho_p * 4.0 / 3.0 * math.pi * r ** 3
     from ..dem.timestep import auto_time_step
 
     try:
-        dt_auto, reason = auto_time_step(model, r, mass, k["impact_velocity"],
+        dt_auto, reason = auto_time_step(model, r, mass, k.impact_velocity,
                                          model.law_tables(r))
     except ValueError as exc:
         raise ConfigError(f"contact: {exc}") from None
-    dt_dem = k["dt_dem"] if k["dt_dem"] is not None else dt_auto
+    dt_dem = k.dt_dem if k.dt_dem is not None else dt_auto
     if dt_dem > DT_DEM_MAX_FACTOR * dt_auto:
         raise ConfigError(f"contact.dt_dem = {dt_dem:.3g} s exceeds {DT_DEM_MAX_FACTOR:g} x the "
                           f"DEM limit {dt_auto:.3g} s (by {reason}); allowed: <= "
                           f"{DT_DEM_MAX_FACTOR * dt_auto:.3g} s, or leave it unset")
     try:
-        n_sub, dt_sub = dem_substeps(cfg["run"]["dt_cfd"], dt_dem, c["dem_substeps"])
+        n_sub, dt_sub = dem_substeps(cfg.run.dt_cfd, dt_dem, c.dem_substeps)
     except ValueError as exc:
         raise ConfigError(str(exc).replace("DEM limit", "DEM step (contact.dt_dem or its "
                                            "automatic value)")) from None

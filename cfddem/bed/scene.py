@@ -53,76 +53,78 @@ held at that floor."""
 def describe(config: dict, case_dir=None) -> list[str]:
     """The active physics of a resolved configuration, each line saying why it is on or off
     (``case_dir``: where bed.positions_file is checked; None skips that file)."""
-    ph = build.check(config)
-    c = config["coupling"]
-    lines = list(ph.reasons) + preflight(config, ph, case_dir)
-    lines.append(build.describe_inlet(config, ph))
-    if build.recording(config, ph):
-        gap = build.bond_gap(config, ph)
+    cfg = typed(config, SCHEMA)
+    ph = build.check(cfg)
+    c = cfg.coupling
+    lines = list(ph.reasons) + preflight(cfg, ph, case_dir)
+    lines.append(build.describe_inlet(cfg, ph))
+    if build.recording(cfg, ph):
+        gap = build.bond_gap(cfg, ph)
         lines.append("passages: recorded into passages/ (a passage still inside the range "
-                     f"after {config['passages']['capture_time']:g} s counts as captured); "
+                     f"after {cfg.passages.capture_time:g} s counts as captured); "
                      f"agglomerates: bonds are pairs closer than {gap:.3g} m for "
-                     f"{config['agglomerates']['persistence']:g} s"
+                     f"{cfg.agglomerates.persistence:g} s"
                      + ("" if build.near_on(ph) else "; CONTROL run: no near-contact forces, "
                         "solid contact at h_min"))
-    lines.append(f"grid: {config['domain']['nx']} x {config['domain']['ny']} cells of "
-                 f"{config['domain']['width'] / config['domain']['nx']:.3g} x "
-                 f"{config['domain']['height'] / config['domain']['ny']:.3g} m, depth "
-                 f"{build.depth(config):.3g} m")
-    lines.append(f"time: CFD step {config['run']['dt_cfd']:g} s to {config['run']['end_time']:g} s;"
-                 " DEM sub-steps " + (str(c["dem_substeps"]) if c["dem_substeps"] else
+    lines.append(f"grid: {cfg.domain.nx} x {cfg.domain.ny} cells of "
+                 f"{cfg.domain.width / cfg.domain.nx:.3g} x "
+                 f"{cfg.domain.height / cfg.domain.ny:.3g} m, depth "
+                 f"{build.depth(cfg):.3g} m")
+    lines.append(f"time: CFD step {cfg.run.dt_cfd:g} s to {cfg.run.end_time:g} s;"
+                 " DEM sub-steps " + (str(c.dem_substeps) if c.dem_substeps else
                                       "from the DEM contact-time limit (run prints it)"))
     return lines
 
 
-def _contact_model(cfg: dict, ph: build.Physics, settling: bool = False) -> ContactModel:
+def _contact_model(cfg: build.CaseConfig, ph: build.Physics,
+                   settling: bool = False) -> ContactModel:
     """The contact chain of the case. ``settling``: the gas-free settling of the initial bed,
     with the solid contact engaging at h_min and the attraction acting inside it, but no
     lubrication (the packing has to respect the roughness gap and start with its contacts
     pulled in, not reproduce a history)."""
-    p, k, nck = cfg["particles"], cfg["contact"], cfg["near_contact"]
+    p, k, nck = cfg.particles, cfg.contact, cfg.near_contact
     near = None
     if build.near_on(ph) or build.recording(cfg, ph):
         if settling:
             near = NearContact(law="none", mu=ph.mu, h_min=ph.h_min, hamaker=ph.hamaker,
-                               z0=nck["z0"], h0_over_r=ph.h_min / (0.5 * build.d_min(cfg)),
-                               walls=nck["walls"])
+                               z0=nck.z0, h0_over_r=ph.h_min / (0.5 * build.d_min(cfg)),
+                               walls=nck.walls)
         else:
             rec = build.recording(cfg, ph)
             near = NearContact(law=ph.near_law, mu=ph.mu, h_min=ph.h_min, l0=ph.l0,
-                               hamaker=ph.hamaker, z0=nck["z0"], h0_over_r=nck["h0_over_r"],
-                               scheme=nck["scheme"], record=rec,
-                               capture_time=cfg["passages"]["capture_time"],
+                               hamaker=ph.hamaker, z0=nck.z0, h0_over_r=nck.h0_over_r,
+                               scheme=nck.scheme, record=rec,
+                               capture_time=cfg.passages.capture_time,
                                bond_gap=build.bond_gap(cfg, ph) if rec else 0.0,
-                               walls=nck["walls"])
-    return ContactModel([SolidMaterial(ph.young, ph.poisson)], p["restitution"], p["friction"],
-                        p["rolling_friction"], normal=k["normal"], tangential=k["tangential"],
-                        rolling=k["rolling"], near_contact=near)
+                               walls=nck.walls)
+    return ContactModel([SolidMaterial(ph.young, ph.poisson)], p.restitution, p.friction,
+                        p.rolling_friction, normal=k.normal, tangential=k.tangential,
+                        rolling=k.rolling, near_contact=near)
 
 
-def _dem_factory(cfg: dict, ph: build.Physics):
-    dom = cfg["domain"]
+def _dem_factory(cfg: build.CaseConfig, ph: build.Physics):
+    dom = cfg.domain
     thick = build.depth(cfg)
     lo = np.zeros(3)
-    hi = np.array([dom["width"], thick, dom["height"]])
-    planar = dom["mode"] == "2d"
+    hi = np.array([dom.width, thick, dom.height])
+    planar = dom.mode == "2d"
     walls = Walls.box(lo, hi, axes=(0, 2) if planar else (0, 1, 2))
     models = {False: _contact_model(cfg, ph), True: _contact_model(cfg, ph, settling=True)}
 
     def make(state, settling=False):
         return DEMSystem(state, models[settling], walls, lo, hi, gravity=build.gravity_dem(),
-                         dt=cfg["contact"]["dt_dem"], v_char=cfg["contact"]["impact_velocity"],
-                         mode="2d" if planar else "slab", max_overlap=cfg["contact"]["max_overlap"],
-                         skin=cfg["contact"]["skin"])
+                         dt=cfg.contact.dt_dem, v_char=cfg.contact.impact_velocity,
+                         mode="2d" if planar else "slab", max_overlap=cfg.contact.max_overlap,
+                         skin=cfg.contact.skin)
 
     return make
 
 
-def _gas(cfg: dict, ph: build.Physics, grid: Grid, inlet) -> GasSolver:
+def _gas(cfg: build.CaseConfig, ph: build.Physics, grid: Grid, inlet) -> GasSolver:
     bcs = Boundaries(west=NoSlipWall(), east=NoSlipWall(),
                      south=VelocityInlet(velocity=lambda t, s: inlet.v),
                      north=PressureOutlet(0.0))
-    opts = SolverOptions(max_iter=cfg["run"]["gas_max_iter"], tol=cfg["run"]["gas_tol"])
+    opts = SolverOptions(max_iter=cfg.run.gas_max_iter, tol=cfg.run.gas_tol)
     return GasSolver(grid, Fluid(rho=ph.rho_f, mu=ph.mu, gravity=(0.0, -G)), bcs, opts)
 
 
@@ -161,7 +163,7 @@ class _Inlet:
     velocity U(t), and the jet's on its faces, into the interstitial velocity ``v`` on the
     south faces that the gas solver's inlet condition reads."""
 
-    def __init__(self, cfg: dict, nx: int):
+    def __init__(self, cfg: build.CaseConfig, nx: int):
         self.u_of_t = build.inlet_profile(cfg)
         self.jet_of_t, self.jet = build.jet_profile(cfg), build.jet_faces(cfg)
         self.v, self.U = np.zeros(nx), 0.0
@@ -176,12 +178,12 @@ class _Inlet:
                                    "and inlet.jet_velocity", key="inlet.velocity")
 
 
-def _initial_state(case_dir, cfg: dict, ph: build.Physics, make_dem, ck, ck_path, log):
+def _initial_state(case_dir, cfg: build.CaseConfig, ph: build.Physics, make_dem, ck, ck_path, log):
     """(particle state, seconds spent settling or loading): the settled bed, or the particles
     of the checkpoint ``ck`` (every evolving array is restored later from it)."""
     t0 = time.perf_counter()
     if ck is None:
-        state = initial_bed(Path(case_dir), typed(cfg, SCHEMA), ph.n, ph.rho_p, make_dem,
+        state = initial_bed(Path(case_dir), cfg, ph.n, ph.rho_p, make_dem,
                             log=log, depth=build.depth(cfg),
                             gap=ph.h_min if build.near_on(ph) or build.recording(cfg, ph)
                             else 0.0)
@@ -193,32 +195,34 @@ def _initial_state(case_dir, cfg: dict, ph: build.Physics, make_dem, ck, ck_path
     return state, time.perf_counter() - t0
 
 
-def _simulation(cfg: dict, ph: build.Physics, dem: DEMSystem,
+def _simulation(cfg: build.CaseConfig, ph: build.Physics, dem: DEMSystem,
                 log) -> tuple[Simulation, _Inlet]:
     """The coupled loop: the DEM sub-step, the gas grid and solver, the coupler, the inlet."""
-    dt = cfg["run"]["dt_cfd"]
-    n_sub, dt_dem = dem_substeps(dt, dem.dt, cfg["coupling"]["dem_substeps"])
+    dt = cfg.run.dt_cfd
+    n_sub, dt_dem = dem_substeps(dt, dem.dt, cfg.coupling.dem_substeps)
     dem.dt = dt_dem
     log(f"  DEM: dt {dt_dem:.3g} s ({n_sub} per CFD step; limit {dem.dt_auto:.3g} s by "
         f"{dem.dt_reason})")
-    dom = cfg["domain"]
-    grid = Grid(dom["nx"], dom["ny"], dom["width"], dom["height"], depth=build.depth(cfg))
-    c = cfg["coupling"]
-    coupler = Coupler(grid, ph.rho_f, ph.mu, drag_law=c["drag"], method=c["void_fraction"],
-                      kernel_width=c["kernel_width"], n_shells=c["n_shells"],
-                      n_directions=c["n_directions"], eps_min=c["eps_min"],
-                      implicit=c["scheme"] == "semi_implicit", axes=build.COUPLING_AXES)
+    dom = cfg.domain
+    grid = Grid(dom.nx, dom.ny, dom.width, dom.height, depth=build.depth(cfg))
+    c = cfg.coupling
+    coupler = Coupler(grid, ph.rho_f, ph.mu, drag_law=c.drag, method=c.void_fraction,
+                      kernel_width=c.kernel_width, n_shells=c.n_shells,
+                      n_directions=c.n_directions, eps_min=c.eps_min,
+                      implicit=c.scheme == "semi_implicit", axes=build.COUPLING_AXES)
     inlet = _Inlet(cfg, grid.nx)
     gas = _gas(cfg, ph, grid, inlet)
     gas.eps = coupler.locate(dem.state.x, dem.state.radius)
-    sim = Simulation(gas, dem, coupler, dt, n_sub, cfg["run"]["end_time"], set_inlet=inlet.set)
+    sim = Simulation(gas, dem, coupler, dt, n_sub, cfg.run.end_time, set_inlet=inlet.set)
     return sim, inlet
 
 
-def _add_writers(sim: Simulation, cfg: dict, ph: build.Physics, out: Path, inlet: _Inlet, ck):
+def _add_writers(sim: Simulation, cfg: build.CaseConfig, config: dict, ph: build.Physics,
+                 out: Path, inlet: _Inlet, ck):
     """Monitors, passage record and agglomerates, VTK series (writers, in that order) and the
     checkpointer on their schedules (:mod:`cfddem.callbacks`), their files resumed from the
-    checkpoint ``ck`` as far as its writers' state says; returns the BedRecorder or None."""
+    checkpoint ``ck`` as far as its writers' state says (``config``: the resolved dict, for the
+    checkpoints); returns the BedRecorder or None."""
     scheds = build.schedules(cfg)
     dem, grid = sim.dem, sim.gas.grid
     saved = ck["state"] if ck else None
@@ -244,13 +248,13 @@ def _add_writers(sim: Simulation, cfg: dict, ph: build.Physics, out: Path, inlet
     recorder = None
     if dem.model.record:
         recorder = BedRecorder(out, dem, build.pair_setting(cfg, ph),
-                               cfg["agglomerates"]["persistence"],
+                               cfg.agglomerates.persistence,
                                resume=Callback.saved_output(saved, "passages"))
         # one recorder, two writers: its state (both files) rides on the first
         sim.add(Writer("passages", scheds["passages"], recorder.write_passages,
                        state=recorder.state_dict))
         sim.add(Writer("agglomerates", scheds["agglomerates"], recorder.sample_agglomerates))
-    if cfg["output"]["vtk"]:
+    if cfg.output.vtk:
         parts, gas_series = VtkSeries(out, "particles"), VtkSeries(out, "gas")
         resume = Callback.saved_output(saved, "vtk")
         if resume:
@@ -262,7 +266,8 @@ def _add_writers(sim: Simulation, cfg: dict, ph: build.Physics, out: Path, inlet
                        state=lambda: {"entries": [len(parts.entries),
                                                   len(gas_series.entries)]}))
     sim.add(Checkpointer("checkpoint", scheds["checkpoint"],
-                         lambda s: checkpoint.save_checkpoint(out, s.step, s.state_dict(), cfg)))
+                         lambda s: checkpoint.save_checkpoint(out, s.step, s.state_dict(),
+                                                           config)))
     return recorder
 
 
@@ -272,19 +277,19 @@ def _bed_weight(sim: Simulation, ph: build.Physics) -> float:
     return float(np.sum(sim.dem.state.mass) * G * (1.0 - ph.rho_f / ph.rho_p)) / w_area
 
 
-def _summary(sim: Simulation, cfg: dict, ph: build.Physics, out: Path, recorder, status: str,
-             message: str, settle_s: float, weight: float, figures: dict) -> dict:
+def _summary(sim: Simulation, cfg: build.CaseConfig, ph: build.Physics, out: Path, recorder,
+             status: str, message: str, settle_s: float, weight: float, figures: dict) -> dict:
     """summary.json's content (with the final snapshot, if on)."""
     dem, gas = sim.dem, sim.gas
-    summary = {"title": cfg["case"]["title"], "status": status, "message": message,
+    summary = {"title": cfg.case.title, "status": status, "message": message,
                "settle_or_load_s": settle_s, **figures,
                "bed_weight_per_area": weight, "final_dp_bed": pressure_drop(gas, ph.rho_f),
                "final_bed_height": bed_height(dem.state),
                "u_t": ph.u_t, "u_mf_wen_yu": ph.u_mf_wen_yu, "u_mf_ergun_eps0.4": ph.u_mf_ergun,
                "physics": ph.reasons, "outputs": sorted(p.name for p in out.glob("*.pvd"))}
     if recorder is not None:
-        summary.update(recorder.finish(sim, cfg["case"]["title"]))
-    if cfg["output"]["snapshot"]:
+        summary.update(recorder.finish(sim, cfg.case.title))
+    if cfg.output.snapshot:
         st = dem.state
         summary["snapshot"] = str(bed_snapshot(out / "bed.png", _grid_frame(st.x), st.radius,
                                                grid_mesh=_gas_mesh(sim, gas.grid),
@@ -303,39 +308,39 @@ def run(case_dir, config: dict, out_dir, restart: str | None = None) -> dict:
     the initial state (:func:`_initial_state`), the coupled loop (:func:`_simulation`), its
     writers (:func:`_add_writers`), the run, the summary (:func:`_summary`)."""
     wall_start = time.perf_counter()  # run.max_wall_time counts set-up and settling too
-    cfg = config
+    cfg = typed(config, SCHEMA)
     ph = build.check(cfg)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     ck = ck_path = None
     if restart is not None:
         ck_path = checkpoint.find_checkpoint(out, restart)
-        ck = checkpoint.load_checkpoint(ck_path, cfg)
-    write_json(out / "config.resolved.json", cfg)
+        ck = checkpoint.load_checkpoint(ck_path, config)
+    write_json(out / "config.resolved.json", config)
     t_start = time.perf_counter()
 
     def log(msg):
         print(msg, file=sys.stderr)
 
-    for line in describe(cfg, case_dir):
+    for line in describe(config, case_dir):
         log("  " + line)
     make_dem = _dem_factory(cfg, ph)
     state, settle_s = _initial_state(case_dir, cfg, ph, make_dem, ck, ck_path, log)
     sim, inlet = _simulation(cfg, ph, make_dem(state), log)
     weight = _bed_weight(sim, ph)
-    recorder = _add_writers(sim, cfg, ph, out, inlet, ck)
+    recorder = _add_writers(sim, cfg, config, ph, out, inlet, ck)
     if ck:
         sim.load_state_dict(ck["state"])
-    rc = cfg["run"]
-    sim.max_steps, sim.max_wall_time, sim.wall_start = (rc["max_steps"], rc["max_wall_time"],
+    rc = cfg.run
+    sim.max_steps, sim.max_wall_time, sim.wall_start = (rc.max_steps, rc.max_wall_time,
                                                         wall_start)
     status, message, interrupted = "completed", "", None
     try:
-        figures = sim.run(progress=cfg["run"]["progress"])
+        figures = sim.run(progress=cfg.run.progress)
         if sim.stopped_by is not None:  # a clean stop before run.end_time
             key = sim.stopped_by
             status = "stopped"
-            message = (f"stopped by {key} = {rc[key.split('.')[1]]:g} {sim.where()}; "
+            message = (f"stopped by {key} = {getattr(rc, key.split('.')[1]):g} {sim.where()}; "
                        f"checkpoint {sim.last_checkpoint}")
     except SimulationStopped as exc:
         status, message = "unstable", str(exc)

@@ -95,7 +95,8 @@ def test_shipped_goldschmidt_npz_is_the_tutorial_list():
 
 def _positions(case_dir, cfg, n):
     """file_positions on the resolved dict, as the scene calls it (typed config, cell depth)."""
-    return file_positions(case_dir, typed(cfg, SCHEMA), n, depth(cfg))
+    cfg = typed(cfg, SCHEMA)
+    return file_positions(case_dir, cfg, n, depth(cfg))
 
 
 def _cfg(tmp_path, name, n, **bed):

@@ -26,8 +26,9 @@ def _cfg(overrides=()):
 
 
 def _bed(case_dir, cfg, logs):
+    cfg = typed(cfg, SCHEMA)
     ph = build.check(cfg)
-    return initial_bed(case_dir, typed(cfg, SCHEMA), ph.n, ph.rho_p, _dem_factory(cfg, ph),
+    return initial_bed(case_dir, cfg, ph.n, ph.rho_p, _dem_factory(cfg, ph),
                        log=logs.append, depth=build.depth(cfg))
 
 

@@ -85,13 +85,15 @@ def test_bad_keys_are_errors_naming_the_key():
 
 def test_central_jet_covers_the_cells_inside_its_width():
     from cfddem.bed.build import jet_faces
+    from cfddem.config.typed import typed
 
     # (domain.height raised: 2500 particles need 0.105 m of insertion lattice in 0.027 m)
     scene, cfg = load(CASES / "bubbling_bed", ["domain.nx=9", "domain.width=0.027",
                                                 "domain.height=0.12",
                                                 "inlet.jet_width=0.004",
                                                 "inlet.jet_velocity=3.0"])
-    assert jet_faces(cfg).tolist() == [False] * 4 + [True] + [False] * 4  # cells 3 mm wide
+    # cells 3 mm wide
+    assert jet_faces(typed(cfg, scene.SCHEMA)).tolist() == [False] * 4 + [True] + [False] * 4
     assert any("central jet 3 m/s over 1 cell" in line for line in scene.describe(cfg))
     _, cfg = load(CASES / "bubbling_bed", ["domain.nx=8", "inlet.jet_width=0.002"])
     with pytest.raises(ConfigError, match="inlet.jet_width"):

@@ -50,6 +50,9 @@ from cfddem.agglomeration.compare import (  # noqa: E402
 from cfddem.agglomeration.passages import clean  # noqa: E402
 from cfddem.agglomeration.theory import critical_stokes, restitution_curve  # noqa: E402
 from cfddem.bed import build  # noqa: E402
+from cfddem.bed.schema import SCHEMA  # noqa: E402
+from cfddem.config import resolve  # noqa: E402
+from cfddem.config.typed import typed  # noqa: E402
 from cfddem.io.tables import read_parts  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
@@ -73,7 +76,7 @@ def ensure_run(case: Path, out: Path, overrides: list[str]) -> None:
 
 def load(out: Path):
     cfg = json.loads((out / "config.resolved.json").read_text())
-    ph = build.physics(cfg)
+    ph = build.physics(typed(resolve(cfg, SCHEMA), SCHEMA))  # keys added since get defaults
     return cfg, ph, read_parts(out / "passages"), pd.read_csv(out / "agglomerates.csv")
 
 
@@ -159,7 +162,7 @@ def main(argv=None) -> int:
                    + [f"bed.file={(out / 'control_bed.npz').resolve()}"])
     cfg, ph, frame, aggl = load(run_dir)
     aggl_control = None if args.no_control else load(control_dir)[3]
-    setting = build.pair_setting(cfg, ph)
+    setting = build.pair_setting(typed(resolve(cfg, SCHEMA), SCHEMA), ph)
     crit = critical_stokes(setting)
     pairs = frame[(frame["wall"] < 0) & (frame["v_in"] < 0)
                   & frame["outcome"].isin(["escaped", "captured"])]

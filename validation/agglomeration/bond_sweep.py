@@ -24,6 +24,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import cfddem  # noqa: E402
 from cfddem.agglomeration.theory import critical_stokes  # noqa: E402
 from cfddem.bed import build  # noqa: E402
+from cfddem.bed.schema import SCHEMA  # noqa: E402
+from cfddem.config import resolve  # noqa: E402
+from cfddem.config.typed import typed  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 H_MIN = [3e-9, 5e-9, 1e-8, 2e-8, 5e-8]
@@ -45,8 +48,9 @@ def main(argv=None) -> int:
     for _, r in table.iterrows():
         point = Path(table.attrs["out"]) / r["point"]
         cfg = json.loads((point / "config.resolved.json").read_text())
+        cfg = typed(resolve(cfg, SCHEMA), SCHEMA)  # keys added since the run get defaults
         ph = build.physics(cfg)
-        bo = build.bond_number(ph.d, ph.rho_p, ph.hamaker, ph.h_min, cfg["near_contact"]["z0"])
+        bo = build.bond_number(ph.d, ph.rho_p, ph.hamaker, ph.h_min, cfg.near_contact.z0)
         rows.append({"h_min": ph.h_min, "bond": bo, "law": ph.near_law, "vdw": ph.vdw,
                      "st_e_theory": critical_stokes(build.pair_setting(cfg, ph))["st_e"],
                      "status": r["status"],

@@ -26,18 +26,20 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 from cfddem.bed import build  # noqa: E402
 from cfddem.bed.scene import _contact_model  # noqa: E402
+from cfddem.bed.schema import SCHEMA  # noqa: E402
+from cfddem.config.typed import typed  # noqa: E402
 from cfddem.dem import ContactModel, DEMSystem, ParticleState, Walls  # noqa: E402
 from cfddem.scenes import load_case  # noqa: E402
 
 
 def system(cfg, ph, bed, record: bool) -> DEMSystem:
-    model = _contact_model(cfg, ph)
+    model = _contact_model(typed(cfg, SCHEMA), ph)
     near = dataclasses.replace(model.near, record=record,
                                bond_gap=model.near.bond_gap if record else 0.0)
     model = ContactModel(model.materials, cfg["particles"]["restitution"],
                          cfg["particles"]["friction"], near_contact=near)
     dom = cfg["domain"]
-    lo, hi = np.zeros(3), np.array([dom["width"], build.depth(cfg), dom["height"]])
+    lo, hi = np.zeros(3), np.array([dom["width"], build.depth(typed(cfg, SCHEMA)), dom["height"]])
     st = ParticleState.spheres(bed["x"], bed["radius"], ph.rho_p)
     return DEMSystem(st, model, Walls.box(lo, hi), lo, hi, gravity=build.gravity_dem(),
                      v_char=cfg["contact"]["impact_velocity"], mode="slab",
@@ -50,7 +52,7 @@ def main(argv=None) -> int:
     ap.add_argument("--steps", type=int, default=3000)
     args = ap.parse_args(argv)
     case_dir, _, _, cfg = load_case(args.case, [])
-    ph = build.check(cfg)
+    ph = build.check(typed(cfg, SCHEMA))
     bed = np.load(case_dir / cfg["bed"]["file"])
     times = {False: [], True: []}
     for rep in range(4):

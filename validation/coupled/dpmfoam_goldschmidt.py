@@ -113,7 +113,8 @@ def case_positions(case_dir, cfg, n):
     from cfddem.bed.schema import SCHEMA
     from cfddem.config.typed import typed
 
-    return file_positions(case_dir, typed(cfg, SCHEMA), n, depth(cfg))
+    tc = typed(cfg, SCHEMA)
+    return file_positions(case_dir, tc, n, depth(tc))
 
 
 def averaging_window(case_dir, cfg) -> dict:

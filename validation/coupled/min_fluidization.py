@@ -49,6 +49,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from cfddem.config.typed import typed
 from cfddem.io.records import read_monitors
 from cfddem.physics.single_sphere import min_fluidization_ergun, min_fluidization_wen_yu
 from cfddem.scenes import load_case
@@ -245,12 +246,13 @@ def analyse(out: Path, cfg: dict, summary: dict, figure: Path | None) -> dict:
     u_mf = float(roots.min())
     h0 = float(mon["bed_height"][0])
     eps_packed = packed_voidage(out, cfg, h0)
-    ph = scene.build.physics(cfg)
+    tc = typed(cfg, scene.SCHEMA)  # what the scene's build functions take
+    ph = scene.build.physics(tc)
     d = cfg["particles"]["diameter"]
     u_er = min_fluidization_ergun(d, ph.rho_p, ph.rho_f, ph.mu, eps_packed)
     u_wy = min_fluidization_wen_yu(d, ph.rho_p, ph.rho_f, ph.mu)
     support = support_balance(out, hold.min() + 0.02, hold.max(), t, dp, ph.rho_p, ph.rho_f,
-                              cfg["domain"]["width"] * scene.build.depth(cfg), weight)
+                              cfg["domain"]["width"] * scene.build.depth(tc), weight)
     err_plateau = plateau / weight - 1
     err_umf = u_mf / u_er - 1
     ok = abs(err_plateau) < TOL_PLATEAU and abs(err_umf) < TOL_UMF

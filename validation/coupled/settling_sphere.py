@@ -29,6 +29,7 @@ import numpy as np
 import pyvista as pv
 from scipy.integrate import solve_ivp
 
+from cfddem.config.typed import typed
 from cfddem.physics.constants import G
 from cfddem.physics.drag import cd_re_24_schiller_naumann
 from cfddem.physics.single_sphere import terminal_velocity
@@ -55,7 +56,7 @@ def main(argv=None) -> int:
         ug.append(m.point_data["gas_velocity"][0, 1])
     times, vp, ug = np.array(times), np.array(vp), np.array(ug)
     d = cfg["particles"]["diameter"]
-    ph = scene.build.physics(cfg)
+    ph = scene.build.physics(typed(cfg, scene.SCHEMA))
     rho_p, rho_f, mu = ph.rho_p, ph.rho_f, ph.mu
     u_t = terminal_velocity(d, rho_p, rho_f, mu, "schiller_naumann")
     vol = math.pi * d ** 3 / 6
