@@ -3,7 +3,7 @@
 Each sub-command lives in ``cfddem.commands.<name>`` and provides ``add_arguments(parser)``
 and ``main(args) -> int``. Bad input raises :class:`cfddem.config.ConfigError`, reported here
 as one line naming the option, with exit code 2. Other exit codes: 1 unstable run, 3 a run
-stopped by run.max_steps / run.max_wall_time (``cfddem.commands.run``), 130 / 143 SIGINT /
+paused by run.max_steps / run.max_wall_time (``cfddem.commands.run``), 130 / 143 SIGINT /
 SIGTERM.
 """
 

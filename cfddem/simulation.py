@@ -87,7 +87,7 @@ class Simulation:
     max_steps: int | None = None
     max_wall_time: float | None = None
     wall_start: float | None = None
-    stopped_by: str | None = None
+    limit_reached: str | None = None
 
     def add(self, cb: Callback) -> Callback:
         """Add a writer or callback (run in the order added) or the checkpointer (run after
@@ -180,16 +180,17 @@ class Simulation:
     def run(self, progress: bool = True) -> dict:
         """Run to ``end_time``, or until ``max_steps`` CFD steps of this call or
         ``max_wall_time`` wall seconds since ``wall_start`` (default: the call) have passed:
-        a clean stop (checkpoint, then the end-of-run writes: :meth:`stop_outputs`) that sets
-        ``stopped_by`` to the key (``run.max_steps`` / ``run.max_wall_time``; None when the end
-        time is reached). Returns the run figures. Raises :class:`SimulationStopped` (a
-        :class:`NumericalFailure`) or :class:`Interrupted` (SIGINT / SIGTERM, polled after
-        every CFD step: the outputs end at that step, as at a clean stop)."""
+        a clean stop, or pause (checkpoint, then the end-of-run writes: :meth:`stop_outputs`)
+        that sets ``limit_reached`` to the key (``run.max_steps`` / ``run.max_wall_time``;
+        None when the end time is reached). Returns the run figures. Raises
+        :class:`SimulationStopped` (on a :class:`NumericalFailure`) or :class:`Interrupted`
+        (SIGINT / SIGTERM, polled after every CFD step: the outputs end at that step, as at a
+        clean stop)."""
         n_steps = max(1, math.ceil(self.end_time / self.dt - 1e-9))
         self.n_steps = n_steps
         wall0 = _time.perf_counter()
         wall_start = wall0 if self.wall_start is None else self.wall_start
-        self.stopped_by = None
+        self.limit_reached = None
         bar = Progress(progress)
         self.callbacks.insert(0, bar)
         try:
@@ -222,8 +223,8 @@ class Simulation:
                     if signals.pending() is not None:
                         raise Interrupted(signals.pending(), self.where())
                     if self.step < n_steps:
-                        self.stopped_by = self._stop_reason(step0, wall_start)
-                        if self.stopped_by is not None:
+                        self.limit_reached = self._stop_reason(step0, wall_start)
+                        if self.limit_reached is not None:
                             break
         except NumericalFailure as exc:  # DivergenceError, DEMFailure, NonFiniteDrag
             bar.end(self)

@@ -301,7 +301,7 @@ def run(case_dir, config: dict, out_dir, restart: str | None = None) -> dict:
     """Run the case; returns the summary (also written to ``summary.json``). ``restart``:
     continue from a checkpoint (a path, or ``latest`` in ``out_dir``; ``cfddem.io.checkpoint``)
     so that the outputs equal those of the uninterrupted run. A run stopped cleanly by
-    ``run.max_steps`` or ``run.max_wall_time`` returns its summary with status ``stopped``
+    ``run.max_steps`` or ``run.max_wall_time`` returns its summary with status ``paused``
     (the message names the key, the step and the checkpoint to continue from).
 
     Steps: check the configuration, load the checkpoint, write the resolved configuration,
@@ -337,11 +337,11 @@ def run(case_dir, config: dict, out_dir, restart: str | None = None) -> dict:
     status, message, interrupted = "completed", "", None
     try:
         figures = sim.run(progress=cfg.run.progress)
-        if sim.stopped_by is not None:  # a clean stop before run.end_time
-            key = sim.stopped_by
-            status = "stopped"
-            message = (f"stopped by {key} = {getattr(rc, key.split('.')[1]):g} {sim.where()}; "
-                       f"checkpoint {sim.last_checkpoint}")
+        if sim.limit_reached is not None:  # a clean stop before run.end_time
+            key = sim.limit_reached
+            status = "paused"
+            message = (f"paused: {key} = {getattr(rc, key.split('.')[1]):g} reached "
+                       f"{sim.where()}; checkpoint {sim.last_checkpoint}")
     except SimulationStopped as exc:
         status, message = "unstable", str(exc)
         figures = sim.figures(time.perf_counter() - t_start)
@@ -354,7 +354,7 @@ def run(case_dir, config: dict, out_dir, restart: str | None = None) -> dict:
         raise Interrupted(interrupted.signum, f"{interrupted.where or sim.where()}; checkpoint "
                           f"{sim.last_checkpoint}; outputs up to there are in {out} "
                           "(summary.json status 'interrupted'); continue with --restart")
-    if status == "stopped":  # the CLI says how to continue (cfddem.commands.run)
+    if status == "paused":  # the CLI says how to continue (cfddem.commands.run)
         return summary
     if status != "completed":
         log(f"STOPPED: {message}")

@@ -5,9 +5,10 @@ process) and cleared of an earlier run's outputs (said on screen; ``cfddem.io.ou
 SIGINT / SIGTERM stop the run cleanly at the next CFD step (``cfddem.signals``);
 ``run.max_steps`` and ``run.max_wall_time`` stop it cleanly too, with one line saying which
 limit stopped it and the command that continues it. Whatever stops the run, ``summary.json``
-says how: ``completed``, ``stopped``, ``unstable``, ``interrupted`` or ``failed``.
+says how: ``completed``, ``paused`` (a run limit), ``unstable``, ``interrupted`` or
+``failed``.
 
-Exit codes: 0 completed (end time reached); 3 stopped by run.max_steps or run.max_wall_time
+Exit codes: 0 completed (end time reached); 3 paused by run.max_steps or run.max_wall_time
 (continue with the printed command); 1 unstable; 2 bad input or an output error; 130 / 143
 SIGINT / SIGTERM (``cfddem.cli``).
 """
@@ -61,7 +62,7 @@ def _summary_status(out: Path, status: str, message: str) -> None:
             pass  # the disk may be what failed; the CLI line still says why
 
 
-EXIT_STOPPED = 3  # a clean stop by run.max_steps / run.max_wall_time before run.end_time
+EXIT_PAUSED = 3  # a clean stop by run.max_steps / run.max_wall_time before run.end_time
 
 
 def continue_command(args) -> str:
@@ -111,8 +112,8 @@ def main(args) -> int:
                 raise
     finally:
         signals.restore(previous)
-    if isinstance(summary, dict) and summary.get("status") == "stopped":
+    if isinstance(summary, dict) and summary.get("status") == "paused":
         print(f"cfddem run: {summary['message']}; continue with: {continue_command(args)}",
               file=sys.stderr)
-        return EXIT_STOPPED
+        return EXIT_PAUSED
     return 0

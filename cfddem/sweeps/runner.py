@@ -129,6 +129,11 @@ def run_point(case_dir: str, scene: str, config: dict, folder: str, threads) -> 
         try:
             module = importlib.import_module(SCENES[scene])
             summary = module.run(Path(case_dir), config, out)
+            if isinstance(summary, dict) and summary.get("status") == "paused":
+                # a sweep point is not continued: a run limit leaves it unfinished
+                status, error = "failed", (f"{summary['message']} (a sweep runs each point "
+                                           "to run.end_time: drop run.max_steps / "
+                                           "run.max_wall_time)")
         except Exception as exc:  # one failing point never stops the sweep
             traceback.print_exc()
             status, error = "failed", f"{type(exc).__name__}: {exc}"
