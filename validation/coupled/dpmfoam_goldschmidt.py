@@ -119,8 +119,8 @@ def case_positions(case_dir, cfg, n):
     return file_positions(case_dir, tc, n, depth(tc))
 
 
-def averaging_window(case_dir, cfg) -> dict:
-    """The window of the module docstring, from the case inputs alone."""
+def averaging_window(case_dir, cfg, end_time: float) -> dict:
+    """The window of the module docstring, from the case inputs alone, to ``end_time``."""
     p, dom = cfg["particles"], cfg["domain"]
     n = p["count"]
     x, r = case_positions(case_dir, cfg, n)
@@ -128,7 +128,7 @@ def averaging_window(case_dir, cfg) -> dict:
     v_solid = float(np.sum(4.0 / 3.0 * math.pi * r ** 3))
     h0 = v_solid / (dom["width"] * dom["depth"] * (1.0 - EPS_PACKED))
     t_fall = math.sqrt(2.0 * (z_top - h0) / G)
-    return {"t0": t_fall, "t1": cfg["run"]["end_time"], "z_top_m": z_top, "h0_m": h0,
+    return {"t0": t_fall, "t1": end_time, "z_top_m": z_top, "h0_m": h0,
             "rule": "t_fall = sqrt(2 (z_top - H_0) / g) to the end; H_0 = N V_p / (W D (1 - "
                     f"{EPS_PACKED}))"}
 
@@ -511,7 +511,7 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     sys.path.insert(0, str(ROOT))
     case_dir, cfg = load_config()
-    win = averaging_window(case_dir, cfg)
+    win = averaging_window(case_dir, cfg, a.end_time)
     startup = lattice_startup(case_dir, cfg)
     weight = bed_weight(cfg)
     load_start = os.getloadavg()
