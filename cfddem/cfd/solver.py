@@ -9,6 +9,7 @@ import numpy as np
 
 from ..errors import NumericalFailure
 from ..statedict import generic_state, load_generic_state
+from .blocks import Frame, MomentumBC, MomentumRows, MomentumTables, SchemeChoice, StepTerms
 from .boundary import INLET, OUTLET, Boundaries
 from .grid import Grid
 from .linear import (
@@ -276,27 +277,11 @@ class GasSolver:
         -------
         StepInfo
         """
-        g, o, f = self.grid, self.options, self.fluid
-        nx, ny = g.nx, g.ny
-        if not (dt > 0.0):
-            raise ValueError(f"GasSolver.step: dt must be > 0 (got {dt})")
-        steady = math.isinf(dt)
-        if o.algorithm == "simplec" and steady and o.alpha_u >= 1.0:
-            raise ValueError("SIMPLEC with a steady solve needs SolverOptions.alpha_u < 1")
-        inv_dt = 0.0 if steady else 1.0 / dt
-        eps_new = self.eps if eps_new is None else self._field(eps_new, "eps_new")
-        eps_old = self.eps if eps_old is None else self._field(eps_old, "eps_old")
-        if np.any(eps_new <= 0.0) or np.any(eps_new > 1.0):
-            raise ValueError("GasSolver.step: eps_new must lie in (0, 1]")
-        shp_u, shp_v = (nx + 1, ny), (nx, ny + 1)
-        beta_u = self._zu if beta_u is None else self._field(beta_u, "beta_u", shp_u)
-        beta_v = self._zv if beta_v is None else self._field(beta_v, "beta_v", shp_v)
-        src_u = self._zu if src_u is None else self._field(src_u, "src_u", shp_u)
-        src_v = self._zv if src_v is None else self._field(src_v, "src_v", shp_v)
+        g, o = self.grid, self.options
+        steady, eps_new, eps_old, beta_u, beta_v, src_u, src_v = self._step_inputs(
+            dt, eps_new, eps_old, beta_u, beta_v, src_u, src_v)
         t_new = self.t if steady else self.t + dt
         normal = self.bcs.normal_values(g, t_new)
-        tang = self.bcs.tangential_values(g)
-        pout = self.bcs.outlet_pressures(g)
         self._impose_normal(normal)
         u_old, v_old = self.u.copy(), self.v.copy()
         # transient terms enter the kernel as a_tr = rho e_tr V / dt, b = a_tr q_tr
@@ -304,24 +289,13 @@ class GasSolver:
         eu, ev = face_eps(eps_new, self._per)
         uscale = self._velocity_scale(t_new, u_old, v_old, src_u, src_v, deps_dt, eps_new)
         ref = self.reference_flux(eps_new, t_new, uscale)
-        # the u system in frame a = x; the v system in frame a = y (every array transposed):
-        # the coefficients fixed over the step's iterations once, here
-        tu, tv = self._tables_u, self._tables_v
-        momentum_static(eps_new, e_tr, u_tr, self._bc_u, normal["west"], normal["east"],
-                        tang["south"], tang["north"], g.dx, g.dy, g.depth, f.rho, f.mu, inv_dt,
-                        f.gravity[0], beta_u, src_u, *tu[:5])
-        momentum_static(np.ascontiguousarray(eps_new.T), np.ascontiguousarray(e_tr.T),
-                        np.ascontiguousarray(v_tr.T), self._bc_v, normal["south"],
-                        normal["north"], tang["west"], tang["east"], g.dy, g.dx, g.depth,
-                        f.rho, f.mu, inv_dt, f.gravity[1], np.ascontiguousarray(beta_v.T),
-                        np.ascontiguousarray(src_v.T), *tv[:5])
-        args_u = (tang["south"], tang["north"], pout[0], pout[1], self._per, False)
-        args_v = (tang["west"], tang["east"], pout[2], pout[3], False, self._per)
+        blocks_u, blocks_v = self._static_terms(0.0 if steady else 1.0 / dt, normal, eps_new,
+                                                e_tr, u_tr, v_tr, beta_u, beta_v, src_u, src_v)
         areas = (g.dx * g.depth, g.dy * g.depth, g.cell_volume)
         p_iters = 0
         converged = False
         for it in range(1, o.max_iter + 1):
-            res_u, res_v = self._momentum(args_u, args_v, uscale, it, dt)
+            res_u, res_v = self._momentum(blocks_u, blocks_v, uscale, it, dt)
             res_m, a_p, n_p = self._pressure_correction(eu, ev, deps_dt, areas, ref, it, dt)
             p_iters += n_p
             if res_u < o.tol and res_v < o.tol and res_m < o.tol:
@@ -337,6 +311,52 @@ class GasSolver:
         return StepInfo(it, converged, res_u, res_v, res_m, cont, ref, p_iters)
 
     # ------------------------------------------------------------------ step parts
+    def _step_inputs(self, dt, eps_new, eps_old, beta_u, beta_v, src_u, src_v):
+        """The checked inputs of :meth:`step`, defaults filled in: (steady, eps_new, eps_old,
+        beta_u, beta_v, src_u, src_v)."""
+        o = self.options
+        nx, ny = self.grid.nx, self.grid.ny
+        if not (dt > 0.0):
+            raise ValueError(f"GasSolver.step: dt must be > 0 (got {dt})")
+        steady = math.isinf(dt)
+        if o.algorithm == "simplec" and steady and o.alpha_u >= 1.0:
+            raise ValueError("SIMPLEC with a steady solve needs SolverOptions.alpha_u < 1")
+        eps_new = self.eps if eps_new is None else self._field(eps_new, "eps_new")
+        eps_old = self.eps if eps_old is None else self._field(eps_old, "eps_old")
+        if np.any(eps_new <= 0.0) or np.any(eps_new > 1.0):
+            raise ValueError("GasSolver.step: eps_new must lie in (0, 1]")
+        shp_u, shp_v = (nx + 1, ny), (nx, ny + 1)
+        beta_u = self._zu if beta_u is None else self._field(beta_u, "beta_u", shp_u)
+        beta_v = self._zv if beta_v is None else self._field(beta_v, "beta_v", shp_v)
+        src_u = self._zu if src_u is None else self._field(src_u, "src_u", shp_u)
+        src_v = self._zv if src_v is None else self._field(src_v, "src_v", shp_v)
+        return steady, eps_new, eps_old, beta_u, beta_v, src_u, src_v
+
+    def _static_terms(self, inv_dt, normal, eps_new, e_tr, u_tr, v_tr, beta_u, beta_v, src_u,
+                      src_v):
+        """The momentum coefficients fixed over the step's iterations (``momentum_static``):
+        the u system in frame a = x, the v system in frame a = y (every array transposed).
+        Returns the kernel blocks (:mod:`cfddem.cfd.blocks`) of each component's iterations,
+        (MomentumBC, SchemeChoice, MomentumTables, MomentumRows), built here once per step
+        (the arrays behind them are the solver's, kept as plain tuples for the checkpoint)."""
+        g, o, f = self.grid, self.options, self.fluid
+        tang = self.bcs.tangential_values(g)
+        pout = self.bcs.outlet_pressures(g)
+        choice = SchemeChoice(o.alpha_u, CONVECTION_IDS[o.convection], o.algorithm == "simplec")
+        bc_u = MomentumBC(self._bc_u, normal["west"], normal["east"], tang["south"],
+                          tang["north"], pout[0], pout[1])
+        bc_v = MomentumBC(self._bc_v, normal["south"], normal["north"], tang["west"],
+                          tang["east"], pout[2], pout[3])
+        tables_u, tables_v = MomentumTables(*self._tables_u), MomentumTables(*self._tables_v)
+        momentum_static(StepTerms(eps_new, e_tr, u_tr, inv_dt, f.gravity[0], beta_u, src_u),
+                        Frame(g.dx, g.dy, g.depth, f.rho, f.mu), bc_u, tables_u)
+        tr = np.ascontiguousarray
+        momentum_static(StepTerms(tr(eps_new.T), tr(e_tr.T), tr(v_tr.T), inv_dt, f.gravity[1],
+                                  tr(beta_v.T), tr(src_v.T)),
+                        Frame(g.dy, g.dx, g.depth, f.rho, f.mu), bc_v, tables_v)
+        return ((bc_u, choice, tables_u, MomentumRows(*self._work_u[:4])),
+                (bc_v, choice, tables_v, MomentumRows(*self._work_v[:4])))
+
     def _impose_normal(self, normal):
         """Prescribed normal velocities on the non-outlet, non-periodic boundary faces."""
         codes = self.bcs.codes
@@ -367,28 +387,25 @@ class GasSolver:
         return max(self.bcs.velocity_scale(g, t_new), float(np.max(np.abs(u_old))),
                    float(np.max(np.abs(v_old))), math.sqrt(accel * length), dilation, 1e-30)
 
-    def _momentum(self, args_u, args_v, uscale, it, dt):
-        """Assemble both momentum systems from the current fields, then solve both.
+    def _momentum(self, blocks_u, blocks_v, uscale, it, dt):
+        """Assemble both momentum systems from the current fields, then solve both
+        (``blocks_*``: the kernel blocks of :meth:`_static_terms`).
 
         Returns the normalised residuals (before the solves) of u and v. Leaves the
         pressure-correction coefficients d in ``self._du`` / ``self._dv`` (grid layout).
         """
         o = self.options
         nx, ny = self.grid.nx, self.grid.ny
-        scheme = CONVECTION_IDS[o.convection]
-        simplec = o.algorithm == "simplec"
         vals_u, rhs_u, du, apu, res_uv = self._work_u
         vals_v, rhs_v, dv, apv, res_vv = self._work_v
         u_flat = self.u.reshape(-1)
-        momentum_rows(self.u, self.v, self.p, *args_u, o.alpha_u, scheme, simplec,
-                      *self._tables_u, vals_u, rhs_u, du, apu)
+        momentum_rows(self.u, self.v, self.p, *blocks_u)
         l1_u = stencil_residual(vals_u, self._mat_u.cols, u_flat, rhs_u, res_uv)
         res_u = l1_u / (float(np.sum(apu)) * uscale)
         vt = np.ascontiguousarray(self.v.T)
         vt_flat = vt.reshape(-1)
         momentum_rows(vt, np.ascontiguousarray(self.u.T), np.ascontiguousarray(self.p.T),
-                      *args_v, o.alpha_u, scheme, simplec, *self._tables_v, vals_v, rhs_v, dv,
-                      apv)
+                      *blocks_v)
         l1_v = stencil_residual(vals_v, self._mat_v.cols, vt_flat, rhs_v, res_vv)
         res_v = l1_v / (float(np.sum(apv)) * uscale)
         self._du[...] = du.reshape(nx + 1, ny)

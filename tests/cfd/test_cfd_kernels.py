@@ -17,6 +17,14 @@ from cfddem.cfd import (
     SolverOptions,
     VelocityInlet,
 )
+from cfddem.cfd.blocks import (
+    Frame,
+    MomentumBC,
+    MomentumRows,
+    MomentumTables,
+    SchemeChoice,
+    StepTerms,
+)
 from cfddem.cfd.momentum import (
     N_STATIC,
     VANLEER,
@@ -87,18 +95,21 @@ def test_split_assembly_equals_the_one_pass_kernel(bcs, scheme, simplec):
     args[-2], args[-1] = scheme, simplec
     (q, w, q_old, eps, eps_old, p, bc, qn_lo, qn_hi, qt_lo, qt_hi, p_lo, p_hi, da, db, depth,
      rho, mu, inv_dt, alpha, g_a, beta, src) = args[:23]
+    step = StepTerms(eps, eps_old, q_old, inv_dt, g_a, beta, src)
+    frame = Frame(da, db, depth, rho, mu)
+    bcs_ = MomentumBC(bc, qn_lo, qn_hi, qt_lo, qt_hi, p_lo, p_hi)
+    choice = SchemeChoice(alpha, scheme, simplec)
     n = q.size
-    ref = tuple(np.zeros((n, 5)) if k == 0 else np.zeros(n) for k in range(4))
-    assemble_momentum(*args, *ref)
+    ref = MomentumRows(np.zeros((n, 5)), np.zeros(n), np.zeros(n), np.zeros(n))
+    assemble_momentum(q, w, p, step, frame, bcs_, choice, ref)
     na1, nb = q.shape
-    tables = (np.zeros(n, np.int64), np.zeros(n, np.int64), np.zeros((n, N_STATIC)),
-              np.zeros((na1, nb)), np.zeros((na1 - 1, nb + 1)))
-    momentum_static(eps, eps_old, q_old, bc, qn_lo, qn_hi, qt_lo, qt_hi, da, db, depth, rho,
-                    mu, inv_dt, g_a, beta, src, *tables)
-    out = tuple(np.zeros_like(a) for a in ref)
-    scratch = (np.zeros((na1, nb)), np.zeros((na1, nb + 1)))
-    momentum_rows(q, w, p, qt_lo, qt_hi, p_lo, p_hi, bc[0] == 4, bc[2] == 4, alpha, scheme,
-                  simplec, *tables, *scratch, *out)
+    tables = MomentumTables(np.zeros(n, np.int64), np.zeros(n, np.int64),
+                            np.zeros((n, N_STATIC)), np.zeros((na1, nb)),
+                            np.zeros((na1 - 1, nb + 1)), np.zeros((na1, nb)),
+                            np.zeros((na1, nb + 1)))
+    momentum_static(step, frame, bcs_, tables)
+    out = MomentumRows(*(np.zeros_like(a) for a in ref))
+    momentum_rows(q, w, p, bcs_, choice, tables, out)
     for a, b in zip(ref, out):
         assert np.allclose(a, b, rtol=1e-12, atol=1e-14 * np.abs(a).max())
 
