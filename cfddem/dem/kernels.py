@@ -5,7 +5,9 @@ One velocity-Verlet step is two kernels. ``pair_forces`` adds every half-list pa
 and torque straight into ``f`` and ``t`` of both particles (which already hold gravity and
 the external force). ``walls_kick_drift`` adds the walls, applies the closing half kick and,
 unless the step is the last of a call, the next step's opening half kick and drift, and
-resets ``f``, ``t`` to the body forces for the next ``pair_forces``.
+resets ``f``, ``t`` to the body forces for the next ``pair_forces``. The kernels take their
+arrays in the named-tuple parameter blocks of :mod:`cfddem.dem.blocks` and unpack them at
+their top.
 
 Race freedom and reproducibility: particles are cut into stripes of consecutive rows (see
 :func:`cfddem.dem.neighbour.stripes`), each at least as wide as the largest row distance
@@ -51,11 +53,16 @@ from .near import near_contact_normal, near_reach, passage_exit, passage_step
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def owner_pairs(i, x, v, w, f, t, radius, mass, mat, nl_start, nl_j, hist, pp, n_mat,
-                model_ids, ncp, table, dt, max_overlap, flags, fvals, time, rec_p, ebuf,
-                ecount):
+def owner_pairs(i, particles, nbrs, contact, table, dt, time, fail, passages):
     """All half-list pairs (i, j > i) of particle i: forces into ``f``, ``t``; history; with
-    the passage record on, the passage events at ``time`` and the in-range counts."""
+    the passage record on, the passage events at ``time`` and the in-range counts. The
+    blocks are those of :mod:`cfddem.dem.blocks`; ``table`` is the pairs' law table."""
+    x, v, w, f, t = particles.x, particles.v, particles.w, particles.f, particles.t
+    radius, mass, mat = particles.radius, particles.mass, particles.mat
+    nl_start, nl_j, hist = nbrs.start, nbrs.nbr, nbrs.hist
+    pp, n_mat, model_ids, ncp = contact.pp, contact.n_mat, contact.ids, contact.ncp
+    flags, fvals, max_overlap = fail.flags, fail.fvals, fail.max_overlap
+    rec_p, ebuf, ecount = passages.rec_p, passages.ebuf, passages.ecount
     normal, tangential, rolling = model_ids[M_NORMAL], model_ids[M_TANGENTIAL], \
         model_ids[M_ROLLING]
     near = model_ids[M_NEAR]
@@ -116,30 +123,33 @@ def owner_pairs(i, x, v, w, f, t, radius, mass, mat, nl_start, nl_j, hist, pp, n
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def pair_forces(x, v, w, f, t, radius, mass, mat, nl_start, nl_j, stripe_start, hist, pp,
-                n_mat, model_ids, ncp, nct, dt, max_overlap, flags, fvals, time, rec_p, ebuf,
-                ecount):
+def pair_forces(particles, nbrs, contact, dt, time, fail, passages):
     """Add every half-list pair's force and torque to ``f``, ``t`` of both particles and
-    update ``hist``: even stripes in parallel, then odd stripes (module docstring)."""
+    update the history: even stripes in parallel, then odd stripes (module docstring).
+    Blocks: :mod:`cfddem.dem.blocks`."""
+    stripe_start = nbrs.stripe_start
     n_stripes = stripe_start.shape[0] - 1
-    table = nct[0]
+    table = contact.nct[0]
     for parity in range(2):
         for q in prange((n_stripes - parity + 1) // 2):
             k = 2 * q + parity
             for i in range(stripe_start[k], stripe_start[k + 1]):
-                owner_pairs(i, x, v, w, f, t, radius, mass, mat, nl_start, nl_j, hist, pp,
-                            n_mat, model_ids, ncp, table, dt, max_overlap, flags, fvals, time,
-                            rec_p, ebuf, ecount)
+                owner_pairs(i, particles, nbrs, contact, table, dt, time, fail, passages)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def wall_contacts(i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist, pp, n_mat,
-                  model_ids, ncp, table, dt, max_overlap, flags, fvals, time, rec_p, ebuf,
-                  ecount):
+def wall_contacts(i, particles, walls, contact, table, dt, time, fail, passages):
     """Sum of the wall forces and torques on particle i: (fx, fy, fz, tx, ty, tz).
-    ``whist`` has one row per (particle i, wall k): i * n_walls + k. A wall acts as partner
-    j at twice the signed distance (mirror image): r_eff = r_cut = R_i, m_eff = m_i. The
-    near-contact sub-model acts on walls unless ``model_ids[M_NEAR_WALLS]`` is 0."""
+    ``walls.hist`` has one row per (particle i, wall k): i * n_walls + k. A wall acts as
+    partner j at twice the signed distance (mirror image): r_eff = r_cut = R_i, m_eff = m_i.
+    The near-contact sub-model acts on walls unless ``contact.ids[M_NEAR_WALLS]`` is 0.
+    Blocks: :mod:`cfddem.dem.blocks`; ``table`` is the particle-wall law table."""
+    x, v, w = particles.x, particles.v, particles.w
+    radius, mass, mat = particles.radius, particles.mass, particles.mat
+    wall_n, wall_d, wall_mat, whist = walls.normal, walls.offset, walls.mat, walls.hist
+    pp, n_mat, model_ids, ncp = contact.pp, contact.n_mat, contact.ids, contact.ncp
+    flags, fvals, max_overlap = fail.flags, fail.fvals, fail.max_overlap
+    rec_p, ebuf, ecount = passages.rec_p, passages.ebuf, passages.ecount
     normal, tangential, rolling = model_ids[M_NORMAL], model_ids[M_TANGENTIAL], \
         model_ids[M_ROLLING]
     near = model_ids[M_NEAR] * model_ids[M_NEAR_WALLS]
@@ -195,10 +205,8 @@ def wall_contacts(i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def walls_kick_drift(x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d, wall_mat, whist,
-                     pp, n_mat, model_ids, ncp, nct, f_ext, has_ext, gx, gy, gz, tmask, rmask,
-                     dt, closing, kick, drift, x_ref, lo, hi, max_overlap, flags, fvals, time,
-                     rec_p, ebuf, ecount):
+def walls_kick_drift(particles, walls, contact, body, box, dt, closing, kick, drift, x_ref,
+                     time, fail, passages):
     """Per particle: with ``closing``, add the wall forces to ``f``, ``t`` (which then hold
     the step's total force) and apply the closing half kick ``kick`` x dt/2 (``kick`` = 0
     evaluates forces only, e.g. at set-up); with ``drift``, apply the next opening half kick
@@ -209,18 +217,24 @@ def walls_kick_drift(x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d, 
     (``RP_NEAR``) to ``RP_NEAR_PREV`` for the next one.
 
     Returns the largest squared displacement since the last neighbour build (``x_ref``; 0
-    without drift); flags NaN forces and centres that left the box [lo, hi]."""
+    without drift); flags NaN forces and centres that left the box [lo, hi]. Blocks:
+    :mod:`cfddem.dem.blocks`."""
+    x, v, w, f, t = particles.x, particles.v, particles.w, particles.f, particles.t
+    mass, inertia = particles.mass, particles.inertia
+    f_ext, has_ext, tmask, rmask = body.f_ext, body.has_ext, body.tmask, body.rmask
+    gx, gy, gz = body.gravity[0], body.gravity[1], body.gravity[2]
+    lo, hi = box.lo, box.hi
+    flags, fvals = fail.flags, fail.fvals
+    rec_p = passages.rec_p
     n = x.shape[0]
-    table = nct[1]
-    record = model_ids[M_RECORD]
+    table = contact.nct[1]
+    record = contact.ids[M_RECORD]
     d2max = 0.0
     for i in prange(n):
         mi = mass[i]
         if closing:
-            fx, fy, fz, tx, ty, tz = wall_contacts(
-                i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist, pp, n_mat,
-                model_ids, ncp, table, dt, max_overlap, flags, fvals, time, rec_p, ebuf,
-                ecount)
+            fx, fy, fz, tx, ty, tz = wall_contacts(i, particles, walls, contact, table, dt,
+                                                   time, fail, passages)
             fx += f[i, 0]
             fy += f[i, 1]
             fz += f[i, 2]
@@ -285,38 +299,31 @@ def walls_kick_drift(x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d, 
 
 
 @njit(cache=True)
-def run_steps(n_steps, x, v, w, f, t, radius, mass, inertia, mat, nl_start, nl_j,
-              stripe_start, hist, wall_n, wall_d, wall_mat, whist, pp, n_mat, model_ids, ncp,
-              nct, f_ext, has_ext, gx, gy, gz, tmask, rmask, dt, lo, hi, x_ref, half_skin2,
-              max_overlap, flags, fvals, step0, rec_p, ebuf, ecount, event_room):
+def run_steps(n_steps, particles, nbrs, walls, contact, body, box, dt, x_ref, half_skin2,
+              step0, fail, passages):
     """Up to ``n_steps`` velocity-Verlet steps without returning to Python, from
     synchronised x, v and the total force ``f``, ``t`` at x, after ``step0`` steps (a float;
     the time of step k is k dt, whatever the chunks the run is cut into).
 
     Returns (steps done, return needed). It stops early after a drift that moved a particle
-    more than half the skin or when a passage-event buffer has less than ``event_room`` rows
-    left (the most one step can write; ``f``,
-    ``t`` then hold the body forces only: the caller collects the events, rebuilds the list
-    and completes that step with ``pair_forces`` and a closing ``walls_kick_drift``), or
-    when a kernel set a failure flag."""
-    full = ebuf.shape[1] - event_room
-    d2 = walls_kick_drift(x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d, wall_mat,
-                          whist, pp, n_mat, model_ids, ncp, nct, f_ext, has_ext, gx, gy, gz,
-                          tmask, rmask, dt, False, 1.0, True, x_ref, lo, hi, max_overlap,
-                          flags, fvals, step0 * dt, rec_p, ebuf, ecount)
+    more than half the skin or when a passage-event buffer has less than
+    ``passages.event_room`` rows left (the most one step can write; ``f``, ``t`` then hold
+    the body forces only: the caller collects the events, rebuilds the list and completes
+    that step with ``pair_forces`` and a closing ``walls_kick_drift``), or when a kernel set
+    a failure flag. Blocks: :mod:`cfddem.dem.blocks`."""
+    flags, ecount = fail.flags, passages.ecount
+    full = passages.ebuf.shape[1] - passages.event_room
+    d2 = walls_kick_drift(particles, walls, contact, body, box, dt, False, 1.0, True, x_ref,
+                          step0 * dt, fail, passages)
     for k in range(n_steps):
         if flags[0] != 0:
             return k + 1, False
         if d2 > half_skin2 or ecount.max() > full:
             return k + 1, True
         t_k = (step0 + k + 1) * dt
-        pair_forces(x, v, w, f, t, radius, mass, mat, nl_start, nl_j, stripe_start, hist, pp,
-                    n_mat, model_ids, ncp, nct, dt, max_overlap, flags, fvals, t_k, rec_p,
-                    ebuf, ecount)
-        d2 = walls_kick_drift(x, v, w, f, t, radius, mass, inertia, mat, wall_n, wall_d,
-                              wall_mat, whist, pp, n_mat, model_ids, ncp, nct, f_ext, has_ext,
-                              gx, gy, gz, tmask, rmask, dt, True, 1.0, k < n_steps - 1, x_ref,
-                              lo, hi, max_overlap, flags, fvals, t_k, rec_p, ebuf, ecount)
+        pair_forces(particles, nbrs, contact, dt, t_k, fail, passages)
+        d2 = walls_kick_drift(particles, walls, contact, body, box, dt, True, 1.0,
+                              k < n_steps - 1, x_ref, t_k, fail, passages)
     return n_steps, False
 
 

@@ -3,11 +3,22 @@
 from __future__ import annotations
 
 import time
+from types import SimpleNamespace
 
 import numba
 import numpy as np
 
 from ..statedict import generic_state, load_generic_state
+from .blocks import (
+    BodyForces,
+    ContactParams,
+    DomainBox,
+    FailureFlags,
+    NeighbourArrays,
+    ParticleArrays,
+    PassageRecord,
+    WallArrays,
+)
 from .flags import MAX_OVERLAP, DEMFailure, check_flags, new_flags
 from .kernels import (
     pair_forces,
@@ -157,6 +168,7 @@ class DEMSystem:
                               N_EVENT))
         self.ecount = np.zeros(self.ebuf.shape[0], dtype=np.int64)
         self._x_ref = state.x.copy()
+        self._kb = None  # the kernels' parameter blocks (_blocks)
         self._rebuild(sort=self.sort_every > 0)
         self._forces(self.dt, with_kick=False)
 
@@ -178,12 +190,43 @@ class DEMSystem:
             # the buffers are empty here (collected before every rebuild)
             cap = 2 * (self._event_room() + self.EVENT_BUFFER_MIN)
             self.ebuf = np.zeros((self.ebuf.shape[0], cap, N_EVENT))
+        self._kb = None  # arrays reallocated: the blocks are built again
 
     def _event_room(self) -> int:
         """Most passage events one step can write into one thread's buffer: one per contact
         (list slot or particle-wall pair). The kernels return to have the buffers collected
         before less room than this is left."""
         return self.nlist.n_slots + self.whist.shape[0] if self.model.record else 0
+
+    def _blocks(self) -> SimpleNamespace:
+        """The parameter blocks of the step kernels (:mod:`cfddem.dem.blocks`), references
+        to this system's arrays. Built once, and again after a neighbour-list rebuild or a
+        re-sort (``_rebuild``) or a restart (``load_state_dict``), which reallocate arrays;
+        the identity checks below catch any other replacement of an array, which would
+        otherwise leave a kernel writing into a stale one. Kept in a namespace, not as
+        tuples of arrays, so that the generic checkpoint (:mod:`cfddem.statedict`) skips
+        them."""
+        st, nl, kb = self.state, self.nlist, self._kb
+        if kb is None or kb.particles.x is not st.x or kb.particles.v is not st.v \
+                or kb.nbrs.hist is not nl.hist or kb.walls.hist is not self.whist \
+                or kb.body.f_ext is not self.f_ext or kb.passages.rec_p is not self.rec_p:
+            m = self.model
+            kb = self._kb = SimpleNamespace(
+                particles=ParticleArrays(st.x, st.v, st.w, st.f, st.t, st.radius, st.mass,
+                                         st.inertia, st.mat),
+                nbrs=NeighbourArrays(nl.start, nl.nbr, nl.stripe_start, nl.hist),
+                walls=WallArrays(self.walls.normal, self.walls.offset, m.wall_material,
+                                 self.whist),
+                contact=ContactParams(m.pp, m.n_mat, m.ids, m.ncp, self.nct),
+                body=BodyForces(self.f_ext, self._has_ext, self.gravity, self.tmask,
+                                self.rmask),
+                box=DomainBox(self.lo, self.hi),
+                fail=FailureFlags(self.flags, self.fvals, self.max_overlap),
+                passages=PassageRecord(self.rec_p, self.ebuf, self.ecount,
+                                       self._event_room()))
+        elif kb.body.has_ext != self._has_ext:
+            kb.body = kb.body._replace(has_ext=self._has_ext)
+        return kb
 
     def _serial(self) -> bool:
         """Run the serial twins of the kernels (cfddem.dem.kernels) rather than the parallel
@@ -193,7 +236,7 @@ class DEMSystem:
     def _forces(self, dt: float, with_kick: bool = True) -> None:
         """Total force at the current positions into ``state.f``, ``state.t``, then the
         closing half kick of the step (none with ``with_kick`` False, e.g. at set-up)."""
-        st, nl, m = self.state, self.nlist, self.model
+        st = self.state
         st.f[:] = st.mass[:, None] * self.gravity
         if self._has_ext:
             st.f += self.f_ext
@@ -201,17 +244,10 @@ class DEMSystem:
         serial = self._serial()
         forces = pair_forces_serial if serial else pair_forces
         kick = walls_kick_drift_serial if serial else walls_kick_drift
-        forces(st.x, st.v, st.w, st.f, st.t, st.radius, st.mass, st.mat, nl.start, nl.nbr,
-               nl.stripe_start, nl.hist, m.pp, m.n_mat, m.ids, m.ncp, self.nct, dt,
-               self.max_overlap, self.flags, self.fvals, self.time, self.rec_p, self.ebuf,
-               self.ecount)
-        kick(st.x, st.v, st.w, st.f, st.t, st.radius, st.mass, st.inertia, st.mat,
-             self.walls.normal, self.walls.offset, m.wall_material, self.whist,
-             m.pp, m.n_mat, m.ids, m.ncp, self.nct, self.f_ext, self._has_ext,
-             self.gravity[0], self.gravity[1], self.gravity[2], self.tmask,
-             self.rmask, dt, True, 1.0 if with_kick else 0.0, False, self._x_ref,
-             self.lo, self.hi, self.max_overlap, self.flags, self.fvals, self.time,
-             self.rec_p, self.ebuf, self.ecount)
+        b = self._blocks()
+        forces(b.particles, b.nbrs, b.contact, dt, self.time, b.fail, b.passages)
+        kick(b.particles, b.walls, b.contact, b.body, b.box, dt, True,
+             1.0 if with_kick else 0.0, False, self._x_ref, self.time, b.fail, b.passages)
 
     _has_ext = False
 
@@ -261,21 +297,16 @@ class DEMSystem:
         elif self._has_ext:
             self.f_ext[:] = 0.0
             self._has_ext = False
-        st, nl, m, dt = self.state, self.nlist, self.model, self.dt
+        st, dt = self.state, self.dt
         half_skin2 = (0.5 * self.skin) ** 2
-        record = m.record
+        record = self.model.record
         steps = run_steps_serial if self._serial() else run_steps
         done = 0
         while done < n_steps:
-            k, rebuild = steps(
-                n_steps - done, st.x, st.v, st.w, st.f, st.t, st.radius, st.mass, st.inertia,
-                st.mat, nl.start, nl.nbr, nl.stripe_start, nl.hist, self.walls.normal,
-                self.walls.offset, m.wall_material, self.whist, m.pp, m.n_mat, m.ids, m.ncp,
-                self.nct, self.f_ext, self._has_ext,
-                self.gravity[0], self.gravity[1], self.gravity[2], self.tmask, self.rmask, dt,
-                self.lo, self.hi, self._x_ref, half_skin2, self.max_overlap, self.flags,
-                self.fvals, float(self.step), self.rec_p, self.ebuf, self.ecount,
-                self._event_room())
+            b = self._blocks()
+            k, rebuild = steps(n_steps - done, b.particles, b.nbrs, b.walls, b.contact, b.body,
+                               b.box, dt, self._x_ref, half_skin2, float(self.step), b.fail,
+                               b.passages)
             done += k
             self.step += k
             self.time = self.step * dt  # not a running sum: the same whatever the chunks
@@ -285,7 +316,7 @@ class DEMSystem:
                     self._collect_events()
                 sort = self.sort_every > 0 and self.nlist.builds % self.sort_every == 0
                 self._rebuild(sort)
-                st, nl = self.state, self.nlist
+                st = self.state
                 self._forces(dt)
                 check_flags(self.flags, self.fvals, st.pid, self.step, dt, self.max_overlap)
         if record:
@@ -369,3 +400,4 @@ class DEMSystem:
     def load_state_dict(self, d: dict) -> None:
         """Restore :meth:`state_dict` into a system built from the same configuration."""
         load_generic_state(self, d, self.STATE_CHILDREN)
+        self._kb = None  # every array was replaced
