@@ -8,6 +8,10 @@ costs about 0.3 us more per array than with the arrays as separate arguments (nu
 a named tuple's fields in Python rather than in its C fast path): some 10 us per call for
 the step kernels, against milliseconds of work per call.
 
+Numba caveat (issue 7135, open in 0.68): inside the ``prange`` body of a parallel kernel,
+writes into an array read from a block's field there are lost. Read the fields before the
+loop, or inside a function called from it that numba compiles apart (``inline="never"``).
+
 A block holds references, not copies: the DEM (:class:`cfddem.dem.system.DEMSystem`) builds
 its blocks once and builds them again whenever it reallocates one of their arrays (the
 neighbour-list rebuild and the re-sort of the particles, a restart from a checkpoint). The

@@ -7,7 +7,10 @@ the external force). ``walls_kick_drift`` adds the walls, applies the closing ha
 unless the step is the last of a call, the next step's opening half kick and drift, and
 resets ``f``, ``t`` to the body forces for the next ``pair_forces``. The kernels take their
 arrays in the named-tuple parameter blocks of :mod:`cfddem.dem.blocks` and unpack them at
-their top.
+their top. A block's field is never read inside a ``prange`` body: numba (0.68, issue 7135)
+then loses the writes into that array. The parallel kernels unpack before their loops, and
+the per-particle functions called inside them (``owner_pairs``, ``wall_contacts``) are
+compiled apart (``inline="never"``), which keeps the writes.
 
 Race freedom and reproducibility: particles are cut into stripes of consecutive rows (see
 :func:`cfddem.dem.neighbour.stripes`), each at least as wide as the largest row distance
@@ -52,7 +55,7 @@ from .layout import (
 from .near import near_contact_normal, near_reach, passage_exit, passage_step
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", inline="never")  # blocks: see module docstring
 def owner_pairs(i, particles, nbrs, contact, table, dt, time, fail, passages):
     """All half-list pairs (i, j > i) of particle i: forces into ``f``, ``t``; history; with
     the passage record on, the passage events at ``time`` and the in-range counts. The
@@ -137,7 +140,7 @@ def pair_forces(particles, nbrs, contact, dt, time, fail, passages):
                 owner_pairs(i, particles, nbrs, contact, table, dt, time, fail, passages)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy", inline="never")  # blocks: see module docstring
 def wall_contacts(i, particles, walls, contact, table, dt, time, fail, passages):
     """Sum of the wall forces and torques on particle i: (fx, fy, fz, tx, ty, tz).
     ``walls.hist`` has one row per (particle i, wall k): i * n_walls + k. A wall acts as
