@@ -8,9 +8,10 @@ unless the step is the last of a call, the next step's opening half kick and dri
 resets ``f``, ``t`` to the body forces for the next ``pair_forces``. The kernels take their
 arrays in the named-tuple parameter blocks of :mod:`cfddem.dem.blocks` and unpack them at
 their top. A block's field is never read inside a ``prange`` body: numba (0.68, issue 7135)
-then loses the writes into that array. The parallel kernels unpack before their loops, and
-the per-particle functions called inside them (``owner_pairs``, ``wall_contacts``) are
-compiled apart (``inline="never"``), which keeps the writes.
+then loses the writes into that array. The parallel kernels therefore unpack their blocks
+before their loops and pass the arrays to the per-particle functions inlined into them
+(``owner_pairs``, ``wall_contacts``), which keep their argument lists: compiled apart
+(``inline="never"``) to take the blocks, they made the settle benchmark 3x slower.
 
 Race freedom and reproducibility: particles are cut into stripes of consecutive rows (see
 :func:`cfddem.dem.neighbour.stripes`), each at least as wide as the largest row distance
@@ -55,17 +56,12 @@ from .layout import (
 from .near import near_contact_normal, near_reach, passage_exit, passage_step
 
 
-@njit(cache=True, error_model="numpy", inline="never")  # blocks: see module docstring
-def owner_pairs(i, particles, nbrs, contact, table, dt, time, fail, passages):
+@njit(cache=True, error_model="numpy", inline="always")
+def owner_pairs(i, x, v, w, f, t, radius, mass, mat, nl_start, nl_j, hist, pp, n_mat,
+                model_ids, ncp, table, dt, max_overlap, flags, fvals, time, rec_p, ebuf,
+                ecount):
     """All half-list pairs (i, j > i) of particle i: forces into ``f``, ``t``; history; with
-    the passage record on, the passage events at ``time`` and the in-range counts. The
-    blocks are those of :mod:`cfddem.dem.blocks`; ``table`` is the pairs' law table."""
-    x, v, w, f, t = particles.x, particles.v, particles.w, particles.f, particles.t
-    radius, mass, mat = particles.radius, particles.mass, particles.mat
-    nl_start, nl_j, hist = nbrs.start, nbrs.nbr, nbrs.hist
-    pp, n_mat, model_ids, ncp = contact.pp, contact.n_mat, contact.ids, contact.ncp
-    flags, fvals, max_overlap = fail.flags, fail.fvals, fail.max_overlap
-    rec_p, ebuf, ecount = passages.rec_p, passages.ebuf, passages.ecount
+    the passage record on, the passage events at ``time`` and the in-range counts."""
     normal, tangential, rolling = model_ids[M_NORMAL], model_ids[M_TANGENTIAL], \
         model_ids[M_ROLLING]
     near = model_ids[M_NEAR]
@@ -130,29 +126,31 @@ def pair_forces(particles, nbrs, contact, dt, time, fail, passages):
     """Add every half-list pair's force and torque to ``f``, ``t`` of both particles and
     update the history: even stripes in parallel, then odd stripes (module docstring).
     Blocks: :mod:`cfddem.dem.blocks`."""
-    stripe_start = nbrs.stripe_start
+    x, v, w, f, t = particles.x, particles.v, particles.w, particles.f, particles.t
+    radius, mass, mat = particles.radius, particles.mass, particles.mat
+    nl_start, nl_j, stripe_start, hist = nbrs.start, nbrs.nbr, nbrs.stripe_start, nbrs.hist
+    pp, n_mat, model_ids, ncp = contact.pp, contact.n_mat, contact.ids, contact.ncp
+    flags, fvals, max_overlap = fail.flags, fail.fvals, fail.max_overlap
+    rec_p, ebuf, ecount = passages.rec_p, passages.ebuf, passages.ecount
     n_stripes = stripe_start.shape[0] - 1
     table = contact.nct[0]
     for parity in range(2):
         for q in prange((n_stripes - parity + 1) // 2):
             k = 2 * q + parity
             for i in range(stripe_start[k], stripe_start[k + 1]):
-                owner_pairs(i, particles, nbrs, contact, table, dt, time, fail, passages)
+                owner_pairs(i, x, v, w, f, t, radius, mass, mat, nl_start, nl_j, hist, pp,
+                            n_mat, model_ids, ncp, table, dt, max_overlap, flags, fvals, time,
+                            rec_p, ebuf, ecount)
 
 
-@njit(cache=True, error_model="numpy", inline="never")  # blocks: see module docstring
-def wall_contacts(i, particles, walls, contact, table, dt, time, fail, passages):
+@njit(cache=True, error_model="numpy", inline="always")
+def wall_contacts(i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist, pp, n_mat,
+                  model_ids, ncp, table, dt, max_overlap, flags, fvals, time, rec_p, ebuf,
+                  ecount):
     """Sum of the wall forces and torques on particle i: (fx, fy, fz, tx, ty, tz).
-    ``walls.hist`` has one row per (particle i, wall k): i * n_walls + k. A wall acts as
-    partner j at twice the signed distance (mirror image): r_eff = r_cut = R_i, m_eff = m_i.
-    The near-contact sub-model acts on walls unless ``contact.ids[M_NEAR_WALLS]`` is 0.
-    Blocks: :mod:`cfddem.dem.blocks`; ``table`` is the particle-wall law table."""
-    x, v, w = particles.x, particles.v, particles.w
-    radius, mass, mat = particles.radius, particles.mass, particles.mat
-    wall_n, wall_d, wall_mat, whist = walls.normal, walls.offset, walls.mat, walls.hist
-    pp, n_mat, model_ids, ncp = contact.pp, contact.n_mat, contact.ids, contact.ncp
-    flags, fvals, max_overlap = fail.flags, fail.fvals, fail.max_overlap
-    rec_p, ebuf, ecount = passages.rec_p, passages.ebuf, passages.ecount
+    ``whist`` has one row per (particle i, wall k): i * n_walls + k. A wall acts as partner
+    j at twice the signed distance (mirror image): r_eff = r_cut = R_i, m_eff = m_i. The
+    near-contact sub-model acts on walls unless ``model_ids[M_NEAR_WALLS]`` is 0."""
     normal, tangential, rolling = model_ids[M_NORMAL], model_ids[M_TANGENTIAL], \
         model_ids[M_ROLLING]
     near = model_ids[M_NEAR] * model_ids[M_NEAR_WALLS]
@@ -223,12 +221,15 @@ def walls_kick_drift(particles, walls, contact, body, box, dt, closing, kick, dr
     without drift); flags NaN forces and centres that left the box [lo, hi]. Blocks:
     :mod:`cfddem.dem.blocks`."""
     x, v, w, f, t = particles.x, particles.v, particles.w, particles.f, particles.t
-    mass, inertia = particles.mass, particles.inertia
+    radius, mass, inertia, mat = particles.radius, particles.mass, particles.inertia, \
+        particles.mat
+    wall_n, wall_d, wall_mat, whist = walls.normal, walls.offset, walls.mat, walls.hist
+    pp, n_mat, model_ids, ncp = contact.pp, contact.n_mat, contact.ids, contact.ncp
     f_ext, has_ext, tmask, rmask = body.f_ext, body.has_ext, body.tmask, body.rmask
     gx, gy, gz = body.gravity[0], body.gravity[1], body.gravity[2]
     lo, hi = box.lo, box.hi
-    flags, fvals = fail.flags, fail.fvals
-    rec_p = passages.rec_p
+    flags, fvals, max_overlap = fail.flags, fail.fvals, fail.max_overlap
+    rec_p, ebuf, ecount = passages.rec_p, passages.ebuf, passages.ecount
     n = x.shape[0]
     table = contact.nct[1]
     record = contact.ids[M_RECORD]
@@ -236,8 +237,10 @@ def walls_kick_drift(particles, walls, contact, body, box, dt, closing, kick, dr
     for i in prange(n):
         mi = mass[i]
         if closing:
-            fx, fy, fz, tx, ty, tz = wall_contacts(i, particles, walls, contact, table, dt,
-                                                   time, fail, passages)
+            fx, fy, fz, tx, ty, tz = wall_contacts(
+                i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist, pp, n_mat,
+                model_ids, ncp, table, dt, max_overlap, flags, fvals, time, rec_p, ebuf,
+                ecount)
             fx += f[i, 0]
             fy += f[i, 1]
             fz += f[i, 2]
