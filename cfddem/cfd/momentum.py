@@ -110,7 +110,7 @@ def assemble_momentum(q, w, p, step, frame, bcs, choice, rows):
             _free_row(q, w, p, step, frame, bcs, choice, rows, i, j, iw, ie, lo_out or hi_out)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _free_row(q, w, p, step, frame, bcs, choice, rows, i, j, iw, ie, half):
     """Row of the free face ``(i, j)`` between cells ``iw`` and ``ie`` (-1: outside, the
     half control volume at an outlet) for :func:`assemble_momentum`: upwind coefficients
@@ -162,7 +162,7 @@ def _free_row(q, w, p, step, frame, bcs, choice, rows, i, j, iw, ie, half):
     rows.d[r] = eps_f * ab / denom
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _a_fluxes(q, eps, frame, i, j, iw, ie, per_a):
     """Mass fluxes (positive along +a) through the west and east faces of the control
     volume of ``q[i, j]`` and their diffusion conductances: (f_w, f_e, d_w, d_e)."""
@@ -191,7 +191,7 @@ def _a_fluxes(q, eps, frame, i, j, iw, ie, per_a):
     return fw, fe, dw, de
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _b_fluxes(w, eps, frame, bc, j, iw, ie, frac, per_b):
     """Mass fluxes through the south (j) and north (j+1) faces of the control volume, their
     diffusion conductances (corner void fraction) and the conductances to a wall or inlet
@@ -257,136 +257,113 @@ def momentum_static(step, frame, bcs, tables):
     """The parts of :func:`assemble_momentum` that stay fixed over a time step's iterations.
 
     Writes into ``tables`` (MomentumTables of :mod:`cfddem.cfd.blocks`; ``step``, ``frame``,
-    ``bcs`` as in :func:`assemble_momentum`) per row ``r``: ``kind`` (free, fixed value,
-    periodic twin), ``flags`` (neighbour cells, b-boundaries) and ``stat[r] = [d_w, d_e, d_s,
-    d_n, d_sb, d_nb, a_tr + beta V, b_0, eps_f A]``: the diffusion conductances (``d_sb``,
-    ``d_nb``: to a wall or inlet on the b-sides), the transient and drag diagonal, the source
-    ``b_0 = a_tr q_tr + src V + eps_f rho g_a V + d_sb q_t,lo + d_nb q_t,hi`` (the fixed value
-    on fixed rows) and the pressure-force area. ``ga`` ``(na+1, nb)``: ``rho eps A`` on the
-    a-faces (mass flux per unit velocity); ``gb`` ``(na, nb+1)``: half of ``rho eps A`` on the
-    b-faces.
+    ``bcs`` as in :func:`assemble_momentum`) per row ``r``: ``kind`` (free, fixed value, periodic twin), ``flags`` (neighbour
+    cells, b-boundaries) and ``stat[r] = [d_w, d_e, d_s, d_n, d_sb, d_nb, a_tr + beta V,
+    b_0, eps_f A]``: the diffusion conductances (``d_sb``, ``d_nb``: to a wall or inlet on
+    the b-sides), the transient and drag diagonal, the source ``b_0 = a_tr q_tr + src V +
+    eps_f rho g_a V + d_sb q_t,lo + d_nb q_t,hi`` (the fixed value on fixed rows) and the
+    pressure-force area. ``ga`` ``(na+1, nb)``: ``rho eps A`` on the a-faces (mass flux per
+    unit velocity); ``gb`` ``(na, nb+1)``: half of ``rho eps A`` on the b-faces.
+
+    The blocks are unpacked once here, not per row: an array taken from a named tuple costs
+    a reference-count update each time (measured 10x slower when the rows were split into
+    per-row functions reading the blocks).
     """
-    q_old = step.q_old
-    bc = bcs.bc
-    kind, stat = tables.kind, tables.stat
+    eps, eps_old, q_old, inv_dt, g_a, beta, src = step
+    da, db, depth, rho, mu = frame
+    bc, qn_lo, qn_hi, qt_lo, qt_hi = bcs.bc, bcs.qn_lo, bcs.qn_hi, bcs.qt_lo, bcs.qt_hi
+    kind, flags, stat, ga, gb = tables.kind, tables.flags, tables.stat, tables.ga, tables.gb
     na1, nb = q_old.shape
     na = na1 - 1
     per_a = bc[0] == PERIODIC
-    _face_mass_coefficients(step.eps, frame, bc, tables.ga, tables.gb)
-    for i in range(na1):
-        for j in range(nb):
-            r = i * nb + j
-            for s in range(N_STATIC):
-                stat[r, s] = 0.0
-            tables.flags[r] = 0
-            lo_out = (not per_a) and i == 0 and bc[0] == OUTLET
-            hi_out = (not per_a) and i == na and bc[1] == OUTLET
-            fixed = (not per_a) and ((i == 0 and not lo_out) or (i == na and not hi_out))
-            if fixed:
-                kind[r] = ROW_FIXED
-                stat[r, 7] = bcs.qn_lo[j] if i == 0 else bcs.qn_hi[j]
-                continue
-            if per_a and i == na:
-                kind[r] = ROW_TWIN
-                continue
-            kind[r] = ROW_FREE
-            _static_row(step, frame, bcs, tables, i, j, lo_out, hi_out)
-
-
-@njit(cache=True)
-def _face_mass_coefficients(eps, frame, bc, ga, gb):
-    """``ga = rho eps A`` on the a-faces and ``gb`` = half of it on the b-faces
-    (:func:`momentum_static`)."""
-    na, nb = eps.shape
-    per_a = bc[0] == PERIODIC
     per_b = bc[2] == PERIODIC
-    rho = frame.rho
-    ab = frame.db * frame.depth
-    aa = frame.da * frame.depth
-    for i in range(na + 1):
+    ab = db * depth
+    aa = da * depth
+    vol_full = da * db * depth
+    for i in range(na1):
         for j in range(nb):
             ga[i, j] = rho * _eps_aface(eps, i, j, per_a) * ab
     for i in range(na):
         for j in range(nb + 1):
             gb[i, j] = 0.5 * rho * _eps_bface(eps, i, j, per_b) * aa
-
-
-@njit(cache=True)
-def _static_row(step, frame, bcs, tables, i, j, lo_out, hi_out):
-    """``flags[r]`` and ``stat[r]`` of the free row of face ``(i, j)`` (:func:`momentum_static`;
-    ``lo_out`` / ``hi_out``: the half control volume at an outlet on the lo / hi a-side)."""
-    eps = step.eps
-    bc = bcs.bc
-    stat = tables.stat
-    na, nb = eps.shape
-    per_a = bc[0] == PERIODIC
-    per_b = bc[2] == PERIODIC
-    rho, mu, da, db = frame.rho, frame.mu, frame.da, frame.db
-    ab = db * frame.depth
-    aa = da * frame.depth
-    vol_full = da * db * frame.depth
-    r = i * nb + j
-    iw = na - 1 if (per_a and i == 0) else i - 1
-    ie = i
-    fl = 0
-    if lo_out:
-        iw = -1
-    else:
-        fl |= HAS_W
-    if hi_out:
-        ie = -1
-    else:
-        fl |= HAS_E
-    half = lo_out or hi_out
-    vol = 0.5 * vol_full if half else vol_full
-    frac = 0.5 if half else 1.0
-    eps_f = _eps_aface(eps, i, j, per_a)
-    eps_fo = _eps_aface(step.eps_old, i, j, per_a)
-    if iw >= 0:
-        stat[r, 0] = mu * eps[iw, j] * ab / da
-    if ie >= 0:
-        stat[r, 1] = mu * eps[ie, j] * ab / da
-    jm = (j - 1) % nb if per_b else j - 1
-    jp = (j + 1) % nb if per_b else j + 1
-    south_bnd = (not per_b) and j == 0
-    north_bnd = (not per_b) and j == nb - 1
-    eps_s = 0.0
-    eps_n = 0.0
-    nc = 0
-    for ic in (iw, ie):
-        if ic >= 0:
-            nc += 1
-            if not south_bnd:
-                eps_s += 0.25 * (eps[ic, j] + eps[ic, jm])
+    for i in range(na1):
+        for j in range(nb):
+            r = i * nb + j
+            for s in range(N_STATIC):
+                stat[r, s] = 0.0
+            flags[r] = 0
+            lo_out = (not per_a) and i == 0 and bc[0] == OUTLET
+            hi_out = (not per_a) and i == na and bc[1] == OUTLET
+            fixed = (not per_a) and ((i == 0 and not lo_out) or (i == na and not hi_out))
+            if fixed:
+                kind[r] = ROW_FIXED
+                stat[r, 7] = qn_lo[j] if i == 0 else qn_hi[j]
+                continue
+            if per_a and i == na:
+                kind[r] = ROW_TWIN
+                continue
+            kind[r] = ROW_FREE
+            iw = na - 1 if (per_a and i == 0) else i - 1
+            ie = i
+            fl = 0
+            if lo_out:
+                iw = -1
             else:
-                eps_s += 0.5 * eps[ic, j]
-            if not north_bnd:
-                eps_n += 0.25 * (eps[ic, j] + eps[ic, jp])
+                fl |= HAS_W
+            if hi_out:
+                ie = -1
             else:
-                eps_n += 0.5 * eps[ic, j]
-    if nc == 1:
-        eps_s *= 2.0
-        eps_n *= 2.0
-    if south_bnd:
-        fl |= S_BND
-        if bc[2] == WALL or bc[2] == INLET:
-            fl |= S_WALL
-            stat[r, 4] = 2.0 * mu * eps_s * aa * frac / db
-    else:
-        stat[r, 2] = mu * eps_s * aa * frac / db
-    if north_bnd:
-        fl |= N_BND
-        if bc[3] == WALL or bc[3] == INLET:
-            fl |= N_WALL
-            stat[r, 5] = 2.0 * mu * eps_n * aa * frac / db
-    else:
-        stat[r, 3] = mu * eps_n * aa * frac / db
-    tables.flags[r] = fl
-    a_tr = rho * eps_fo * vol * step.inv_dt
-    stat[r, 6] = a_tr + step.beta[i, j] * vol
-    b = a_tr * step.q_old[i, j] + step.src[i, j] * vol + eps_f * rho * step.g_a * vol
-    stat[r, 7] = b + stat[r, 4] * bcs.qt_lo[i] + stat[r, 5] * bcs.qt_hi[i]
-    stat[r, 8] = eps_f * ab
+                fl |= HAS_E
+            half = lo_out or hi_out
+            vol = 0.5 * vol_full if half else vol_full
+            frac = 0.5 if half else 1.0
+            eps_f = _eps_aface(eps, i, j, per_a)
+            eps_fo = _eps_aface(eps_old, i, j, per_a)
+            if iw >= 0:
+                stat[r, 0] = mu * eps[iw, j] * ab / da
+            if ie >= 0:
+                stat[r, 1] = mu * eps[ie, j] * ab / da
+            jm = (j - 1) % nb if per_b else j - 1
+            jp = (j + 1) % nb if per_b else j + 1
+            south_bnd = (not per_b) and j == 0
+            north_bnd = (not per_b) and j == nb - 1
+            eps_s = 0.0
+            eps_n = 0.0
+            nc = 0
+            for ic in (iw, ie):
+                if ic >= 0:
+                    nc += 1
+                    if not south_bnd:
+                        eps_s += 0.25 * (eps[ic, j] + eps[ic, jm])
+                    else:
+                        eps_s += 0.5 * eps[ic, j]
+                    if not north_bnd:
+                        eps_n += 0.25 * (eps[ic, j] + eps[ic, jp])
+                    else:
+                        eps_n += 0.5 * eps[ic, j]
+            if nc == 1:
+                eps_s *= 2.0
+                eps_n *= 2.0
+            if south_bnd:
+                fl |= S_BND
+                if bc[2] == WALL or bc[2] == INLET:
+                    fl |= S_WALL
+                    stat[r, 4] = 2.0 * mu * eps_s * aa * frac / db
+            else:
+                stat[r, 2] = mu * eps_s * aa * frac / db
+            if north_bnd:
+                fl |= N_BND
+                if bc[3] == WALL or bc[3] == INLET:
+                    fl |= N_WALL
+                    stat[r, 5] = 2.0 * mu * eps_n * aa * frac / db
+            else:
+                stat[r, 3] = mu * eps_n * aa * frac / db
+            flags[r] = fl
+            a_tr = rho * eps_fo * vol * inv_dt
+            stat[r, 6] = a_tr + beta[i, j] * vol
+            b = a_tr * q_old[i, j] + src[i, j] * vol + eps_f * rho * g_a * vol
+            stat[r, 7] = b + stat[r, 4] * qt_lo[i] + stat[r, 5] * qt_hi[i]
+            stat[r, 8] = eps_f * ab
 
 
 @njit(cache=True)
@@ -394,21 +371,24 @@ def momentum_rows(q, w, p, bcs, choice, tables, rows):
     """Rows of :func:`assemble_momentum` from the current ``q, w, p`` and the step's
     :func:`momentum_static` ``tables`` (the same arithmetic; only the fluxes, the deferred
     correction, the pressure force and the relaxation are recomputed per iteration), into
-    ``rows``. Blocks: :mod:`cfddem.cfd.blocks`.
+    ``rows``. Blocks: :mod:`cfddem.cfd.blocks`, unpacked once here (see
+    :func:`momentum_static`).
 
-    ``tables.ea`` (``(na+1, nb)``), ``tables.eb`` (``(na+1, nb+1)``) scratch: the van Leer
-    correction ``F (q^TVD - q^UD)`` of every face between two q-nodes, computed once per face
+    ``tables.ea`` (``(na+1, nb)``), ``eb`` (``(na+1, nb+1)``) scratch: the van Leer correction
+    ``F (q^TVD - q^UD)`` of every face between two q-nodes, computed once per face
     (``ea[m, j]``: between nodes m and m+1 along a; ``eb[i, jf]``: between nodes jf-1 and jf
     along b) and then taken by the two control volumes that share it.
     """
-    na1, nb = q.shape
+    qt_lo, qt_hi, p_lo, p_hi = bcs.qt_lo, bcs.qt_hi, bcs.p_lo, bcs.p_hi
     per_a = bcs.bc[0] == PERIODIC
     per_b = bcs.bc[2] == PERIODIC
-    kind, stat = tables.kind, tables.stat
-    vals, rhs, d, ap0 = rows.vals, rows.rhs, rows.d, rows.ap0
-    if choice.scheme == VANLEER:
-        _face_corrections(q, w, tables.ga, tables.gb, tables.flags, kind, per_a, per_b,
-                          tables.ea, tables.eb)
+    alpha, scheme, simplec = choice
+    kind, flags, stat, ga, gb, ea, eb = tables
+    vals, rhs, d, ap0 = rows
+    na1, nb = q.shape
+    na = na1 - 1
+    if scheme == VANLEER:
+        _face_corrections(q, w, ga, gb, flags, kind, per_a, per_b, ea, eb)
     for i in range(na1):
         for j in range(nb):
             r = i * nb + j
@@ -423,83 +403,71 @@ def momentum_rows(q, w, p, bcs, choice, tables, rows):
                 ap0[r] = 0.0
                 d[r] = 0.0
                 continue
-            _rows_free(q, w, p, bcs, choice, tables, rows, i, j, per_a, per_b)
-
-
-@njit(cache=True)
-def _rows_free(q, w, p, bcs, choice, tables, rows, i, j, per_a, per_b):
-    """Row of the free face ``(i, j)`` for :func:`momentum_rows`."""
-    na1, nb = q.shape
-    na = na1 - 1
-    ga, gb, stat, ea, eb = tables.ga, tables.gb, tables.stat, tables.ea, tables.eb
-    r = i * nb + j
-    fl = tables.flags[r]
-    has_w = (fl & HAS_W) != 0
-    has_e = (fl & HAS_E) != 0
-    iw = -1
-    ie = -1
-    if has_w:
-        iw = na - 1 if (per_a and i == 0) else i - 1
-    if has_e:
-        ie = i
-    im = (i - 1) % na if per_a else i - 1
-    ip = (i + 1) % na if per_a else i + 1
-    fq_p = ga[i, j] * q[i, j]
-    fw = 0.5 * (ga[im, j] * q[im, j] + fq_p) if has_w else fq_p
-    fe = 0.5 * (fq_p + ga[ip, j] * q[ip, j]) if has_e else fq_p
-    fs = 0.0
-    fn = 0.0
-    if has_w:
-        fs += gb[iw, j] * w[iw, j]
-        fn += gb[iw, j + 1] * w[iw, j + 1]
-    if has_e:
-        fs += gb[ie, j] * w[ie, j]
-        fn += gb[ie, j + 1] * w[ie, j + 1]
-    aw = stat[r, 0] + max(fw, 0.0) if has_w else 0.0
-    ae = stat[r, 1] + max(-fe, 0.0) if has_e else 0.0
-    as_ = 0.0
-    an = 0.0
-    a_sb = 0.0
-    a_nb = 0.0
-    b = stat[r, 7]
-    if (fl & S_BND) == 0:
-        as_ = stat[r, 2] + max(fs, 0.0)
-    elif (fl & S_WALL) != 0:
-        a_sb = stat[r, 4] + max(fs, 0.0)
-        b += max(fs, 0.0) * bcs.qt_lo[i]
-    if (fl & N_BND) == 0:
-        an = stat[r, 3] + max(-fn, 0.0)
-    elif (fl & N_WALL) != 0:
-        a_nb = stat[r, 5] + max(-fn, 0.0)
-        b += max(-fn, 0.0) * bcs.qt_hi[i]
-    ap = aw + ae + as_ + an + a_sb + a_nb + stat[r, 6]
-    p_minus = p[iw, j] if has_w else bcs.p_lo
-    p_plus = p[ie, j] if has_e else bcs.p_hi
-    b += stat[r, 8] * (p_minus - p_plus)
-    if choice.scheme == VANLEER:
-        dc = 0.0
-        if has_e:
-            dc += ea[i, j]
-        if has_w:
-            dc -= ea[im, j]
-        if per_b or j + 1 <= nb - 1:
-            dc += eb[i, j + 1]
-        if per_b or j >= 1:
-            dc -= eb[i, j]
-        b -= dc
-    alpha = choice.alpha
-    ap_r = ap / alpha
-    b += (1.0 - alpha) * ap_r * q[i, j]
-    vals = rows.vals
-    vals[r, 0] = ap_r
-    vals[r, 1] = -aw
-    vals[r, 2] = -ae
-    vals[r, 3] = -as_
-    vals[r, 4] = -an
-    rows.rhs[r] = b
-    rows.ap0[r] = ap
-    denom = ap_r - (aw + ae + as_ + an) if choice.simplec else ap_r
-    rows.d[r] = stat[r, 8] / denom
+            fl = flags[r]
+            has_w = (fl & HAS_W) != 0
+            has_e = (fl & HAS_E) != 0
+            iw = -1
+            ie = -1
+            if has_w:
+                iw = na - 1 if (per_a and i == 0) else i - 1
+            if has_e:
+                ie = i
+            im = (i - 1) % na if per_a else i - 1
+            ip = (i + 1) % na if per_a else i + 1
+            fq_p = ga[i, j] * q[i, j]
+            fw = 0.5 * (ga[im, j] * q[im, j] + fq_p) if has_w else fq_p
+            fe = 0.5 * (fq_p + ga[ip, j] * q[ip, j]) if has_e else fq_p
+            fs = 0.0
+            fn = 0.0
+            if has_w:
+                fs += gb[iw, j] * w[iw, j]
+                fn += gb[iw, j + 1] * w[iw, j + 1]
+            if has_e:
+                fs += gb[ie, j] * w[ie, j]
+                fn += gb[ie, j + 1] * w[ie, j + 1]
+            aw = stat[r, 0] + max(fw, 0.0) if has_w else 0.0
+            ae = stat[r, 1] + max(-fe, 0.0) if has_e else 0.0
+            as_ = 0.0
+            an = 0.0
+            a_sb = 0.0
+            a_nb = 0.0
+            b = stat[r, 7]
+            if (fl & S_BND) == 0:
+                as_ = stat[r, 2] + max(fs, 0.0)
+            elif (fl & S_WALL) != 0:
+                a_sb = stat[r, 4] + max(fs, 0.0)
+                b += max(fs, 0.0) * qt_lo[i]
+            if (fl & N_BND) == 0:
+                an = stat[r, 3] + max(-fn, 0.0)
+            elif (fl & N_WALL) != 0:
+                a_nb = stat[r, 5] + max(-fn, 0.0)
+                b += max(-fn, 0.0) * qt_hi[i]
+            ap = aw + ae + as_ + an + a_sb + a_nb + stat[r, 6]
+            p_minus = p[iw, j] if has_w else p_lo
+            p_plus = p[ie, j] if has_e else p_hi
+            b += stat[r, 8] * (p_minus - p_plus)
+            if scheme == VANLEER:
+                dc = 0.0
+                if has_e:
+                    dc += ea[i, j]
+                if has_w:
+                    dc -= ea[im, j]
+                if per_b or j + 1 <= nb - 1:
+                    dc += eb[i, j + 1]
+                if per_b or j >= 1:
+                    dc -= eb[i, j]
+                b -= dc
+            ap_r = ap / alpha
+            b += (1.0 - alpha) * ap_r * q[i, j]
+            vals[r, 0] = ap_r
+            vals[r, 1] = -aw
+            vals[r, 2] = -ae
+            vals[r, 3] = -as_
+            vals[r, 4] = -an
+            rhs[r] = b
+            ap0[r] = ap
+            denom = ap_r - (aw + ae + as_ + an) if simplec else ap_r
+            d[r] = stat[r, 8] / denom
 
 
 @njit(cache=True)
