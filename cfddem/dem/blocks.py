@@ -11,6 +11,10 @@ the step kernels, against milliseconds of work per call.
 Numba caveat (issue 7135, open in 0.68): inside the ``prange`` body of a parallel kernel,
 writes into an array read from a block's field there are lost. Read the fields before the
 loop, or inside a function called from it that numba compiles apart (``inline="never"``).
+Either way, read them once per kernel call, not once per particle: each read of an array
+field updates the array's reference count, and per-particle reads (``owner_pairs`` taking
+blocks, compiled apart) made the settle benchmark 3x slower. So the per-particle functions
+inlined into the loops keep their plain argument lists.
 
 A block holds references, not copies: the DEM (:class:`cfddem.dem.system.DEMSystem`) builds
 its blocks once and builds them again whenever it reallocates one of their arrays (the
