@@ -59,24 +59,24 @@ def van_leer_excess(flux, q_up, q_c_pos, q_d_pos, q_up_neg, has_up_pos, has_up_n
 
 
 @njit(cache=True)
-def assemble_momentum(q, w, q_old, eps, eps_old, p, bc, qn_lo, qn_hi, qt_lo, qt_hi,
-                      p_lo, p_hi, da, db, depth, rho, mu, inv_dt, alpha, g_a, beta, src,
-                      scheme, simplec, vals, rhs, d, ap0):
-    """Fill the 5-point rows ``vals[r] = [a_P/alpha, -a_W, -a_E, -a_S, -a_N]`` and ``rhs``.
+def assemble_momentum(q, w, p, step, frame, bcs, choice, rows):
+    """Fill the 5-point rows ``vals[r] = [a_P/alpha, -a_W, -a_E, -a_S, -a_N]`` and ``rhs``
+    in one pass: the reference of :func:`momentum_static` + :func:`momentum_rows`, which the
+    solver runs (tests/cfd/test_cfd_kernels.py checks they agree).
 
-    Row ``r = i * nb + j`` is face ``(i, j)`` of ``q`` (``(na+1, nb)``). Also writes the
-    pressure-correction coefficient ``d`` (m^2 s / kg, zero on fixed faces) and the
-    unrelaxed diagonal ``ap0`` (kg/s, zero on fixed rows; normalises residuals). ``bc`` holds the codes
-    ``[lo_a, hi_a, lo_b, hi_b]``; ``qn_lo/qn_hi`` the fixed normal values on the a-sides,
-    ``qt_lo/qt_hi`` the tangential values on the b-sides, ``p_lo/p_hi`` outlet pressures.
+    Row ``r = i * nb + j`` is face ``(i, j)`` of ``q`` (``(na+1, nb)``); ``w`` is the other
+    component, ``p`` the pressure. Blocks (:mod:`cfddem.cfd.blocks`): ``step`` (StepTerms),
+    ``frame`` (Frame), ``bcs`` (MomentumBC: codes ``[lo_a, hi_a, lo_b, hi_b]``, fixed normal
+    values on the a-sides, tangential values on the b-sides, outlet pressures), ``choice``
+    (SchemeChoice) and the outputs ``rows`` (MomentumRows): also the pressure-correction
+    coefficient ``d`` (m^2 s / kg, zero on fixed faces) and the unrelaxed diagonal ``ap0``
+    (kg/s, zero on fixed rows; normalises residuals).
     """
     na1, nb = q.shape
     na = na1 - 1
+    bc = bcs.bc
     per_a = bc[0] == PERIODIC
-    per_b = bc[2] == PERIODIC
-    ab = db * depth          # face area normal to a
-    aa = da * depth          # face area normal to b
-    vol_full = da * db * depth
+    vals, rhs, d, ap0 = rows.vals, rows.rhs, rows.d, rows.ap0
     for i in range(na1):
         for j in range(nb):
             r = i * nb + j
@@ -88,7 +88,7 @@ def assemble_momentum(q, w, q_old, eps, eps_old, p, bc, qn_lo, qn_hi, qt_lo, qt_
             fixed = (not per_a) and ((i == 0 and not lo_out) or (i == na and not hi_out))
             if fixed:
                 vals[r, 0] = 1.0
-                rhs[r] = qn_lo[j] if i == 0 else qn_hi[j]
+                rhs[r] = bcs.qn_lo[j] if i == 0 else bcs.qn_hi[j]
                 ap0[r] = 0.0
                 continue
             if per_a and i == na:
@@ -107,103 +107,143 @@ def assemble_momentum(q, w, q_old, eps, eps_old, p, bc, qn_lo, qn_hi, qt_lo, qt_
                 iw = -1
             if hi_out:
                 ie = -1
-            half = lo_out or hi_out
-            vol = 0.5 * vol_full if half else vol_full
-            frac = 0.5 if half else 1.0
-            eps_f = _eps_aface(eps, i, j, per_a)
-            eps_fo = _eps_aface(eps_old, i, j, per_a)
-            # neighbour q-node indices along a (wrapping for periodic)
-            im = i - 1
-            ip = i + 1
-            if per_a:
-                im = (i - 1) % na
-                ip = (i + 1) % na
-            # a-direction fluxes through the CV faces (positive along +a)
-            fq_p = rho * eps_f * q[i, j] * ab
-            dw = 0.0
-            de = 0.0
-            if iw >= 0:
-                fw = 0.5 * (rho * _eps_aface(eps, im, j, per_a) * q[im, j] * ab + fq_p)
-                dw = mu * eps[iw, j] * ab / da
+            _free_row(q, w, p, step, frame, bcs, choice, rows, i, j, iw, ie, lo_out or hi_out)
+
+
+@njit(cache=True, inline="always")
+def _free_row(q, w, p, step, frame, bcs, choice, rows, i, j, iw, ie, half):
+    """Row of the free face ``(i, j)`` between cells ``iw`` and ``ie`` (-1: outside, the
+    half control volume at an outlet) for :func:`assemble_momentum`: upwind coefficients
+    from the fluxes and conductances, transient and drag diagonal, sources, pressure force,
+    deferred correction and under-relaxation."""
+    na1, nb = q.shape
+    na = na1 - 1
+    bc = bcs.bc
+    per_a = bc[0] == PERIODIC
+    per_b = bc[2] == PERIODIC
+    eps, rho = step.eps, frame.rho
+    ab = frame.db * frame.depth   # face area normal to a
+    vol_full = frame.da * frame.db * frame.depth
+    vol = 0.5 * vol_full if half else vol_full
+    frac = 0.5 if half else 1.0
+    eps_f = _eps_aface(eps, i, j, per_a)
+    eps_fo = _eps_aface(step.eps_old, i, j, per_a)
+    fw, fe, dw, de = _a_fluxes(q, eps, frame, i, j, iw, ie, per_a)
+    fs, fn, ds, dn, a_sb, a_nb, south_bnd, north_bnd = _b_fluxes(w, eps, frame, bc, j, iw, ie,
+                                                                 frac, per_b)
+    # upwind neighbour coefficients (zero gradient across an outlet face)
+    aw = dw + max(fw, 0.0) if iw >= 0 else 0.0
+    ae = de + max(-fe, 0.0) if ie >= 0 else 0.0
+    as_ = ds + max(fs, 0.0) if not south_bnd else 0.0
+    an = dn + max(-fn, 0.0) if not north_bnd else 0.0
+    a_tr = rho * eps_fo * vol * step.inv_dt
+    ap = aw + ae + as_ + an + a_sb + a_nb + a_tr + step.beta[i, j] * vol
+    b = a_tr * step.q_old[i, j] + step.src[i, j] * vol + eps_f * rho * step.g_a * vol
+    b += a_sb * bcs.qt_lo[i] + a_nb * bcs.qt_hi[i]
+    p_minus = p[iw, j] if iw >= 0 else bcs.p_lo
+    p_plus = p[ie, j] if ie >= 0 else bcs.p_hi
+    b += eps_f * ab * (p_minus - p_plus)
+    if choice.scheme == VANLEER:
+        b -= _dc_a(q, i, j, fe, fw, iw, ie, na, per_a)
+        b -= _dc_b(q, i, j, fn, fs, nb, per_b)
+    alpha = choice.alpha
+    ap_r = ap / alpha
+    b += (1.0 - alpha) * ap_r * q[i, j]
+    r = i * nb + j
+    vals, rhs = rows.vals, rows.rhs
+    vals[r, 0] = ap_r
+    vals[r, 1] = -aw
+    vals[r, 2] = -ae
+    vals[r, 3] = -as_
+    vals[r, 4] = -an
+    rhs[r] = b
+    rows.ap0[r] = ap
+    denom = ap_r - (aw + ae + as_ + an) if choice.simplec else ap_r
+    rows.d[r] = eps_f * ab / denom
+
+
+@njit(cache=True, inline="always")
+def _a_fluxes(q, eps, frame, i, j, iw, ie, per_a):
+    """Mass fluxes (positive along +a) through the west and east faces of the control
+    volume of ``q[i, j]`` and their diffusion conductances: (f_w, f_e, d_w, d_e)."""
+    na = q.shape[0] - 1
+    rho, mu, da = frame.rho, frame.mu, frame.da
+    ab = frame.db * frame.depth
+    # neighbour q-node indices along a (wrapping for periodic)
+    im = i - 1
+    ip = i + 1
+    if per_a:
+        im = (i - 1) % na
+        ip = (i + 1) % na
+    fq_p = rho * _eps_aface(eps, i, j, per_a) * q[i, j] * ab
+    dw = 0.0
+    de = 0.0
+    if iw >= 0:
+        fw = 0.5 * (rho * _eps_aface(eps, im, j, per_a) * q[im, j] * ab + fq_p)
+        dw = mu * eps[iw, j] * ab / da
+    else:
+        fw = fq_p
+    if ie >= 0:
+        fe = 0.5 * (fq_p + rho * _eps_aface(eps, ip, j, per_a) * q[ip, j] * ab)
+        de = mu * eps[ie, j] * ab / da
+    else:
+        fe = fq_p
+    return fw, fe, dw, de
+
+
+@njit(cache=True, inline="always")
+def _b_fluxes(w, eps, frame, bc, j, iw, ie, frac, per_b):
+    """Mass fluxes through the south (j) and north (j+1) faces of the control volume, their
+    diffusion conductances (corner void fraction) and the conductances to a wall or inlet
+    on the b-sides: (f_s, f_n, d_s, d_n, a_sb, a_nb, south boundary, north boundary)."""
+    nb = eps.shape[1]
+    rho, mu, db = frame.rho, frame.mu, frame.db
+    aa = frame.da * frame.depth   # face area normal to b
+    fs = 0.0
+    fn = 0.0
+    eps_s = 0.0
+    eps_n = 0.0
+    nc = 0
+    for ic in (iw, ie):
+        if ic >= 0:
+            fs += 0.5 * rho * _eps_bface(eps, ic, j, per_b) * w[ic, j] * aa
+            fn += 0.5 * rho * _eps_bface(eps, ic, j + 1, per_b) * w[ic, j + 1] * aa
+            nc += 1
+    jm = j - 1
+    jp = j + 1
+    if per_b:
+        jm = (j - 1) % nb
+        jp = (j + 1) % nb
+    ds = 0.0
+    dn = 0.0
+    a_sb = 0.0
+    a_nb = 0.0
+    south_bnd = (not per_b) and j == 0
+    north_bnd = (not per_b) and j == nb - 1
+    for ic in (iw, ie):
+        if ic >= 0:
+            if not south_bnd:
+                eps_s += 0.25 * (eps[ic, j] + eps[ic, jm])
             else:
-                fw = fq_p
-            if ie >= 0:
-                fe = 0.5 * (fq_p + rho * _eps_aface(eps, ip, j, per_a) * q[ip, j] * ab)
-                de = mu * eps[ie, j] * ab / da
+                eps_s += 0.5 * eps[ic, j]
+            if not north_bnd:
+                eps_n += 0.25 * (eps[ic, j] + eps[ic, jp])
             else:
-                fe = fq_p
-            # b-direction fluxes at the CV's south (j) and north (j+1) faces
-            fs = 0.0
-            fn = 0.0
-            eps_s = 0.0
-            eps_n = 0.0
-            nc = 0
-            for ic in (iw, ie):
-                if ic >= 0:
-                    fs += 0.5 * rho * _eps_bface(eps, ic, j, per_b) * w[ic, j] * aa
-                    fn += 0.5 * rho * _eps_bface(eps, ic, j + 1, per_b) * w[ic, j + 1] * aa
-                    nc += 1
-            # diffusion conductances across the b-faces (corner void fraction)
-            jm = j - 1
-            jp = j + 1
-            if per_b:
-                jm = (j - 1) % nb
-                jp = (j + 1) % nb
-            ds = 0.0
-            dn = 0.0
-            a_sb = 0.0
-            a_nb = 0.0
-            south_bnd = (not per_b) and j == 0
-            north_bnd = (not per_b) and j == nb - 1
-            for ic in (iw, ie):
-                if ic >= 0:
-                    if not south_bnd:
-                        eps_s += 0.25 * (eps[ic, j] + eps[ic, jm])
-                    else:
-                        eps_s += 0.5 * eps[ic, j]
-                    if not north_bnd:
-                        eps_n += 0.25 * (eps[ic, j] + eps[ic, jp])
-                    else:
-                        eps_n += 0.5 * eps[ic, j]
-            if nc == 1:
-                eps_s *= 2.0
-                eps_n *= 2.0
-            if south_bnd:
-                if bc[2] == WALL or bc[2] == INLET:
-                    a_sb = 2.0 * mu * eps_s * aa * frac / db + max(fs, 0.0)
-            else:
-                ds = mu * eps_s * aa * frac / db
-            if north_bnd:
-                if bc[3] == WALL or bc[3] == INLET:
-                    a_nb = 2.0 * mu * eps_n * aa * frac / db + max(-fn, 0.0)
-            else:
-                dn = mu * eps_n * aa * frac / db
-            # upwind neighbour coefficients (zero gradient across an outlet face)
-            aw = dw + max(fw, 0.0) if iw >= 0 else 0.0
-            ae = de + max(-fe, 0.0) if ie >= 0 else 0.0
-            as_ = ds + max(fs, 0.0) if not south_bnd else 0.0
-            an = dn + max(-fn, 0.0) if not north_bnd else 0.0
-            a_tr = rho * eps_fo * vol * inv_dt
-            ap = aw + ae + as_ + an + a_sb + a_nb + a_tr + beta[i, j] * vol
-            b = a_tr * q_old[i, j] + src[i, j] * vol + eps_f * rho * g_a * vol
-            b += a_sb * qt_lo[i] + a_nb * qt_hi[i]
-            p_minus = p[iw, j] if iw >= 0 else p_lo
-            p_plus = p[ie, j] if ie >= 0 else p_hi
-            b += eps_f * ab * (p_minus - p_plus)
-            if scheme == VANLEER:
-                b -= _dc_a(q, i, j, fe, fw, iw, ie, na, per_a)
-                b -= _dc_b(q, i, j, fn, fs, nb, per_b)
-            ap_r = ap / alpha
-            b += (1.0 - alpha) * ap_r * q[i, j]
-            vals[r, 0] = ap_r
-            vals[r, 1] = -aw
-            vals[r, 2] = -ae
-            vals[r, 3] = -as_
-            vals[r, 4] = -an
-            rhs[r] = b
-            ap0[r] = ap
-            denom = ap_r - (aw + ae + as_ + an) if simplec else ap_r
-            d[r] = eps_f * ab / denom
+                eps_n += 0.5 * eps[ic, j]
+    if nc == 1:
+        eps_s *= 2.0
+        eps_n *= 2.0
+    if south_bnd:
+        if bc[2] == WALL or bc[2] == INLET:
+            a_sb = 2.0 * mu * eps_s * aa * frac / db + max(fs, 0.0)
+    else:
+        ds = mu * eps_s * aa * frac / db
+    if north_bnd:
+        if bc[3] == WALL or bc[3] == INLET:
+            a_nb = 2.0 * mu * eps_n * aa * frac / db + max(-fn, 0.0)
+    else:
+        dn = mu * eps_n * aa * frac / db
+    return fs, fn, ds, dn, a_sb, a_nb, south_bnd, north_bnd
 
 
 # row kinds and flags of momentum_static / momentum_rows
@@ -213,18 +253,26 @@ N_STATIC = 9
 
 
 @njit(cache=True)
-def momentum_static(eps, eps_old, q_old, bc, qn_lo, qn_hi, qt_lo, qt_hi, da, db, depth, rho,
-                    mu, inv_dt, g_a, beta, src, kind, flags, stat, ga, gb):
+def momentum_static(step, frame, bcs, tables):
     """The parts of :func:`assemble_momentum` that stay fixed over a time step's iterations.
 
-    Writes per row ``r``: ``kind`` (free, fixed value, periodic twin), ``flags`` (neighbour
+    Writes into ``tables`` (MomentumTables of :mod:`cfddem.cfd.blocks`; ``step``, ``frame``,
+    ``bcs`` as in :func:`assemble_momentum`) per row ``r``: ``kind`` (free, fixed value, periodic twin), ``flags`` (neighbour
     cells, b-boundaries) and ``stat[r] = [d_w, d_e, d_s, d_n, d_sb, d_nb, a_tr + beta V,
     b_0, eps_f A]``: the diffusion conductances (``d_sb``, ``d_nb``: to a wall or inlet on
     the b-sides), the transient and drag diagonal, the source ``b_0 = a_tr q_tr + src V +
     eps_f rho g_a V + d_sb q_t,lo + d_nb q_t,hi`` (the fixed value on fixed rows) and the
     pressure-force area. ``ga`` ``(na+1, nb)``: ``rho eps A`` on the a-faces (mass flux per
     unit velocity); ``gb`` ``(na, nb+1)``: half of ``rho eps A`` on the b-faces.
+
+    The blocks are unpacked once here, not per row: an array taken from a named tuple costs
+    a reference-count update each time (measured 10x slower when the rows were split into
+    per-row functions reading the blocks).
     """
+    eps, eps_old, q_old, inv_dt, g_a, beta, src = step
+    da, db, depth, rho, mu = frame
+    bc, qn_lo, qn_hi, qt_lo, qt_hi = bcs.bc, bcs.qn_lo, bcs.qn_hi, bcs.qt_lo, bcs.qt_hi
+    kind, flags, stat, ga, gb = tables.kind, tables.flags, tables.stat, tables.ga, tables.gb
     na1, nb = q_old.shape
     na = na1 - 1
     per_a = bc[0] == PERIODIC
@@ -319,17 +367,24 @@ def momentum_static(eps, eps_old, q_old, bc, qn_lo, qn_hi, qt_lo, qt_hi, da, db,
 
 
 @njit(cache=True)
-def momentum_rows(q, w, p, qt_lo, qt_hi, p_lo, p_hi, per_a, per_b, alpha, scheme, simplec,
-                  kind, flags, stat, ga, gb, ea, eb, vals, rhs, d, ap0):
+def momentum_rows(q, w, p, bcs, choice, tables, rows):
     """Rows of :func:`assemble_momentum` from the current ``q, w, p`` and the step's
-    :func:`momentum_static` tables (the same arithmetic; only the fluxes, the deferred
-    correction, the pressure force and the relaxation are recomputed per iteration).
+    :func:`momentum_static` ``tables`` (the same arithmetic; only the fluxes, the deferred
+    correction, the pressure force and the relaxation are recomputed per iteration), into
+    ``rows``. Blocks: :mod:`cfddem.cfd.blocks`, unpacked once here (see
+    :func:`momentum_static`).
 
-    ``ea`` (``(na+1, nb)``), ``eb`` (``(na+1, nb+1)``) scratch: the van Leer correction
+    ``tables.ea`` (``(na+1, nb)``), ``eb`` (``(na+1, nb+1)``) scratch: the van Leer correction
     ``F (q^TVD - q^UD)`` of every face between two q-nodes, computed once per face
     (``ea[m, j]``: between nodes m and m+1 along a; ``eb[i, jf]``: between nodes jf-1 and jf
     along b) and then taken by the two control volumes that share it.
     """
+    qt_lo, qt_hi, p_lo, p_hi = bcs.qt_lo, bcs.qt_hi, bcs.p_lo, bcs.p_hi
+    per_a = bcs.bc[0] == PERIODIC
+    per_b = bcs.bc[2] == PERIODIC
+    alpha, scheme, simplec = choice
+    kind, flags, stat, ga, gb, ea, eb = tables
+    vals, rhs, d, ap0 = rows
     na1, nb = q.shape
     na = na1 - 1
     if scheme == VANLEER:
