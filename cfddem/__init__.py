@@ -20,6 +20,17 @@ from .cachedir import cache_dir
 if "NUMBA_THREADING_LAYER" not in os.environ:
     numba.config.THREADING_LAYER_PRIORITY = ["omp", "tbb", "workqueue"]
 
+# OpenMP wait policy: a waiting thread spins at most GOMP_SPINCOUNT pause instructions (about
+# 0.06-0.13 ms here) and then sleeps. libgomp's default, 300,000 (about 20 ms), is harmless on
+# a free core but on a shared machine keeps the core from the descheduled thread every region
+# waits for: beside 5-7 CPU-bound processes one two-thread region launch took 17 ms with the
+# default, 0.2 ms with 1,000 and 0.03 ms with 0 (validation/bench/threading_layers.py); a bound
+# rather than 0 keeps a quiet machine's back-to-back regions from paying a wake-up each.
+# libgomp reads it when numba first loads the OpenMP layer (after this import); a value the
+# user set, or OMP_WAIT_POLICY, wins.
+if "GOMP_SPINCOUNT" not in os.environ and "OMP_WAIT_POLICY" not in os.environ:
+    os.environ["GOMP_SPINCOUNT"] = "1000"
+
 
 def source_hash() -> str:
     """Hash of every ``.py`` file of the package (relative path and content)."""

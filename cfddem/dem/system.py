@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import numba
 import numpy as np
 
@@ -87,9 +85,10 @@ class DEMSystem:
         Overlap (from h_min) above this fraction of the smaller radius stops the run (default
         ``cfddem.dem.flags.MAX_OVERLAP``, also the default of ``contact.max_overlap``).
     threads : int or None
-        Numba threads for the kernels. None (default): chosen from measured speed between one
-        thread and numba's current thread count (``numba.get_num_threads()``), chunk by chunk
-        (:mod:`cfddem.dem.threads`), so a loaded machine does not stall the run. Systems with
+        Numba threads for the kernels. None (default): chosen between one thread and numba's
+        current thread count (``numba.get_num_threads()``), chunk by chunk, from the cores
+        other processes leave free and the measured speed (:mod:`cfddem.dem.threads`), so a
+        loaded machine does not stall the run. Systems with
         fewer than ``PARALLEL_MIN_PARTICLES`` particles always run on one thread, because
         waking a second thread costs more than the work.
     """
@@ -243,14 +242,13 @@ class DEMSystem:
                 numba.set_num_threads(min(self.threads, numba.config.NUMBA_NUM_THREADS))
                 self._advance(n_steps, f_ext)
                 return
-            done = 0
-            while done < n_steps:  # chunks, each on the thread count measured fastest
-                threads, k = self.chooser.pick(min(n_steps - done, self.CHUNK_STEPS))
-                numba.set_num_threads(threads)
-                t0 = time.perf_counter()
-                self._advance(k, f_ext if done == 0 else self.f_ext if self._has_ext else None)
-                self.chooser.record(threads, (time.perf_counter() - t0) / k)
-                done += k
+            first = [True]
+
+            def steps(k):  # f_ext once: later chunks keep self.f_ext (re-sorted with rows)
+                self._advance(k, f_ext if first[0] else self.f_ext if self._has_ext else None)
+                first[0] = False
+
+            self.chooser.run(n_steps, steps, self.CHUNK_STEPS)  # chunks on the chosen count
         finally:
             numba.set_num_threads(prev)
 

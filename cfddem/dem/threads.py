@@ -1,63 +1,192 @@
-"""The DEM's thread count, chosen from measured speed so that a shared machine never makes
-two threads slower than one.
+"""The DEM's thread count, chosen from the load of the machine and from measured speed, so
+that a shared machine never makes the default slower than one thread.
 
-Every DEM step opens two parallel regions; each waits for its slowest thread. On a quiet
+Every DEM step opens three parallel regions (two stripe parities of the pair forces, then
+walls + kick + drift: cfddem.dem.kernels); each waits for its slowest thread. On a quiet
 machine two threads run the settle bed about 1.7x faster than one, but when another
-CPU-bound process shares the cores a descheduled thread stalls every region: measured 12x
-slower than one thread for 2,000 fine particles beside three busy processes
-(validation/bench/contention.py). :class:`ThreadChooser` therefore times chunks of steps
-on one thread and on all threads, keeps an exponential moving average of the wall time per
-step for each, runs the faster, and re-measures the other every ``PROBE_EVERY`` chunks, so
-it follows the load as it changes. A probe runs only ``PROBE_STEPS`` steps, and each probe
-that loses by more than ``BACKOFF_RATIO`` doubles the interval to the next one (up to
-``PROBE_EVERY_MAX`` chunks), so a bad choice costs a few per cent at most. Results do not
-depend on the thread count (the kernels
-sum in a fixed order: tests/dem/test_threads.py), so switching never changes a result.
+CPU-bound process shares the cores a descheduled thread stalls every region. Two things
+keep that from costing more than a few per cent:
+
+* The wait policy (set in ``cfddem/__init__.py``): OpenMP threads that wait spin for at most
+  about 0.1 ms (``GOMP_SPINCOUNT``) and then sleep, instead of libgomp's default of about
+  20 ms, which on a loaded machine keeps the core from the thread everybody waits for
+  (measured beside 5-7 other processes: one two-thread region launch 17 ms with the default,
+  0.2 ms with the bound; validation/bench/contention.py --env).
+* :class:`ThreadChooser`, here. It runs on one thread until :class:`LoadMeter` has measured
+  how many cores the other processes leave free (``/proc/stat`` busy time of the CPUs this
+  process may use, minus this process's own CPU time, over windows of ``LoadMeter.WINDOW_S``).
+  More threads are tried only when there is room for them: a short probe of ``PROBE_STEPS``
+  steps in growing pieces, abandoned as soon as it runs ``BACKOFF_RATIO`` times slower than
+  the best count (so a probe that meets a stalled thread costs a couple of steps, not
+  twenty). It keeps an exponential moving average of the wall time per step for each count,
+  runs the faster, re-measures the other every ``every`` chunks (doubled after each lost
+  probe, up to ``PROBE_EVERY_MAX``), and goes back to one thread as soon as the meter sees
+  another process take a core. Without ``/proc/stat`` (not Linux) it decides from the timings
+  alone.
+
+Results do not depend on the thread count (the kernels sum in a fixed order:
+tests/dem/test_threads.py), so switching never changes a result.
 """
 
 from __future__ import annotations
 
+import os
+import time
+
+import numba
+
 PROBE_EVERY = 8
 PROBE_EVERY_MAX = 256
 PROBE_STEPS = 20
+PROBE_PIECES = (2, 4, 6, 8)  # a probe's steps, checked against BACKOFF_RATIO after each piece
 BACKOFF_RATIO = 2.0
 EMA_WEIGHT = 0.3  # weight of the newest measurement
+ROOM_SLACK = 0.3  # n threads fit when other processes leave at least n - ROOM_SLACK cores
+
+
+class LoadMeter:
+    """Cores the other processes leave free, measured over windows of wall time.
+
+    Over each window of at least ``WINDOW_S`` seconds: the busy time (user, nice, system,
+    irq, softirq, steal; ``/proc/stat``) of the CPUs this process may run on
+    (``os.sched_getaffinity``), minus this process's CPU time (``time.process_time``), is the
+    load of the other processes; ``free`` = CPUs - that load / wall time. Our own threads'
+    spinning counts as ours, another process's spinning as busy. ``available`` is False where
+    ``/proc/stat`` cannot be read: then ``free`` stays None.
+    """
+
+    WINDOW_S = 0.25  # /proc/stat counts in ticks of 10 ms: 25 ticks per CPU per window
+
+    def __init__(self, stat_path: str = "/proc/stat"):
+        self.path = stat_path
+        try:
+            self.names = {f"cpu{c}".encode() for c in os.sched_getaffinity(0)}
+        except (AttributeError, OSError):
+            self.names = set()
+        self.tick = 1.0 / os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 0.01
+        self.free: float | None = None
+        self._start = self._read()
+        self.available = self._start is not None
+
+    def _read(self):
+        """(wall s, own CPU s, busy s of our CPUs), or None without a readable /proc/stat."""
+        if not self.names:
+            return None
+        busy, seen = 0, 0
+        try:
+            with open(self.path, "rb") as fh:
+                for line in fh:
+                    if not line.startswith(b"cpu"):
+                        break  # the cpu lines come first
+                    f = line.split()
+                    if f[0] in self.names:
+                        # user nice system idle iowait irq softirq steal (guest is in user)
+                        busy += int(f[1]) + int(f[2]) + int(f[3]) + sum(map(int, f[6:9]))
+                        seen += 1
+        except (OSError, ValueError, IndexError):
+            return None
+        if seen == 0:
+            return None
+        return time.perf_counter(), time.process_time(), busy * self.tick
+
+    def update(self) -> float | None:
+        """``free`` after closing the current window if it is at least ``WINDOW_S`` long
+        (else the last window's value; None before the first one or without /proc/stat)."""
+        if not self.available or time.perf_counter() - self._start[0] < self.WINDOW_S:
+            return self.free
+        now = self._read()
+        if now is None:
+            self.available, self.free = False, None
+            return None
+        wall = now[0] - self._start[0]
+        others = max((now[2] - self._start[2]) - (now[1] - self._start[1]), 0.0) / wall
+        self.free = max(len(self.names) - others, 0.0)
+        self._start = now
+        return self.free
 
 
 class ThreadChooser:
-    """Pick between 1 and ``n_max`` threads by measured wall time per step."""
+    """Pick between 1 and ``n_max`` threads from the free cores and the measured wall time
+    per step (module docstring). ``meter`` defaults to a :class:`LoadMeter`; pass one with
+    ``available = False`` to decide from timings alone."""
 
-    def __init__(self, n_max: int):
+    def __init__(self, n_max: int, meter: LoadMeter | None = None):
         self.candidates = [1] if n_max <= 1 else [1, int(n_max)]
         self.cost: dict[int, float | None] = {c: None for c in self.candidates}
         self.every = PROBE_EVERY
         self.since_probe = 0
-        self.probing = False
+        self.meter = (LoadMeter() if meter is None else meter) if n_max > 1 else None
+        self.steps = {c: 0 for c in self.candidates}  # steps run on each count so far
 
-    def pick(self, steps: int) -> tuple[int, int]:
-        """(threads, steps) for the next chunk of at most ``steps`` steps: a short probe of a
-        count not yet or not lately measured, else the fastest."""
-        self.probing = False
-        for c in self.candidates:
-            if self.cost[c] is None:
-                return c, steps if c == self.candidates[0] else min(steps, PROBE_STEPS)
+    def _fits(self) -> bool:
+        """Room for ``n_max`` threads: the meter's free cores, or True without a meter."""
+        if self.meter is None or not self.meter.available:
+            return True
+        free = self.meter.update()
+        return free is not None and free >= self.candidates[-1] - ROOM_SLACK
+
+    def pick(self, steps: int) -> tuple[int, int, bool]:
+        """(threads, steps, probe) for the next chunk of at most ``steps`` steps."""
+        if len(self.candidates) == 1:
+            return 1, steps, False
+        n = self.candidates[-1]
+        fits = self._fits()
+        if self.cost[1] is None:
+            return 1, steps, False
+        if not fits:
+            # no room: one thread; an n-thread cost measured with free cores is stale
+            self.cost[n] = None
+            self.since_probe = 0
+            return 1, steps, False
+        if self.cost[n] is None:  # first room for n threads, or room again after a load
+            self.since_probe, self.every = 0, PROBE_EVERY
+            return n, min(steps, PROBE_STEPS), True
         best = min(self.candidates, key=lambda c: self.cost[c])
         self.since_probe += 1
-        if len(self.candidates) > 1 and self.since_probe >= self.every:
+        if self.since_probe >= self.every:
             self.since_probe = 0
-            self.probing = True
-            return next(c for c in self.candidates if c != best), min(steps, PROBE_STEPS)
-        return best, steps
+            return next(c for c in self.candidates if c != best), min(steps, PROBE_STEPS), True
+        return best, steps, False
 
-    def record(self, threads: int, seconds_per_step: float) -> None:
+    def record(self, threads: int, seconds_per_step: float, probe: bool = False) -> None:
         """Wall time per step measured for a chunk run on ``threads`` threads."""
         old = self.cost[threads]
         self.cost[threads] = seconds_per_step if old is None else \
             (1.0 - EMA_WEIGHT) * old + EMA_WEIGHT * seconds_per_step
-        if not self.probing:
+        if not probe:
             return
-        best = min(c for c in self.candidates if c != threads)
-        if seconds_per_step > BACKOFF_RATIO * self.cost[best]:
+        others = [self.cost[c] for c in self.candidates if c != threads and self.cost[c]]
+        if others and seconds_per_step > min(others):  # lost: probe less often
             self.every = min(2 * self.every, PROBE_EVERY_MAX)
-        elif seconds_per_step < self.cost[best]:
+        else:
             self.every = PROBE_EVERY
+
+    def run(self, n_steps: int, advance, chunk_steps: int) -> None:
+        """Advance ``n_steps`` steps by calls ``advance(k)``, in chunks of at most
+        ``chunk_steps`` steps, each on the thread count :meth:`pick` chooses (set with
+        ``numba.set_num_threads``; the caller restores its own count)."""
+        done = 0
+        while done < n_steps:
+            threads, k, probe = self.pick(min(n_steps - done, chunk_steps))
+            numba.set_num_threads(threads)
+            t0 = time.perf_counter()
+            if not probe:
+                advance(k)
+                per_step = (time.perf_counter() - t0) / k
+            else:
+                others = [self.cost[c] for c in self.candidates if c != threads and self.cost[c]]
+                limit = BACKOFF_RATIO * min(others) if others else float("inf")
+                probed = 0
+                for piece in PROBE_PIECES:
+                    piece = min(piece, k - probed)
+                    if piece <= 0:
+                        break
+                    advance(piece)
+                    probed += piece
+                    per_step = (time.perf_counter() - t0) / probed
+                    if per_step > limit:
+                        break  # a stalled thread: this count loses, stop paying for it
+                k = probed
+            self.record(threads, per_step, probe)
+            self.steps[threads] += k
+            done += k

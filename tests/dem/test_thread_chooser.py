@@ -1,35 +1,127 @@
-"""The thread chooser runs the faster count, probes the other briefly and backs off."""
+"""The thread chooser (cfddem.dem.threads) on a simulated machine: a fake clock advanced by a
+given wall time per step for each thread count, and a fake load meter. Checked against the
+cost of the best fixed choice computed by hand."""
 
-from cfddem.dem.threads import BACKOFF_RATIO, PROBE_EVERY, PROBE_STEPS, ThreadChooser
+import os
+import types
 
+import pytest
 
-def run(chooser, cost, chunks, steps=200):
-    used = []
-    for _ in range(chunks):
-        threads, k = chooser.pick(steps)
-        used.append((threads, k))
-        chooser.record(threads, cost[threads])
-    return used
+from cfddem.dem import threads as T
+from cfddem.dem.threads import PROBE_EVERY, PROBE_PIECES, LoadMeter, ThreadChooser
 
-
-def test_picks_the_faster_and_probes_briefly():
-    ch = ThreadChooser(2)
-    used = run(ch, {1: 1.0, 2: 0.5}, 40)
-    assert used[0] == (1, 200) and used[1] == (2, PROBE_STEPS)
-    probes = -(-38 // PROBE_EVERY)  # at most one probe of one thread per PROBE_EVERY chunks
-    assert sum(t == 2 for t, _ in used[2:]) >= 38 - probes
+CHUNK = 200
 
 
-def test_backs_off_when_the_other_count_is_much_slower():
-    ch = ThreadChooser(2)
-    used = run(ch, {1: 1.0, 2: 14.0}, 400)  # two threads 14x slower (a loaded machine)
-    probes = [k for t, k in used if t == 2]
-    assert all(k == PROBE_STEPS for k in probes)
-    # probe steps are a few per cent of the steps at most
-    assert sum(probes) * 14.0 / sum(k for _t, k in used) < 0.05
-    assert ch.every > PROBE_EVERY and 14.0 > BACKOFF_RATIO
+class Meter:
+    """Scripted free cores: ``free(chunk_index)``; ``available`` False = no /proc/stat."""
+
+    def __init__(self, free, available=True):
+        self.free_of, self.available, self.calls = free, available, 0
+
+    def update(self):
+        self.calls += 1
+        return self.free_of(self.calls - 1)
 
 
-def test_one_thread_machine_never_probes():
+@pytest.fixture
+def machine(monkeypatch):
+    """A fake clock and numba: ``advance(k)`` costs k x cost[threads] seconds of wall time,
+    where ``cost`` may change with the steps done (a load that comes and goes)."""
+    state = types.SimpleNamespace(now=0.0, threads=1, done=0, used=[])
+    monkeypatch.setattr(T, "time", types.SimpleNamespace(perf_counter=lambda: state.now))
+    monkeypatch.setattr(T, "numba", types.SimpleNamespace(
+        set_num_threads=lambda n: setattr(state, "threads", n)))
+
+    def run(chooser, n_steps, cost):
+        def advance(k):
+            state.now += k * cost(state.done)[state.threads]
+            state.used.append((state.threads, k))
+            state.done += k
+        chooser.run(n_steps, advance, CHUNK)
+        return state.now
+
+    state.run = run
+    return state
+
+
+def test_quiet_machine_runs_two_threads_after_the_first_chunk(machine):
+    cost = {1: 1.0, 2: 0.55}
+    ch = ThreadChooser(2, Meter(lambda i: 2.0))
+    wall = machine.run(ch, 40 * CHUNK, lambda done: cost)
+    assert machine.used[0] == (1, CHUNK)  # one thread until the load is known
+    assert machine.used[1][0] == 2  # then a probe of two, which wins
+    best = 40 * CHUNK * cost[2] + CHUNK * (cost[1] - cost[2])  # first chunk on one thread
+    # the only other loss: one-thread probes, PROBE_STEPS every PROBE_EVERY chunks or less
+    assert best <= wall <= best + 40 * CHUNK / PROBE_EVERY * 20 / CHUNK * (cost[1] - cost[2])
+    assert ch.steps[2] > 0.9 * 40 * CHUNK
+
+
+def test_no_free_core_never_runs_two_threads(machine):
+    cost = {1: 1.0, 2: 3.0}  # one busy loop on two cores: the meter sees one core free
+    ch = ThreadChooser(2, Meter(lambda i: 1.0))
+    wall = machine.run(ch, 40 * CHUNK, lambda done: cost)
+    assert wall == 40 * CHUNK * cost[1] and ch.steps[2] == 0
+
+
+def test_without_a_meter_a_stalled_probe_costs_one_piece(machine):
+    cost = {1: 1.0, 2: 70.0}  # default libgomp spinning beside busy processes (measured 70x)
+    ch = ThreadChooser(2, Meter(None, available=False))
+    n = 400 * CHUNK
+    wall = machine.run(ch, n, lambda done: cost)
+    probes = [k for t, k in machine.used if t == 2]
+    assert probes and all(k == PROBE_PIECES[0] for k in probes)  # abandoned after one piece
+    assert ch.every > PROBE_EVERY  # and backed off
+    assert wall <= 1.05 * n * cost[1]
+
+
+def test_follows_a_load_that_comes_and_goes(machine):
+    quiet, loaded = {1: 1.0, 2: 0.55}, {1: 1.0, 2: 3.0}
+
+    def busy(done):  # a busy loop runs from step 4,000 to step 8,000
+        return 4000 <= done < 8000
+
+    ch = ThreadChooser(2, Meter(lambda i: 1.0 if busy(machine.done) else 2.0))
+    machine.run(ch, 60 * CHUNK, lambda done: loaded if busy(done) else quiet)
+    start = 0
+    on_two_while_busy = 0
+    for t, k in machine.used:
+        if busy(start) and t == 2:
+            on_two_while_busy += k
+        start += k
+    assert on_two_while_busy <= CHUNK  # at most the chunk during which the load arrived
+    assert machine.used[-1][0] == 2  # back on two threads once the load has gone
+
+
+def test_one_thread_machine_never_probes(machine):
     ch = ThreadChooser(1)
-    assert {t for t, _ in run(ch, {1: 1.0}, 10)} == {1}
+    machine.run(ch, 10 * CHUNK, lambda done: {1: 1.0})
+    assert {t for t, _ in machine.used} == {1} and ch.meter is None
+
+
+def test_load_meter_reads_other_processes_load(tmp_path, monkeypatch):
+    """Two /proc/stat snapshots 1 s apart: the CPUs of our affinity mask gain 150 ticks busy
+    (user + system + steal; idle and iowait not busy) while this process used 0.5 s: the
+    others used 1.0 core, so 1 of 2 (or n - 1 of n) cores is free."""
+    cpus = sorted(os.sched_getaffinity(0))
+    tick = 1.0 / os.sysconf("SC_CLK_TCK")
+
+    def snapshot(busy):
+        lines = [b"cpu  0 0 0 0 0 0 0 0 0 0"]
+        for k, c in enumerate(cpus):
+            u = busy if k == 0 else 0
+            lines.append(f"cpu{c} {u} 0 0 500 7 0 0 0 0 0".encode())
+        lines.append(b"intr 1 2 3")
+        (tmp_path / "stat").write_bytes(b"\n".join(lines) + b"\n")
+
+    clock = types.SimpleNamespace(wall=10.0, cpu=3.0)
+    monkeypatch.setattr(T, "time", types.SimpleNamespace(perf_counter=lambda: clock.wall,
+                                                         process_time=lambda: clock.cpu))
+    snapshot(1000)
+    m = LoadMeter(str(tmp_path / "stat"))
+    assert m.available and m.update() is None  # no window closed yet
+    clock.wall += 1.0
+    clock.cpu += 0.5
+    snapshot(1000 + round(1.5 / tick))
+    assert m.update() == pytest.approx(len(cpus) - 1.0)
+    assert not LoadMeter(str(tmp_path / "missing")).available
