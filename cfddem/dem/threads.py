@@ -11,7 +11,8 @@ keep that from costing more than a few per cent:
   about 0.1 ms (``GOMP_SPINCOUNT``) and then sleep, instead of libgomp's default of about
   20 ms, which on a loaded machine keeps the core from the thread everybody waits for
   (measured beside 5-7 other processes: one two-thread region launch 17 ms with the default,
-  0.2 ms with the bound; validation/bench/contention.py --env).
+  0.2 ms with the bound: ``GOMP_SPINCOUNT=... python validation/bench/threading_layers.py``;
+  whole runs: ``validation/bench/contention.py --env GOMP_SPINCOUNT=...``).
 * :class:`ThreadChooser`, here. It runs on one thread until :class:`LoadMeter` has measured
   how many cores the other processes leave free (``/proc/stat`` busy time of the CPUs this
   process may use, minus this process's own CPU time, over windows of ``LoadMeter.WINDOW_S``).
