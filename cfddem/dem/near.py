@@ -54,7 +54,7 @@ from numba import njit
 
 import numba
 
-from ..physics.near_contact import lub_impulse, lub_resistance, lub_resistance_pre, vdw_force
+from ..physics.near_contact import lub_impulse, lub_resistance, vdw_force
 from ..physics.submodels import (  # noqa: F401  (SCHEME_IDS re-exported)
     LAW_NONE,
     SCHEME_EXPLICIT,
@@ -177,17 +177,13 @@ def path_velocity(law, h, v_pred, dt, m_eff, h_lo, h_hi, r_eff, r_cut, mu, l0, t
     if (h <= h_lo and h_end <= h_lo) or (h >= h_hi and h_end >= h_hi):
         return v_pred
     c = dt / m_eff
-    # the per-pair constants of lub_resistance, once for the up to four g evaluations below
-    a_cut = r_cut * r_cut / (2.0 * r_eff)
-    pref = 6.0 * math.pi * mu * r_eff * r_eff / a_cut
-    lam = 6.0 * l0 / a_cut
-    g0 = lub_resistance_pre(law, min(max(h, h_lo), h_hi), a_cut, pref, lam, table)
+    g0 = lub_resistance(law, min(max(h, h_lo), h_hi), r_eff, r_cut, mu, l0, table)
     lo = min(0.0, v_pred)
     hi = max(0.0, v_pred)
     v = v_pred / (1.0 + c * g0)  # backward-Euler guess, inside the bracket
     if h_lo <= h <= h_hi and h_lo <= h_end <= h_hi:
-        g_m = lub_resistance_pre(law, 0.5 * (h + h_end), a_cut, pref, lam, table)
-        g_1 = lub_resistance_pre(law, h_end, a_cut, pref, lam, table)
+        g_m = lub_resistance(law, 0.5 * (h + h_end), r_eff, r_cut, mu, l0, table)
+        g_1 = lub_resistance(law, h_end, r_eff, r_cut, mu, l0, table)
         w = 0.5 * (g0 + g_1) - g_m
         if w >= 0.0:
             v = v_pred / (1.0 + c * (g0 + 4.0 * g_m + g_1) / 6.0)
@@ -206,7 +202,7 @@ def path_velocity(law, h, v_pred, dt, m_eff, h_lo, h_hi, r_eff, r_cut, mu, l0, t
         else:
             lo = v
         if h_lo <= hn <= h_hi:
-            dphi = 1.0 + c * lub_resistance_pre(law, hn, a_cut, pref, lam, table)
+            dphi = 1.0 + c * lub_resistance(law, hn, r_eff, r_cut, mu, l0, table)
         else:
             dphi = 1.0
         step = phi / dphi

@@ -206,16 +206,8 @@ def lub_resistance(law, h, r_eff, r_cut, mu, l0, table):
         ``law_table(...)`` for ``numerical`` (``EMPTY_TABLE`` otherwise is fine).
     """
     a_cut = r_cut * r_cut / (2.0 * r_eff)
-    return lub_resistance_pre(law, h, a_cut, 6.0 * math.pi * mu * r_eff * r_eff / a_cut,
-                              6.0 * l0 / a_cut, table)
-
-
-@njit(cache=True, inline="always")
-def lub_resistance_pre(law, h, a_cut, pref, lam, table):
-    """``lub_resistance`` from its per-pair constants a_cut = r_cut^2 / (2 r_eff), pref = 6 pi mu
-    r_eff^2 / a_cut and lam = 6 l0 / a_cut, for a caller that evaluates g several times for
-    one pair (cfddem.dem.near.path_velocity): the same operations, so the same bits."""
-    return pref * lub_ghat(law, max(h, Z0) / a_cut, lam, table)
+    x = max(h, Z0) / a_cut
+    return 6.0 * math.pi * mu * r_eff * r_eff / a_cut * lub_ghat(law, x, 6.0 * l0 / a_cut, table)
 
 
 @njit(cache=True)
