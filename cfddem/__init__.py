@@ -21,15 +21,18 @@ if "NUMBA_THREADING_LAYER" not in os.environ:
     numba.config.THREADING_LAYER_PRIORITY = ["omp", "tbb", "workqueue"]
 
 # OpenMP wait policy: a waiting thread spins at most GOMP_SPINCOUNT pause instructions (about
-# 0.06-0.13 ms here) and then sleeps. libgomp's default, 300,000 (about 20 ms), is harmless on
-# a free core but on a shared machine keeps the core from the descheduled thread every region
-# waits for: beside 5-7 CPU-bound processes one two-thread region launch took 17 ms with the
-# default, 0.2 ms with 1,000 and 0.03 ms with 0 (validation/bench/threading_layers.py); a bound
-# rather than 0 keeps a quiet machine's back-to-back regions from paying a wake-up each.
+# 1 ms here) and then sleeps. libgomp's default, 300,000 (about 20 ms), is harmless on a free
+# core but on a shared machine keeps the core from the descheduled thread every region waits
+# for: beside 5-7 CPU-bound processes one two-thread region launch took 17 ms with the default,
+# 1.3 ms with 10,000 and 0.2 ms with 1,000 (validation/bench/threading_layers.py). On a quiet
+# machine a short bound costs a wake-up per region: settle 8,000 x 5,000 steps on two threads
+# took 2.15-2.73 s with 1,000, 1.35-1.97 s with 10,000 and 1.41-1.73 s with the default (one
+# thread 2.7-2.8 s). Beside one busy loop the automatic choice stays on one thread either way
+# (2.2-2.3 s with 10,000, as one thread), so 10,000 keeps the quiet speed and the default safe.
 # libgomp reads it when numba first loads the OpenMP layer (after this import); a value the
 # user set, or OMP_WAIT_POLICY, wins.
 if "GOMP_SPINCOUNT" not in os.environ and "OMP_WAIT_POLICY" not in os.environ:
-    os.environ["GOMP_SPINCOUNT"] = "1000"
+    os.environ["GOMP_SPINCOUNT"] = "10000"
 
 
 def source_hash() -> str:

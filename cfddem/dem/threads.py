@@ -8,10 +8,11 @@ CPU-bound process shares the cores a descheduled thread stalls every region. Two
 keep that from costing more than a few per cent:
 
 * The wait policy (set in ``cfddem/__init__.py``): OpenMP threads that wait spin for at most
-  about 0.1 ms (``GOMP_SPINCOUNT``) and then sleep, instead of libgomp's default of about
+  about 1 ms (``GOMP_SPINCOUNT`` 10,000) and then sleep, instead of libgomp's default of about
   20 ms, which on a loaded machine keeps the core from the thread everybody waits for
   (measured beside 5-7 other processes: one two-thread region launch 17 ms with the default,
-  0.2 ms with the bound: ``GOMP_SPINCOUNT=... python validation/bench/threading_layers.py``;
+  1.3 ms with the bound; a bound of 1,000 gave 0.2 ms there but cost a third of the quiet
+  two-thread speed: ``GOMP_SPINCOUNT=... python validation/bench/threading_layers.py``;
   whole runs: ``validation/bench/contention.py --env GOMP_SPINCOUNT=...``).
 * :class:`ThreadChooser`, here. It runs on one thread until :class:`LoadMeter` has measured
   how many cores the other processes leave free (``/proc/stat`` busy time of the CPUs this

@@ -2,6 +2,7 @@
 
 usage: python validation/bench/settle_vs_peers.py [--sizes 20x20x20 40x40x20] [--steps 20000]
        [--repeats 3] [--codes cfddem-1 cfddem-2 cfddem-near-1 liggghts lammps lammps-wheel]
+       [--near-max-n 8000]
        [--lammps-wheel PATH/lmp --lammps-wheel-lib DIR] [--json FILE] [--figure FILE]
 
 Each repeat runs every code once, one process at a time, in a rotated order (so that a change
@@ -155,6 +156,8 @@ def main(argv=None) -> int:
                                                    "liggghts", "lammps", "lammps-wheel"])
     ap.add_argument("--lammps-wheel", help="lmp of the PyPI lammps wheel")
     ap.add_argument("--lammps-wheel-lib", help="folder with libmpi.so.12 for the wheel")
+    ap.add_argument("--near-max-n", type=int, default=None, help="run the near-contact codes "
+                    "only at sizes of at most this many particles (they cost ~10x the dry step)")
     ap.add_argument("--json", type=Path, default=HERE / "settle_vs_peers.json")
     ap.add_argument("--figure", type=Path, default=HERE / "settle_vs_peers.png")
     args = ap.parse_args(argv)
@@ -169,6 +172,9 @@ def main(argv=None) -> int:
             nx, ny, nz = lattice(size)
             order = active[rep % len(active):] + active[:rep % len(active)]
             for name in order:
+                if ("near" in name and args.near_max_n is not None
+                        and nx * ny * nz > args.near_max_n):
+                    continue
                 rec = run_one(table[name][0], nx, ny, nz, args.steps)
                 runs.setdefault(size, {}).setdefault(name, []).append(rec)
                 print(json.dumps({"size": size, "code": name, "repeat": rep,
