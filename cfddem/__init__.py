@@ -20,19 +20,17 @@ from .cachedir import cache_dir
 if "NUMBA_THREADING_LAYER" not in os.environ:
     numba.config.THREADING_LAYER_PRIORITY = ["omp", "tbb", "workqueue"]
 
-# OpenMP wait policy: a waiting thread spins at most GOMP_SPINCOUNT pause instructions (about
-# 1 ms here) and then sleeps. libgomp's default, 300,000 (about 20 ms), is harmless on a free
-# core but on a shared machine keeps the core from the descheduled thread every region waits
-# for: beside 5-7 CPU-bound processes one two-thread region launch took 17 ms with the default,
-# 1.3 ms with 10,000 and 0.2 ms with 1,000 (validation/bench/threading_layers.py). On a quiet
-# machine a short bound costs a wake-up per region: settle 8,000 x 5,000 steps on two threads
-# took 2.15-2.73 s with 1,000, 1.35-1.97 s with 10,000 and 1.41-1.73 s with the default (one
-# thread 2.7-2.8 s). Beside one busy loop the automatic choice stays on one thread either way
-# (2.2-2.3 s with 10,000, as one thread), so 10,000 keeps the quiet speed and the default safe.
-# libgomp reads it when numba first loads the OpenMP layer (after this import); a value the
-# user set, or OMP_WAIT_POLICY, wins.
-if "GOMP_SPINCOUNT" not in os.environ and "OMP_WAIT_POLICY" not in os.environ:
-    os.environ["GOMP_SPINCOUNT"] = "10000"
+# OpenMP wait policy: libgomp's default is kept (a waiting thread spins about 20 ms before it
+# sleeps). A shorter bound made region launches cheap beside other CPU-bound processes (17 ms
+# with the default, 1.3 ms with GOMP_SPINCOUNT=10000, 0.2 ms with 1000, beside 5-7 processes:
+# validation/bench/threading_layers.py) but cost quiet speed (the README's main job: DEM 18.2 s
+# with the default, 26.9 s with 10000, 30.0 s on one thread; settle 8,000 x 5,000 on two
+# threads 2.15-2.73 s with 1000, 1.4-1.7 s with the default). What keeps a shared machine safe
+# is the thread choice (cfddem.dem.threads: one thread while another process holds a core):
+# beside one busy loop, default wait policy, settle 8,000 x 5,000 took 2.30-2.75 s on the
+# automatic choice against 3.06-3.69 s on one thread, and the main job to 0.1 s 11.7 s either
+# way. Fixed two threads beside a busy loop stay slow (2.6-3.1x one thread): set
+# GOMP_SPINCOUNT (e.g. 1000) or OMP_WAIT_POLICY=passive if you force a thread count there.
 
 
 def source_hash() -> str:

@@ -7,13 +7,10 @@ machine two threads run the settle bed about 1.7x faster than one, but when anot
 CPU-bound process shares the cores a descheduled thread stalls every region. Two things
 keep that from costing more than a few per cent:
 
-* The wait policy (set in ``cfddem/__init__.py``): OpenMP threads that wait spin for at most
-  about 1 ms (``GOMP_SPINCOUNT`` 10,000) and then sleep, instead of libgomp's default of about
-  20 ms, which on a loaded machine keeps the core from the thread everybody waits for
-  (measured beside 5-7 other processes: one two-thread region launch 17 ms with the default,
-  1.3 ms with the bound; a bound of 1,000 gave 0.2 ms there but cost a third of the quiet
-  two-thread speed: ``GOMP_SPINCOUNT=... python validation/bench/threading_layers.py``;
-  whole runs: ``validation/bench/contention.py --env GOMP_SPINCOUNT=...``).
+* The wait policy is libgomp's default (``cfddem/__init__.py`` gives the measurements): a
+  shorter spin bound makes a region launch cheap beside other processes but costs a third of
+  the quiet two-thread speed, and the chooser below already keeps the default on one thread
+  while another process holds a core.
 * :class:`ThreadChooser`, here. It runs on one thread until :class:`LoadMeter` has measured
   how many cores the other processes leave free (``/proc/stat`` busy time of the CPUs this
   process may use, minus this process's own CPU time, over windows of ``LoadMeter.WINDOW_S``).
