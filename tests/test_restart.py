@@ -68,19 +68,11 @@ def _assert_equal(a, b, path=""):
         assert a == b or (a != a and b != b), (path, a, b)
 
 
-def test_interrupted_and_restarted_run_equals_the_uninterrupted_one(tmp_path, monkeypatch):
-    full, split = tmp_path / "full", tmp_path / "split"
-    s_full = _run(full)
-    with pytest.raises(Interrupted):
-        _run(split, monkeypatch, stop_after=7)
-    monkeypatch.undo()
-    assert json.loads((split / "summary.json").read_text())["status"] == "interrupted"
-    assert [p.name for p in list_checkpoints(split)] == ["checkpoint_000000004.npz",
-                                                         "checkpoint_000000007.npz"]
-    s_split = _run(split, restart="latest")
-    # monitors, byte for byte
+def _same_outputs(full, split):
+    """The output folders ``full`` and ``split`` hold the same run: monitors byte for byte, the
+    same VTK frames with the same arrays, and the same final state (every array of DEM, contact
+    history included, gas, coupler, clock)."""
     assert (split / "monitors.csv").read_bytes() == (full / "monitors.csv").read_bytes()
-    # VTK: the same frames, the same arrays
     for series in ("particles", "gas"):
         assert (split / f"{series}.pvd").read_bytes() == (full / f"{series}.pvd").read_bytes()
         frames = sorted(p.name for p in full.glob(f"{series}_*.vtu"))
@@ -92,8 +84,20 @@ def test_interrupted_and_restarted_run_equals_the_uninterrupted_one(tmp_path, mo
                 assert np.array_equal(a.point_data[k], b.point_data[k]), (name, k)
             for k in a.cell_data:
                 assert np.array_equal(a.cell_data[k][0], b.cell_data[k][0]), (name, k)
-    # the final state: every array of DEM (contact history included), gas, coupler, clock
     _assert_equal(_final_state(full), _final_state(split))
+
+
+def test_interrupted_and_restarted_run_equals_the_uninterrupted_one(tmp_path, monkeypatch):
+    full, split = tmp_path / "full", tmp_path / "split"
+    s_full = _run(full)
+    with pytest.raises(Interrupted):
+        _run(split, monkeypatch, stop_after=7)
+    monkeypatch.undo()
+    assert json.loads((split / "summary.json").read_text())["status"] == "interrupted"
+    assert [p.name for p in list_checkpoints(split)] == ["checkpoint_000000004.npz",
+                                                         "checkpoint_000000007.npz"]
+    s_split = _run(split, restart="latest")
+    _same_outputs(full, split)
     # the summary, timers aside
     a = {k: v for k, v in s_full.items() if k not in TIMERS}
     b = {k: v for k, v in s_split.items() if k not in TIMERS}

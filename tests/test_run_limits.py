@@ -7,8 +7,6 @@ which limit stopped the run, prints the command that continues it and exits with
 import json
 import shlex
 
-import meshio
-import numpy as np
 import pytest
 
 from cfddem.cli import main
@@ -16,25 +14,9 @@ from cfddem.commands.run import EXIT_PAUSED
 from cfddem.config import ConfigError
 from cfddem.io.checkpoint import list_checkpoints
 from cfddem.scenes import load_case
-from tests.test_restart import CASE, SETS, TIMERS, _assert_equal, _final_state, _run
+from tests.test_restart import CASE, SETS, TIMERS, _run, _same_outputs
 
 N_STEPS = 12  # run.end_time 2.4e-3 s / run.dt_cfd 2e-4 s
-
-
-def _same_outputs(full, split):
-    assert (split / "monitors.csv").read_bytes() == (full / "monitors.csv").read_bytes()
-    for series in ("particles", "gas"):
-        assert (split / f"{series}.pvd").read_bytes() == (full / f"{series}.pvd").read_bytes()
-        frames = sorted(p.name for p in full.glob(f"{series}_*.vtu"))
-        assert frames == sorted(p.name for p in split.glob(f"{series}_*.vtu")) and frames
-        for name in frames:
-            a, b = meshio.read(full / name), meshio.read(split / name)
-            assert np.array_equal(a.points, b.points), name
-            for k in a.point_data:
-                assert np.array_equal(a.point_data[k], b.point_data[k]), (name, k)
-            for k in a.cell_data:
-                assert np.array_equal(a.cell_data[k][0], b.cell_data[k][0]), (name, k)
-    _assert_equal(_final_state(full), _final_state(split))
 
 
 @pytest.fixture(scope="module")
