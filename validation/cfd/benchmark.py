@@ -13,6 +13,7 @@ affordable, by splu including its factorisation.
 
 from __future__ import annotations
 
+import argparse
 import statistics
 import time
 
@@ -68,6 +69,8 @@ def bench(n, steps, iters):
 
 
 def main() -> int:
+    argparse.ArgumentParser(description=__doc__,
+                            formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     rows = []
     for n, (steps, iters) in SIZES.items():
         rows.append(bench(n, steps, iters))

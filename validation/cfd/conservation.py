@@ -11,6 +11,7 @@ solver, relative to the inlet flux. Pass: below 1e-8 after every step for both s
 
 from __future__ import annotations
 
+import argparse
 import _common  # noqa: F401  (sets the BLAS threads before numpy)
 import matplotlib.pyplot as plt
 import numpy as np
@@ -65,6 +66,8 @@ def run(psolver):
 
 
 def main() -> int:
+    argparse.ArgumentParser(description=__doc__,
+                            formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     out, ok = {}, True
     fig, ax = plt.subplots(figsize=(6.5, 4))
     for psolver in ("direct", "amg"):

@@ -10,6 +10,7 @@ ny = 128 below 1e-4 of the centre-line speed.
 
 from __future__ import annotations
 
+import argparse
 import math
 
 import _common  # noqa: F401  (sets the BLAS threads before numpy)
@@ -36,6 +37,8 @@ def run(ny):
 
 
 def main() -> int:
+    argparse.ArgumentParser(description=__doc__,
+                            formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     rows, profiles = [], []
     for ny in GRIDS:
         grid, u, exact, umax, info = run(ny)

@@ -12,6 +12,7 @@ eps in {0.4, 0.5, 0.6} and superficial velocity 1e-3 .. 3 m/s (particle Re 0.03 
 
 from __future__ import annotations
 
+import argparse
 import math
 
 import _common  # noqa: F401  (sets the BLAS threads before numpy)
@@ -62,6 +63,8 @@ def run(eps, u_s):
 
 
 def main() -> int:
+    argparse.ArgumentParser(description=__doc__,
+                            formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     rows = []
     for eps in EPS:
         for u_s in U_S:

@@ -13,6 +13,7 @@ repeats; exponents fitted by least squares on log t = a + b log N for N >= 1e4.
 
 from __future__ import annotations
 
+import argparse
 import statistics
 import time
 
@@ -97,6 +98,8 @@ def crossover_unknowns(rows):
 
 
 def main() -> int:
+    argparse.ArgumentParser(description=__doc__,
+                            formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     rng = np.random.default_rng(1)
     rows = []
     direct_ok = True

@@ -19,6 +19,7 @@ bounds; the JSON also has the unprofiled wall time per iteration / step.
 
 from __future__ import annotations
 
+import argparse
 import cProfile
 import math
 import os
@@ -122,6 +123,8 @@ def profile_bed() -> dict:
 
 
 def main() -> int:
+    argparse.ArgumentParser(description=__doc__,
+                            formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     sys.path.insert(0, os.path.dirname(__file__))
     out = {"cavity": profile_cavity(), "bed": profile_bed(),
            "loadavg_1m": os.getloadavg()[0],

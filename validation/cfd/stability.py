@@ -13,6 +13,7 @@ Outcome: "converged" (every call reached tol), "stalled" (bounded but not conver
 
 from __future__ import annotations
 
+import argparse
 import math
 
 import _common  # noqa: F401  (sets the BLAS threads before numpy)
@@ -69,6 +70,8 @@ def outcome(fn, *args):
 
 
 def main() -> int:
+    argparse.ArgumentParser(description=__doc__,
+                            formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     steady, transient, simplec = [], [], []
     for au in ALPHA_U:
         for ap in ALPHA_P:

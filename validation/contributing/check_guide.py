@@ -12,6 +12,7 @@ kernels). Exit status 0 when every check passes.
 
 from __future__ import annotations
 
+import argparse
 import os
 import shutil
 import subprocess
@@ -123,6 +124,8 @@ print("all checks passed")
 
 
 def main() -> int:
+    argparse.ArgumentParser(description=__doc__,
+                            formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         pkg = Path(tmp) / "cfddem"
         shutil.copytree(ROOT / "cfddem", pkg, ignore=shutil.ignore_patterns("__pycache__"))

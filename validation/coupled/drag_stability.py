@@ -19,6 +19,7 @@ interphase drag pulls it towards ``v_p``:  eps rho du/dt = beta (v_p - u), time 
 
 from __future__ import annotations
 
+import argparse
 import math
 
 import numpy as np
@@ -74,6 +75,8 @@ def relaxation_run(dt: float, implicit: bool, steps: int, d: float = 50e-6,
 
 
 def main() -> int:
+    argparse.ArgumentParser(description=__doc__,
+                            formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     import json
     from pathlib import Path
 

@@ -10,6 +10,7 @@ here only choose parameters and plot. Exit code 1 if a stated number fails.
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 import sys
@@ -185,6 +186,8 @@ def update_readme(table: str) -> None:
 
 
 def main() -> int:
+    argparse.ArgumentParser(description=__doc__,
+                            formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     t0 = time.perf_counter()
     r = {}
     steps = [("fig03", lubrication_figs.fig03), ("fig05", lubrication_figs.fig05),
