@@ -1,8 +1,10 @@
 """Failure flags set by kernels (which raise nothing) and turned into errors in Python.
 
 ``flags`` is an int64 array ``[code, particle, partner, step]`` and ``fvals`` a float64 array
-``[value]``; the first failure seen wins (parallel iterations may race to write a *valid*
-failing particle; which of several simultaneous failures is reported is unspecified).
+``[value]`` (the overlap, the force sum, or the position sum of a particle out of the box: not
+finite when the particle blew up rather than left). The first failure seen wins (parallel
+iterations may race to write a *valid* failing particle; which of several simultaneous failures
+is reported is unspecified).
 """
 
 from __future__ import annotations
@@ -58,6 +60,10 @@ def check_flags(flags, fvals, pid, step: int, dt: float, max_overlap: float) -> 
         msg = (f"overlap {fvals[0]:.3g} x radius exceeds contact.max_overlap = {max_overlap:g} "
                f"on {where}; reduce contact.dt_dem (now {dt:.3g} s), raise the stiffness "
                "(particles.young) or the allowed contact.max_overlap")
+    elif code == FLAG_LEFT_DOMAIN and not np.isfinite(fvals[0]):
+        msg = (f"position of {where} is not finite (its velocity blew up: the run is "
+               f"unstable); reduce the time step contact.dt_dem (now {dt:.3g} s) or check the "
+               "material constants")
     elif code == FLAG_LEFT_DOMAIN:
         msg = (f"{where} left the domain (through a wall or the box); reduce contact.dt_dem "
                f"(now {dt:.3g} s) or enlarge the domain box")

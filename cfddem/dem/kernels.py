@@ -283,7 +283,7 @@ def walls_kick_drift(particles, walls, contact, body, box, dt, closing, kick, dr
             x[i, 1] = py
             x[i, 2] = pz
             if not (lo[0] <= px <= hi[0] and lo[1] <= py <= hi[1] and lo[2] <= pz <= hi[2]):
-                raise_flag(flags, fvals, FLAG_LEFT_DOMAIN, i, -1, 0.0)
+                raise_flag(flags, fvals, FLAG_LEFT_DOMAIN, i, -1, px + py + pz)
             ex = px - x_ref[i, 0]
             ey = py - x_ref[i, 1]
             ez = pz - x_ref[i, 2]

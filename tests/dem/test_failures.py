@@ -36,10 +36,12 @@ def test_leaving_the_domain_is_reported():
 
 def test_nan_velocity_stops_at_the_first_drift_naming_the_particle():
     """A NaN velocity makes the centre NaN in the first drift: NaN is not inside the box, so
-    the domain check stops the run at step 1 on that particle (id 3, row 1)."""
+    the domain check stops the run at step 1 on that particle (id 3, row 1), and says that the
+    position blew up rather than that the particle left."""
     dem = falling(dt=1e-6)
     dem.state.v[1, 0] = np.nan
-    with pytest.raises(DEMFailure, match=r"^particle 3 at step 1 left the domain"):
+    with pytest.raises(DEMFailure, match=r"^position of particle 3 at step 1 is not finite .*"
+                                         r"unstable.*contact\.dt_dem"):
         dem.advance(10)
 
 
