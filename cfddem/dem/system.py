@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from types import SimpleNamespace
 
 import numba
@@ -169,6 +170,7 @@ class DEMSystem:
         self.ecount = np.zeros(self.ebuf.shape[0], dtype=np.int64)
         self._x_ref = state.x.copy()
         self._kb = None  # the kernels' parameter blocks (_blocks)
+        self.timers = {"rebuild_s": 0.0}  # wall time [s] of the rebuilds in advance (not state)
         self._rebuild(sort=self.sort_every > 0)
         self._forces(self.dt, with_kick=False)
 
@@ -282,8 +284,10 @@ class DEMSystem:
             first = [True]
 
             def steps(k):  # f_ext once: later chunks keep self.f_ext (re-sorted with rows)
+                before = self.timers["rebuild_s"]
                 self._advance(k, f_ext if first[0] else self.f_ext if self._has_ext else None)
                 first[0] = False
+                return self.timers["rebuild_s"] - before  # left out of the thread choice
 
             self.chooser.run(n_steps, steps, self.CHUNK_STEPS)  # chunks on the chosen count
         finally:
@@ -314,9 +318,11 @@ class DEMSystem:
                 if record:
                     self._collect_events()
                 sort = self.sort_every > 0 and self.nlist.builds % self.sort_every == 0
+                t_rebuild = time.perf_counter()
                 self._rebuild(sort)
                 st = self.state
                 self._forces(dt)
+                self.timers["rebuild_s"] += time.perf_counter() - t_rebuild
                 check_flags(self.flags, self.fvals, st.pid, self.step, dt, self.max_overlap)
         if record:
             self._collect_events()

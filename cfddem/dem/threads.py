@@ -16,12 +16,17 @@ keep that from costing more than a few per cent:
   process may use, minus this process's own CPU time, over windows of ``LoadMeter.WINDOW_S``).
   More threads are tried only when there is room for them: a short probe of ``PROBE_STEPS``
   steps in growing pieces, abandoned as soon as it runs ``BACKOFF_RATIO`` times slower than
-  the best count (so a probe that meets a stalled thread costs a couple of steps, not
-  twenty). It keeps an exponential moving average of the wall time per step for each count,
-  runs the faster, re-measures the other every ``every`` chunks (doubled after each lost
-  probe, up to ``PROBE_EVERY_MAX``), and goes back to one thread as soon as the meter sees
-  another process take a core. Without ``/proc/stat`` (not Linux) it decides from the timings
-  alone.
+  the best count (so a probe that meets a stalled thread costs a couple of steps, not twenty).
+  It keeps an exponential moving average of the wall time per step for the count it runs, runs
+  the faster, re-measures the other every ``every`` chunks (the probe's figure replaces that
+  count's stale one), and goes back to one thread as soon as the meter sees another process
+  take a core. A lost probe doubles ``every`` (up to ``PROBE_EVERY_MAX``) only when the
+  chooser decides from timings alone (without ``/proc/stat``, not Linux). With the meter, a
+  core being taken shows there and stops the probes, so a probe that loses while the machine
+  has room is retried after ``PROBE_EVERY`` chunks. The DEM leaves its neighbour rebuilds out of
+  the timings (:meth:`ThreadChooser.run`). Measured (settle 8,000 x 5,000 steps, quiet): before
+  both, the first probe lost in one run of three (0.70 against 0.34 ms per step: a rebuild
+  inside its 20 steps) and the doubled interval kept the whole run on one thread.
 
 Results do not depend on the thread count (the kernels sum in a fixed order:
 tests/dem/test_threads.py), so switching never changes a result.
@@ -148,41 +153,48 @@ class ThreadChooser:
         return best, steps, False
 
     def record(self, threads: int, seconds_per_step: float, probe: bool = False) -> None:
-        """Wall time per step measured for a chunk run on ``threads`` threads."""
+        """Wall time per step measured for a chunk run on ``threads`` threads. A probe
+        replaces the count's cost (the old one is at least ``every`` chunks stale); the
+        running count's chunks update a moving average."""
         old = self.cost[threads]
-        self.cost[threads] = seconds_per_step if old is None else \
+        self.cost[threads] = seconds_per_step if old is None or probe else \
             (1.0 - EMA_WEIGHT) * old + EMA_WEIGHT * seconds_per_step
         if not probe:
             return
         others = [self.cost[c] for c in self.candidates if c != threads and self.cost[c]]
-        if others and seconds_per_step > min(others):  # lost: probe less often
-            self.every = min(2 * self.every, PROBE_EVERY_MAX)
+        lost = bool(others) and seconds_per_step > min(others)
+        if lost and (self.meter is None or not self.meter.available):
+            self.every = min(2 * self.every, PROBE_EVERY_MAX)  # timings alone: probe less
         else:
             self.every = PROBE_EVERY
 
     def run(self, n_steps: int, advance, chunk_steps: int) -> None:
         """Advance ``n_steps`` steps by calls ``advance(k)``, in chunks of at most
         ``chunk_steps`` steps, each on the thread count :meth:`pick` chooses (set with
-        ``numba.set_num_threads``; the caller restores its own count)."""
+        ``numba.set_num_threads``; the caller restores its own count). ``advance`` may return
+        the seconds of its steps to leave out of the comparison (the DEM's neighbour rebuilds:
+        the particles' motion sets when they come, not the thread count, and one of them
+        costs about 16 steps of the settle bed, so a 20-step probe that held one would lose
+        whatever the thread count)."""
         done = 0
         while done < n_steps:
             threads, k, probe = self.pick(min(n_steps - done, chunk_steps))
             numba.set_num_threads(threads)
             t0 = time.perf_counter()
             if not probe:
-                advance(k)
-                per_step = (time.perf_counter() - t0) / k
+                left_out = advance(k) or 0.0
+                per_step = (time.perf_counter() - t0 - left_out) / k
             else:
                 others = [self.cost[c] for c in self.candidates if c != threads and self.cost[c]]
                 limit = BACKOFF_RATIO * min(others) if others else float("inf")
-                probed = 0
+                probed, left_out = 0, 0.0
                 for piece in PROBE_PIECES:
                     piece = min(piece, k - probed)
                     if piece <= 0:
                         break
-                    advance(piece)
+                    left_out += advance(piece) or 0.0
                     probed += piece
-                    per_step = (time.perf_counter() - t0) / probed
+                    per_step = (time.perf_counter() - t0 - left_out) / probed
                     if per_step > limit:
                         break  # a stalled thread: this count loses, stop paying for it
                 k = probed

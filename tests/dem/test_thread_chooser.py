@@ -57,6 +57,48 @@ def test_quiet_machine_runs_two_threads_after_the_first_chunk(machine):
     assert ch.steps[2] > 0.9 * 40 * CHUNK
 
 
+def test_a_probe_lost_with_room_on_the_machine_is_retried_soon(machine):
+    """The first probe of two threads meets a slow moment (3x: a neighbour rebuild in its few
+    steps) while the meter shows a free core: it is retried after PROBE_EVERY chunks, not
+    after a doubled interval (measured: a doubled interval kept a 25-chunk run on one
+    thread), so two threads run all but the first PROBE_EVERY + 2 chunks."""
+    quiet, slow = {1: 1.0, 2: 0.55}, {1: 1.0, 2: 3.0}
+    ch = ThreadChooser(2, Meter(lambda i: 2.0))
+    machine.run(ch, 40 * CHUNK, lambda done: slow if CHUNK <= done < CHUNK + 20 else quiet)
+    assert machine.used[1] == (2, PROBE_PIECES[0])  # the slow probe, abandoned
+    assert ch.every == PROBE_EVERY
+    assert ch.steps[2] >= (40 - PROBE_EVERY - 2) * CHUNK
+
+
+def test_time_the_caller_leaves_out_does_not_count(machine, monkeypatch):
+    """A rebuild of 16 steps' cost lands in the first probe of two threads. The DEM returns
+    its time from ``advance``; the chooser leaves it out, so the probe wins at once. Without
+    leaving it out the same probe loses (20 x 0.55 + 16 > 20 x 1.0)."""
+    cost = {1: 1.0, 2: 0.55}
+    rebuild = 16.0
+
+    def run(leave_out):
+        machine.now, machine.done, machine.used = 0.0, 0, []
+        ch = ThreadChooser(2, Meter(lambda i: 2.0))
+
+        def advance(k):
+            extra = rebuild if machine.done < CHUNK + 10 <= machine.done + k else 0.0
+            machine.now += k * cost[machine.threads] + extra
+            machine.used.append((machine.threads, k))
+            machine.done += k
+            return extra if leave_out else None
+
+        ch.run(10 * CHUNK, advance, CHUNK)
+        return ch
+
+    probe = [(2, k) for k in PROBE_PIECES]
+    won = run(leave_out=True)
+    assert won.cost[2] == pytest.approx(cost[2])
+    assert machine.used[1:6] == probe + [(2, CHUNK)]  # the probe won: two threads next
+    run(leave_out=False)
+    assert machine.used[1:6] == probe + [(1, CHUNK)]  # the probe lost: one thread next
+
+
 def test_no_free_core_never_runs_two_threads(machine):
     cost = {1: 1.0, 2: 3.0}  # one busy loop on two cores: the meter sees one core free
     ch = ThreadChooser(2, Meter(lambda i: 1.0))
