@@ -2,8 +2,8 @@
 
 One :class:`Coupler` per run. Per CFD step ``dt`` (see ``cfddem.simulation``):
 
-1. :meth:`Coupler.locate` places every particle's kernel sub-points on the three staggered grids
-   and returns the void fraction of the cells (solid volume spread with the kernel, divided by the
+1. :meth:`Coupler.locate` places every particle's kernel sub-points in the cells (their faces
+   follow: ``kernel``) and returns the void fraction of the cells (solid volume spread with the kernel, divided by the
    cell volume ``dx dy depth``, clipped at ``eps_min`` with a warning).
 2. :meth:`Coupler.exchange` evaluates beta_p of every particle from the current gas velocity and
    returns the per-face fields the gas solver takes: ``beta_u`` [kg m^-3 s^-1], the implicit drag
@@ -39,7 +39,8 @@ from ..errors import NumericalFailure
 from ..physics.submodels import DRAG_LAWS
 from ..statedict import generic_state, load_generic_state
 from .forces import drag_coefficients, fluid_forces
-from .kernel import CELL, XFACE, YFACE, gather, locate, sphere_subpoints, spread, spread2
+from .kernel import (CELL, XFACE, YFACE, cells_to_faces, faces_to_cells, gather, locate,
+                     sphere_subpoints, spread)
 
 VOID_FRACTION_METHODS = ("centroid", "divided")
 
@@ -93,8 +94,7 @@ class Coupler:
         self.ax, self.ay, self.az = (int(a) for a in axes)
         self.periodic_x = bool(periodic_x)
         self.n_clipped = 0
-        self._idx = {}
-        self._buf = None
+        self._cells = {}  # locate's per-particle cell lists (rebuilt every step, not state)
 
     @property
     def m(self) -> int:
@@ -107,15 +107,14 @@ class Coupler:
         n = pos.shape[0]
         self.radius = radius
         r_k = np.maximum(radius, 0.5 * self.kernel_width)
-        if self._buf is None or self._buf[0].shape[0] != n:
-            self._buf = ([np.empty((n, self.m), dtype=np.int32) for _ in range(2)]
-                         + [np.empty((n, 2 * self.m), dtype=np.int32) for _ in range(4)])
-        ic, jc, iu, ju, iv, jv = self._buf
+        if self._cells.get("cell", np.empty((0, 0))).shape != (n, self.m):
+            self._cells = {"cell": np.empty((n, self.m), dtype=np.int32),
+                           "hits": np.empty((n, self.m), dtype=np.int32),
+                           "count": np.empty(n, dtype=np.int32)}
+        cl = self._cells
         locate(pos, self.ax, self.ay, r_k, self.offsets, g.dx, g.dy, g.nx, g.ny,
-               self.periodic_x, ic, jc, iu, ju, iv, jv)
-        self._idx = {CELL: (ic, jc), XFACE: (iu, ju), YFACE: (iv, jv)}
-        solid = np.zeros((g.nx, g.ny))
-        spread(*self._idx[CELL], 4.0 / 3.0 * math.pi * radius ** 3, solid)
+               self.periodic_x, cl["cell"], cl["hits"], cl["count"])
+        solid = self._spread_cells(4.0 / 3.0 * math.pi * radius ** 3)[0]
         eps = 1.0 - solid / g.cell_volume
         low = eps < self.eps_min
         self.n_clipped = int(np.count_nonzero(low))
@@ -128,12 +127,29 @@ class Coupler:
         self.eps = eps
         return eps
 
+    def _spread_cells(self, *amounts: np.ndarray) -> np.ndarray:
+        """Per-particle amounts spread onto the cells: (len(amounts), nx, ny)."""
+        g, cl = self.grid, self._cells
+        out = np.zeros((len(amounts), g.nx * g.ny))
+        spread(cl["cell"], cl["hits"], cl["count"], self.m,
+               np.ascontiguousarray(np.column_stack(amounts), dtype=np.float64), out)
+        return out.reshape(len(amounts), g.nx, g.ny)
+
+    def gather_many(self, *located: tuple[int, np.ndarray]) -> np.ndarray:
+        """Grid fields, each given as ``(location, field)``, averaged over each particle's
+        kernel in one pass: (len(located), N)."""
+        g, cl = self.grid, self._cells
+        fields = np.empty((len(located), g.nx * g.ny))
+        for q, (loc, field) in enumerate(located):
+            fields[q] = faces_to_cells(loc, np.asarray(field, dtype=np.float64),
+                                       self.periodic_x).ravel()
+        out = np.empty((len(located), cl["count"].shape[0]))
+        gather(cl["cell"], cl["hits"], cl["count"], self.m, fields, out)
+        return out
+
     def gather(self, loc: int, field: np.ndarray) -> np.ndarray:
         """A grid field (at location CELL, XFACE or YFACE) averaged over each particle's kernel."""
-        ii, jj = self._idx[loc]
-        out = np.empty(ii.shape[0])
-        gather(ii, jj, np.ascontiguousarray(field, dtype=np.float64), out)
-        return out
+        return self.gather_many((loc, field))[0]
 
     def face_volume(self, loc: int) -> np.ndarray:
         """Control volume [m3] of every node of location CELL, XFACE or YFACE (broadcastable to
@@ -151,30 +167,20 @@ class Coupler:
         out[:, [0, -1]] = 0.5 * v
         return out
 
-    def _shape(self, loc: int) -> tuple[int, int]:
-        g = self.grid
-        return {CELL: (g.nx, g.ny), XFACE: (g.nx + 1, g.ny), YFACE: (g.nx, g.ny + 1)}[loc]
-
-    def spread_per_volume(self, loc: int, amount: np.ndarray) -> np.ndarray:
-        """A per-particle quantity spread with the kernel, divided by the control volume."""
-        out = np.zeros(self._shape(loc))
-        spread(*self._idx[loc], np.ascontiguousarray(amount, dtype=np.float64), out)
-        return out / self.face_volume(loc)
-
-    def spread2_per_volume(self, loc: int, a: np.ndarray, b: np.ndarray):
-        """Two per-particle quantities spread in one pass, each divided by the control volume."""
-        out_a, out_b = np.zeros(self._shape(loc)), np.zeros(self._shape(loc))
-        spread2(*self._idx[loc], np.ascontiguousarray(a), np.ascontiguousarray(b), out_a, out_b)
+    def spread_per_volume(self, loc: int, *amounts: np.ndarray) -> np.ndarray | tuple:
+        """Per-particle quantities spread with the kernel onto location ``loc``, each divided
+        by the control volume (one array for one quantity, else a tuple), in one pass."""
+        cells = self._spread_cells(*amounts)
         vol = self.face_volume(loc)
-        return out_a / vol, out_b / vol
+        out = tuple(cells_to_faces(loc, a, self.periodic_x) / vol for a in cells)
+        return out[0] if len(out) == 1 else out
 
     def exchange(self, u: np.ndarray, v: np.ndarray, vel: np.ndarray):
         """Per-face drag fields ``(beta_u, src_u, beta_v, src_v)`` for the gas step, from the gas
         velocity ``u`` (nx+1, ny), ``v`` (nx, ny+1) [m/s] and the particle velocities (N, 3)."""
         self.vel = vel
-        self.eps_p = self.gather(CELL, self.eps)
-        self.ug_old = self.gather(XFACE, u)
-        self.vg_old = self.gather(YFACE, v)
+        at_p = self.gather_many((CELL, self.eps), (XFACE, u), (YFACE, v))
+        self.eps_p, self.ug_old, self.vg_old = at_p
         beta_p = np.empty(vel.shape[0])
         drag_coefficients(self.law, self.eps_p, self.ug_old, self.vg_old, vel, self.ax,
                           self.ay, self.az, self.radius, self.rho_f, self.mu, beta_p)
@@ -187,14 +193,17 @@ class Coupler:
         self.beta_p = beta_p
         vx, vy = vel[:, self.ax], vel[:, self.ay]
         if self.implicit:
-            beta_u, src_u = self.spread2_per_volume(XFACE, beta_p, beta_p * vx)
-            beta_v, src_v = self.spread2_per_volume(YFACE, beta_p, beta_p * vy)
+            beta_c, src_x, src_y = self._spread_cells(beta_p, beta_p * vx, beta_p * vy)
+            beta_u, beta_v = cells_to_faces(XFACE, beta_c, self.periodic_x), \
+                cells_to_faces(YFACE, beta_c, False)
         else:
+            src_x, src_y = self._spread_cells(beta_p * (vx - self.ug_old),
+                                              beta_p * (vy - self.vg_old))
             beta_u = np.zeros((self.grid.nx + 1, self.grid.ny))
             beta_v = np.zeros((self.grid.nx, self.grid.ny + 1))
-            src_u = self.spread_per_volume(XFACE, beta_p * (vx - self.ug_old))
-            src_v = self.spread_per_volume(YFACE, beta_p * (vy - self.vg_old))
-        return beta_u, src_u, beta_v, src_v
+        vol_u, vol_v = self.face_volume(XFACE), self.face_volume(YFACE)
+        return (beta_u / vol_u, cells_to_faces(XFACE, src_x, self.periodic_x) / vol_u,
+                beta_v / vol_v, cells_to_faces(YFACE, src_y, False) / vol_v)
 
     def particle_forces(self, u: np.ndarray, v: np.ndarray, dpdx: np.ndarray, dpdy: np.ndarray):
         """Fluid force on every particle after the gas step: ``(total, drag)``, each (N, 3) [N].
@@ -204,14 +213,16 @@ class Coupler:
         velocities of :meth:`exchange`, with the new gas velocity (semi-implicit) or the one
         :meth:`exchange` saw (explicit)."""
         if self.implicit:
-            ug, vg = self.gather(XFACE, u), self.gather(YFACE, v)
+            ug, vg, dpdx_p, dpdy_p = self.gather_many((XFACE, u), (YFACE, v), (XFACE, dpdx),
+                                                      (YFACE, dpdy))
         else:
+            dpdx_p, dpdy_p = self.gather_many((XFACE, dpdx), (YFACE, dpdy))
             ug, vg = self.ug_old, self.vg_old
         self.ug_p, self.vg_p = ug, vg  # the gas velocity the particles felt
         n = self.vel.shape[0]
         drag = np.zeros((n, 3))
         total = np.zeros((n, 3))
-        fluid_forces(self.beta_p, ug, vg, self.gather(XFACE, dpdx), self.gather(YFACE, dpdy),
+        fluid_forces(self.beta_p, ug, vg, dpdx_p, dpdy_p,
                      self.vel, self.ax, self.ay, self.az, self.radius, drag, total)
         return total, drag
 

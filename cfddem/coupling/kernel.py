@@ -20,6 +20,13 @@ solver (``cfddem.cfd.pressure.face_eps``): the gas term ``-eps_f grad p`` and th
 is conserved by the discretisation). A boundary face (non-periodic) holds half a cell's share in
 its half control volume (see ``Coupler.face_volume``). With periodic x, x-face ``nx`` is face 0
 and is never used.
+
+Work per particle: :func:`locate` lists each particle's distinct cells once, with the number of
+its sub-points in each, and every spread or gather runs over those (1-4 cells for a particle
+smaller than a cell, whatever ``M``), several quantities in one pass. A face quantity goes
+through the cells: spreading puts the amounts into the cells and :func:`cells_to_faces` gives
+each face half of each of its two cells; gathering averages each cell's two faces
+(:func:`faces_to_cells`) and gathers that. Both are the half-sub-point rule above, rearranged.
 """
 
 from __future__ import annotations
@@ -79,65 +86,91 @@ def _cell(s, h, n):
 
 
 @njit(cache=True)
-def locate(pos, ax, ay, r_k, offsets, dx, dy, nx, ny, periodic_x, ic, jc, iu, ju, iv, jv):
-    """Fill the control-volume indices of every sub-point: ``ic, jc`` (N, M) of its cell,
-    ``iu, ju`` (N, 2M) of its two x faces and ``iv, jv`` (N, 2M) of its two y faces (entries
-    2k and 2k + 1 of sub-point k). ``pos`` is (N, 3); ``ax, ay`` are the DEM axes that map onto
-    the grid's x and y."""
+def locate(pos, ax, ay, r_k, offsets, dx, dy, nx, ny, periodic_x, cell, hits, count):
+    """The cells of every particle's sub-points, each listed once: particle p's first
+    ``count[p]`` entries of ``cell`` (N, M) are flat cell indices ``i * ny + j`` and ``hits``
+    (N, M) how many of its M sub-points fall in each. ``pos`` is (N, 3); ``ax, ay`` are the DEM
+    axes that map onto the grid's x and y."""
     lx = nx * dx
     ly = ny * dy
     n = pos.shape[0]
     m = offsets.shape[0]
     for p in range(n):
+        cnt = 0
         for k in range(m):
             x = _fold(pos[p, ax] + r_k[p] * offsets[k, 0], lx, periodic_x)
             y = _fold(pos[p, ay] + r_k[p] * offsets[k, 1], ly, False)
-            i = _cell(x, dx, nx)
-            j = _cell(y, dy, ny)
-            ic[p, k] = i
-            jc[p, k] = j
-            iu[p, 2 * k] = i
-            iu[p, 2 * k + 1] = 0 if (periodic_x and i + 1 == nx) else i + 1
-            ju[p, 2 * k] = j
-            ju[p, 2 * k + 1] = j
-            iv[p, 2 * k] = i
-            iv[p, 2 * k + 1] = i
-            jv[p, 2 * k] = j
-            jv[p, 2 * k + 1] = j + 1
+            c = _cell(x, dx, nx) * ny + _cell(y, dy, ny)
+            s = 0
+            while s < cnt and cell[p, s] != c:
+                s += 1
+            if s == cnt:
+                cell[p, cnt] = c
+                hits[p, cnt] = 0
+                cnt += 1
+            hits[p, s] += 1
+        count[p] = cnt
 
 
 @njit(cache=True)
-def spread(idx_i, idx_j, amount, out):
-    """out[i, j] += amount[p] / m over the m index entries (i, j) of every particle p (its
-    sub-points, or on faces its sub-points' halves)."""
-    n, m = idx_i.shape
+def spread(cell, hits, count, m, amounts, out):
+    """``out[q, c] += amounts[p, q] * hits / m`` over the listed cells c of every particle p:
+    each sub-point carries ``1/m`` of the particle's amounts (``out`` is (Q, cells))."""
+    n, nq = amounts.shape
     w = 1.0 / m
     for p in range(n):
-        a = amount[p] * w
-        for k in range(m):
-            out[idx_i[p, k], idx_j[p, k]] += a
+        for s in range(count[p]):
+            c = cell[p, s]
+            a = hits[p, s] * w
+            for q in range(nq):
+                out[q, c] += amounts[p, q] * a
 
 
 @njit(cache=True)
-def spread2(idx_i, idx_j, a, b, out_a, out_b):
-    """``spread`` of two per-particle quantities onto the same locations in one pass."""
-    n, m = idx_i.shape
+def gather(cell, hits, count, m, fields, out):
+    """``out[q, p]`` = mean of ``fields[q]`` (Q, cells) over particle p's sub-points (the
+    transpose of ``spread``)."""
+    nq, n = out.shape
     w = 1.0 / m
     for p in range(n):
-        wa = a[p] * w
-        wb = b[p] * w
-        for k in range(m):
-            out_a[idx_i[p, k], idx_j[p, k]] += wa
-            out_b[idx_i[p, k], idx_j[p, k]] += wb
+        for q in range(nq):
+            out[q, p] = 0.0
+        for s in range(count[p]):
+            c = cell[p, s]
+            a = hits[p, s] * w
+            for q in range(nq):
+                out[q, p] += fields[q, c] * a
+
+def faces_to_cells(loc: int, field: np.ndarray, periodic_x: bool) -> np.ndarray:
+    """The mean of each cell's two faces of a face field (XFACE (nx+1, ny) or YFACE
+    (nx, ny+1)); a CELL field is returned as it is."""
+    if loc == CELL:
+        return field
+    if loc == XFACE:
+        east = field[1:].copy()
+        if periodic_x:
+            east[-1] = field[0]
+        return 0.5 * (field[:-1] + east)
+    return 0.5 * (field[:, :-1] + field[:, 1:])
 
 
-@njit(cache=True)
-def gather(idx_i, idx_j, field, out):
-    """out[p] = mean of field over particle p's index entries (the transpose of ``spread``)."""
-    n, m = idx_i.shape
-    w = 1.0 / m
-    for p in range(n):
-        s = 0.0
-        for k in range(m):
-            s += field[idx_i[p, k], idx_j[p, k]]
-        out[p] = s * w
+def cells_to_faces(loc: int, amount: np.ndarray, periodic_x: bool) -> np.ndarray:
+    """A per-cell amount (nx, ny) given half to each of the cell's two faces of location
+    ``loc`` (the transpose of :func:`faces_to_cells`); CELL returns the amount itself."""
+    if loc == CELL:
+        return amount
+    half = 0.5 * amount
+    nx, ny = amount.shape
+    if loc == XFACE:
+        out = np.zeros((nx + 1, ny))
+        out[:-1] += half
+        if periodic_x:
+            out[1:-1] += half[:-1]
+            out[0] += half[-1]
+        else:
+            out[1:] += half
+        return out
+    out = np.zeros((nx, ny + 1))
+    out[:, :-1] += half
+    out[:, 1:] += half
+    return out

@@ -91,43 +91,51 @@ def _cells_numpy(s, length, h, n, periodic):
 
 @pytest.mark.parametrize("periodic", [False, True])
 def test_kernels_against_numpy(periodic):
-    """locate, spread, spread2 and gather against numpy versions (np.add.at, fancy indexing),
-    with kernel radii large enough to put sub-points beyond the walls."""
+    """The cell lists of ``locate`` and the coupler's spreads and gathers at the three staggered
+    locations against the sub-point rule written here with numpy (every sub-point into its
+    cell, half of it onto each of the cell's two faces; np.add.at, fancy indexing), with kernel
+    radii large enough to put sub-points beyond the walls."""
     grid = Grid(5, 7, 0.01, 0.014, depth=2e-3)
     pos, rad = random_bed(30, grid, 4e-4, seed=3)
     pos[0, :2], pos[1, :2] = (2e-4, 2e-4), (grid.lx - 2e-4, grid.ly - 2e-4)  # in the corners
+    c = Coupler(grid, 1.2, 1.8e-5, method="divided", kernel_width=2e-3, n_shells=2,
+                n_directions=5, eps_min=0.0, periodic_x=periodic)
+    c.locate(pos, rad)
     offs = kernel.sphere_subpoints(2, 5)
     r_k = np.maximum(rad, 1e-3)
-    a = [np.empty((30, m), dtype=np.int32) for m in (10, 10, 20, 20, 20, 20)]
-    kernel.locate(pos, 0, 1, r_k, offs, grid.dx, grid.dy, grid.nx, grid.ny, periodic, *a)
-    ic, jc, iu, ju, iv, jv = a
     sx = pos[:, 0, None] + r_k[:, None] * offs[None, :, 0]
     sy = pos[:, 1, None] + r_k[:, None] * offs[None, :, 1]
     for sv, length in ((sx, grid.lx), (sy, grid.ly)):  # the mirror / wrap is exercised
         assert (sv < 0).any() and (sv > length).any()
-    assert np.array_equal(ic, _cells_numpy(sx, grid.lx, grid.dx, grid.nx, periodic))
-    assert np.array_equal(jc, _cells_numpy(sy, grid.ly, grid.dy, grid.ny, False))
-    # each sub-point's halves sit on the two faces of its cell (x faces wrap if periodic)
+    ic = _cells_numpy(sx, grid.lx, grid.dx, grid.nx, periodic)
+    jc = _cells_numpy(sy, grid.ly, grid.dy, grid.ny, False)
+    # each particle's cells listed once, with the number of its sub-points in each
+    cl = c._cells
+    for q in range(30):
+        want = dict(zip(*np.unique(ic[q] * grid.ny + jc[q], return_counts=True)))
+        k = cl["count"][q]
+        assert dict(zip(cl["cell"][q, :k], cl["hits"][q, :k])) == want
     east = (ic + 1) % grid.nx if periodic else ic + 1
-    assert np.array_equal(iu[:, ::2], ic) and np.array_equal(iu[:, 1::2], east)
-    assert np.array_equal(jv[:, ::2], jc) and np.array_equal(jv[:, 1::2], jc + 1)
-    assert np.array_equal(ju[:, ::2], jc) and np.array_equal(ju[:, 1::2], jc)
-    assert np.array_equal(iv[:, ::2], ic) and np.array_equal(iv[:, 1::2], ic)
+    nodes = {kernel.CELL: ((ic, jc),), kernel.XFACE: ((ic, jc), (east, jc)),
+             kernel.YFACE: ((ic, jc), (ic, jc + 1))}  # a sub-point's node(s) at each location
     amount = np.linspace(1, 2, 30)
-    field = np.random.default_rng(0).normal(size=(6, 8))
-    for ii, jj in ((ic, jc), (iu, ju), (iv, jv)):
-        m = ii.shape[1]
-        ref = np.zeros((6, 8))
-        np.add.at(ref, (ii, jj), np.repeat(amount[:, None] / m, m, axis=1))
-        f1, f2, f3 = np.zeros((6, 8)), np.zeros((6, 8)), np.zeros((6, 8))
-        kernel.spread(ii, jj, amount, f1)
-        kernel.spread2(ii, jj, amount, 2 * amount, f2, f3)
-        # summation order differs from np.add.at: a few ulp (measured <= 2.2e-16 relative)
-        for got, k in ((f1, 1), (f2, 1), (f3, 2)):
+    rng = np.random.default_rng(0)
+    for loc, parts in nodes.items():
+        shape = {kernel.CELL: (5, 7), kernel.XFACE: (6, 7), kernel.YFACE: (5, 8)}[loc]
+        ref = np.zeros(shape)
+        for ii, jj in parts:
+            np.add.at(ref, (ii, jj), np.repeat(amount[:, None] / (10 * len(parts)), 10, axis=1))
+        vol = c.face_volume(loc)
+        one = c.spread_per_volume(loc, amount) * vol
+        two = [a * vol for a in c.spread_per_volume(loc, amount, 2 * amount)]
+        # summation order differs from np.add.at: a few ulp (measured <= 4.4e-16 relative)
+        for got, k in ((one, 1), (two[0], 1), (two[1], 2)):
             assert np.allclose(got, k * ref, rtol=1e-14, atol=0)
-        g = np.empty(30)
-        kernel.gather(ii, jj, field, g)
-        assert np.allclose(g, field[ii, jj].mean(axis=1), rtol=1e-14, atol=1e-15)
+        field = rng.normal(size=shape)
+        if loc == kernel.XFACE and periodic:
+            field[-1] = field[0]  # x face nx is face 0
+        want = np.mean([field[ii, jj] for ii, jj in parts], axis=0).mean(axis=1)
+        assert np.allclose(c.gather(loc, field), want, rtol=1e-14, atol=1e-15)
 
 
 def test_subpoints_equal_volume_shells():
