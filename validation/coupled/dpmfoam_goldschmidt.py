@@ -51,6 +51,13 @@ t_fall = 0.173 s: the window is 0.173 s to the end. The rule proved too early fo
 (the gas slows the collapse: the lattice lands at 0.21-0.26 s and DPMFoam's packed plug
 lifts after that); it is kept as fixed, and the spread of the signal over it is reported.
 
+Late window, fixed at 16:59 UTC on 2026-12-16 (session 6), before DPMFoam's run had passed
+0.362 s and before the cfddem runs to 0.5 s were started: ``LATE_WINDOW_START`` = 0.4 s to the
+end. By 0.35 s neither code had passed the start-up (DPMFoam's packed plug was still being
+lifted at 0.30-0.35 s, mean drop 1.22 of the weight); 0.4 s is the end of that span plus the
+0.05 s the lift had lasted. It is a judgement from the earlier data, not a rule from the
+inputs, and is reported as such (``late_window``).
+
 Targets (reported, not tuned): cfddem >= 30x DPMFoam's simulated seconds per CPU hour at its
 default DEM step, and the ratio at DPMFoam's DEM step; mean pressure drop within 5 % of the
 bed weight per area (2,230 Pa for the tutorial's 24,750 spheres).
@@ -85,6 +92,7 @@ DATA = HERE / "dpmfoam_goldschmidt_data"
 TUTORIAL = Path("/usr/share/doc/openfoam-examples/examples/lagrangian/DPMFoam/Goldschmidt")
 G = 9.81
 EPS_PACKED = 0.4  # packed-bed voidage of the window rule (build.EPS_MF_NOMINAL)
+LATE_WINDOW_START = 0.4  # [s], the late window of the module docstring
 SPEED_TARGET = 30.0
 DP_TOLERANCE = 0.05
 STARTUP_WINDOW = 0.035  # s: the first CFD steps, compared with lattice_startup
@@ -198,6 +206,22 @@ def _mean_to(d, t_end) -> float:
     """Mean pressure drop of a series over (0, t_end] s."""
     sel = (d["t"] > 0.0) & (d["t"] <= t_end)
     return float(np.mean(d["dp"][sel]))
+
+
+def late_window(end_time, dpm, runs, extras, weight) -> dict:
+    """Mean pressure drop of every run over the late window (module docstring), each cut at
+    its own end; None for a run that ends before the window starts."""
+    def stats(t, dp):
+        t1 = min(end_time, float(t[-1]))
+        if t1 <= LATE_WINDOW_START:
+            return None
+        return {"t1": t1, **window_stats(t, dp, {"t0": LATE_WINDOW_START, "t1": t1}, weight)}
+
+    return {"t0": LATE_WINDOW_START,
+            "rule": "fixed at 16:59 UTC 2026-12-16 before the data past 0.362 s (docstring)",
+            "dpmfoam": stats(dpm["t"], dpm["dp"]),
+            **{f"cfddem_{name}": stats(d["t"], d["dp"]) for name, _, d in runs},
+            **{label: stats(d["t"], d["dp"]) for label, d in extras}}
 
 
 def window_stats(t, dp, win, weight) -> dict:
@@ -595,6 +619,7 @@ def main(argv=None) -> int:
                                       "over_dpmfoam_span": window_stats(d["t"], d["dp"], span,
                                                                         weight)}
                               for label, d in extras},
+        "late_window": late_window(a.end_time, dpm, runs, extras, weight),
         "startup": {**startup, "dpmfoam_dp_mean_Pa": _mean_to(dpm, STARTUP_WINDOW),
                     **{f"cfddem_{name}_dp_mean_Pa": _mean_to(d, STARTUP_WINDOW)
                        for name, _, d in runs}},
