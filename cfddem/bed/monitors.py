@@ -1,4 +1,5 @@
-"""Bed monitors: pressure drop across the bed, bed height, largest overlap over radius."""
+"""Bed monitors: pressure drop across the bed, bed height, largest overlap over radius, the
+vertical load the walls carry."""
 
 from __future__ import annotations
 
@@ -41,3 +42,17 @@ def overlap_max_over_r(dem) -> float:
         ov = (r[:, None] - dem.walls.signed_distance(x)) / r[:, None]
         worst = max(worst, float(ov.max()))
     return max(worst, 0.0)
+
+
+def wall_support(dem, area: float) -> tuple[float, float]:
+    """Upward force the walls exert on the particles, per bed area ``area`` [Pa]:
+    ``(side, floor)``, the side walls' (friction; normals across z) and the floor's and lid's
+    (contact; normals along z). The time-averaged vertical momentum balance of the particles
+    is then ``dp_bed + side + floor = buoyant weight per area`` (``bed_weight_per_area`` of
+    summary.json), up to the particles' net acceleration, which averages out: the part of the
+    weight the gas does not carry. Solid contact only (``DEMSystem.wall_forces``)."""
+    if dem.walls.count == 0:
+        return 0.0, 0.0
+    fz = dem.wall_forces()[:, 2] / area
+    along_z = np.abs(dem.walls.normal[:, 2]) > 0.5
+    return float(np.sum(fz[~along_z])), float(np.sum(fz[along_z]))

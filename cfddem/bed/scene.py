@@ -35,19 +35,22 @@ from ..simulation import Simulation, SimulationStopped
 from . import build
 from .initial import initial_bed
 from .preflight import preflight
-from .monitors import bed_height, overlap_max_over_r, pressure_drop
+from .monitors import bed_height, overlap_max_over_r, pressure_drop, wall_support
 from .schema import SCHEMA
 
 __all__ = ["SCHEMA", "describe", "run"]
 
 MONITOR_COLUMNS = ["time", "inlet_velocity", "dp_bed", "bed_height", "kinetic_energy",
                    "overlap_max_over_r", "gas_iterations", "residual_u", "residual_v",
-                   "continuity", "eps_g_min", "clipped_cells"]
+                   "continuity", "eps_g_min", "clipped_cells", "wall_side_support",
+                   "wall_floor_support"]
 """monitors.csv columns: time [s], superficial inlet velocity [m/s], bed pressure drop [Pa],
 bed height [m], particle kinetic energy [J], largest overlap / smaller radius [-] (measured;
 ``contact.max_overlap`` is the limit), SIMPLE iterations, residuals and continuity of the last
 gas step, smallest cell void fraction eps_g [-] (after the floor ``coupling.eps_min``), cells
-held at that floor."""
+held at that floor, and the upward force of the side walls and of the floor (and lid) on the
+particles per bed area [Pa] (``monitors.wall_support``: with dp_bed, they close the bed's
+weight)."""
 
 
 def describe(config: dict, case_dir=None) -> list[str]:
@@ -241,7 +244,9 @@ def _add_writers(sim: Simulation, cfg: build.CaseConfig, config: dict, ph: build
             "residual_u": info.residual_u if info else 0.0,
             "residual_v": info.residual_v if info else 0.0,
             "continuity": info.continuity if info else 0.0,
-            "eps_g_min": float(np.min(s.gas.eps)), "clipped_cells": s.coupler.n_clipped})
+            "eps_g_min": float(np.min(s.gas.eps)), "clipped_cells": s.coupler.n_clipped,
+            **dict(zip(("wall_side_support", "wall_floor_support"),
+                       wall_support(s.dem, grid.lx * grid.depth)))})
 
     sim.add(Writer("monitors", scheds["monitors"], write_monitors,
                    state=lambda: {"rows": monitors.rows}))

@@ -31,6 +31,7 @@ from __future__ import annotations
 import math
 import types
 
+import numpy as np
 from numba import njit, prange
 
 from .flags import FLAG_LEFT_DOMAIN, FLAG_NAN, FLAG_OVERLAP, raise_flag
@@ -144,6 +145,20 @@ def pair_forces(particles, nbrs, contact, dt, time, fail, passages):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def wall_interaction(i, k, row, dist, x, v, w, radius, mass, mat, wall_n, wall_mat, whist, pp,
+                     n_mat, model_ids, ncp, h_min, hamaker, dt):
+    """``contact_interaction`` of particle i with wall k at signed distance ``dist`` (history
+    row ``row``): the wall as the mirror image of i. Reads only."""
+    ri = radius[i]
+    return contact_interaction(
+        2.0 * dist * wall_n[k, 0], 2.0 * dist * wall_n[k, 1], 2.0 * dist * wall_n[k, 2],
+        4.0 * dist * dist, ri + dist, ri, mass[i], v[i, 0], v[i, 1], v[i, 2], ri * w[i, 0],
+        ri * w[i, 1], ri * w[i, 2], w[i, 0], w[i, 1], w[i, 2], model_ids[M_NORMAL],
+        model_ids[M_TANGENTIAL], model_ids[M_ROLLING], pp, mat[i] * n_mat + wall_mat, h_min,
+        hamaker, ncp[NC_Z0], whist[row, H_SX], whist[row, H_SY], whist[row, H_SZ], dt)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def wall_contacts(i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist, pp, n_mat,
                   model_ids, ncp, table, dt, max_overlap, flags, fvals, time, rec_p, ebuf,
                   ecount):
@@ -151,8 +166,6 @@ def wall_contacts(i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist
     ``whist`` has one row per (particle i, wall k): i * n_walls + k. A wall acts as partner
     j at twice the signed distance (mirror image): r_eff = r_cut = R_i, m_eff = m_i. The
     near-contact sub-model acts on walls unless ``model_ids[M_NEAR_WALLS]`` is 0."""
-    normal, tangential, rolling = model_ids[M_NORMAL], model_ids[M_TANGENTIAL], \
-        model_ids[M_ROLLING]
     near = model_ids[M_NEAR] * model_ids[M_NEAR_WALLS]
     record = model_ids[M_RECORD] * near
     h_min = ncp[NC_HMIN] if near != 0 else 0.0
@@ -175,13 +188,8 @@ def wall_contacts(i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist
                 close_contact(whist, row)
             continue
         enx, eny, enz, h, vn, delta, fn, ftx, fty, ftz, sx, sy, sz, mrx, mry, mrz = \
-            contact_interaction(
-                2.0 * dist * wall_n[k, 0], 2.0 * dist * wall_n[k, 1],
-                2.0 * dist * wall_n[k, 2], 4.0 * dist * dist, ri + dist, ri, mi,
-                v[i, 0], v[i, 1], v[i, 2], ri * w[i, 0], ri * w[i, 1], ri * w[i, 2],
-                w[i, 0], w[i, 1], w[i, 2], normal, tangential, rolling, pp,
-                mat[i] * n_mat + wall_mat, h_min, hamaker, ncp[NC_Z0], whist[row, H_SX],
-                whist[row, H_SY], whist[row, H_SZ], dt)
+            wall_interaction(i, k, row, dist, x, v, w, radius, mass, mat, wall_n, wall_mat,
+                             whist, pp, n_mat, model_ids, ncp, h_min, hamaker, dt)
         if delta > max_overlap * ri:
             raise_flag(flags, fvals, FLAG_OVERLAP, i, -2 - k, delta / ri)
         if near != 0:
@@ -331,6 +339,38 @@ def run_steps(n_steps, particles, nbrs, walls, contact, body, box, dt, x_ref, ha
         d2 = walls_kick_drift(particles, walls, contact, body, box, dt, True, 1.0,
                               k < n_steps - 1, x_ref, t_k, fail, passages)
     return n_steps, False
+
+
+@njit(cache=True, error_model="numpy")
+def wall_force_totals(particles, walls, contact, dt):
+    """(W, 3) [N]: the solid-contact force of each wall on the particles, summed over them, at
+    the current positions and velocities with the stored tangential history: the wall forces
+    the next step applies (:func:`wall_contacts`, the same interaction). The near-contact
+    forces on walls are left out. Reads only."""
+    x, v, w, radius, mass, mat = particles.x, particles.v, particles.w, particles.radius, \
+        particles.mass, particles.mat
+    wall_n, wall_d, wall_mat, whist = walls.normal, walls.offset, walls.mat, walls.hist
+    pp, n_mat, model_ids, ncp = contact.pp, contact.n_mat, contact.ids, contact.ncp
+    near = model_ids[M_NEAR] * model_ids[M_NEAR_WALLS]
+    h_min = ncp[NC_HMIN] if near != 0 else 0.0
+    hamaker = ncp[NC_HAMAKER] if near != 0 else 0.0
+    n_walls = wall_d.shape[0]
+    out = np.zeros((n_walls, 3))
+    for i in range(x.shape[0]):
+        ri = radius[i]
+        for k in range(n_walls):
+            dist = x[i, 0] * wall_n[k, 0] + x[i, 1] * wall_n[k, 1] + x[i, 2] * wall_n[k, 2] \
+                - wall_d[k]
+            if dist - ri >= h_min:
+                continue  # no solid contact
+            enx, eny, enz, _, _, _, fn, ftx, fty, ftz, _, _, _, _, _, _ = \
+                wall_interaction(i, k, i * n_walls + k, dist, x, v, w, radius, mass, mat,
+                                 wall_n, wall_mat, whist, pp, n_mat, model_ids, ncp, h_min,
+                                 hamaker, dt)
+            out[k, 0] += fn * enx + ftx
+            out[k, 1] += fn * eny + fty
+            out[k, 2] += fn * enz + ftz
+    return out
 
 
 def _serial(kernel, **replace):

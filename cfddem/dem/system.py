@@ -25,6 +25,7 @@ from .kernels import (
     pair_forces_serial,
     run_steps,
     run_steps_serial,
+    wall_force_totals,
     walls_kick_drift,
     walls_kick_drift_serial,
 )
@@ -229,6 +230,12 @@ class DEMSystem:
         elif kb.body.has_ext != self._has_ext:
             kb.body = kb.body._replace(has_ext=self._has_ext)
         return kb
+
+    def wall_forces(self) -> np.ndarray:
+        """(W, 3) [N]: each wall's solid-contact force on the particles, summed over them,
+        as the next step applies it (:func:`cfddem.dem.kernels.wall_force_totals`)."""
+        b = self._blocks()
+        return wall_force_totals(b.particles, b.walls, b.contact, self.dt)
 
     def _serial(self) -> bool:
         """Run the serial twins of the kernels (cfddem.dem.kernels) rather than the parallel
