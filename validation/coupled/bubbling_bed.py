@@ -32,7 +32,10 @@ frames; frequency = tracks crossing half the settled bed height per second.
 
 Pass: the coupling (void fraction, interpolation, exchange) costs < 20 % of the DEM, and the mean
 pressure drop over the window is within 10 % of the bed weight per area. The bubble figures
-are reported, not judged.
+are reported, not judged. Runs with the wall-support monitors also report the window means of
+the side walls' and the floor's upward force per bed area and the closure
+``(dp + side + floor) / weight - 1`` (zero up to the particles' mean acceleration): the share
+of the weight the walls carry is the part of the pressure-drop deficit they explain.
 
 Ensemble (``--ensemble N``, issue 13): the bed is chaotic, so one run is one draw.
 ``--ensemble N`` runs the case for ``particles.seed`` = 1..N as one cfddem.sweep
@@ -75,6 +78,8 @@ EPS_BUBBLE = 0.8
 MIN_CELLS = 2
 EXPANSION_TIMES = 5
 TOL_DP = 0.1
+WALL_KEYS = ("wall_side_support_mean", "wall_floor_support_mean", "rel_walls_over_weight",
+             "rel_dp_plus_walls_minus_weight")  # from the wall-support monitors, when written
 G = 9.81
 
 
@@ -274,6 +279,13 @@ def analyse(out: Path, cfg: dict, summary: dict, t_start_override: float | None 
     bubbles = bubble_statistics(out, cfg, mon, t_start, h0)
     tracks = bubbles.pop("_tracks")
     timed = summary["dem_s"] + summary["cfd_s"] + summary["coupling_s"]
+    walls = {}
+    if "wall_side_support" in mon:  # runs since the wall-support monitors (session 6)
+        side = float(np.mean(mon["wall_side_support"][late]))
+        floor = float(np.mean(mon["wall_floor_support"][late]))
+        walls = {"wall_side_support_mean": side, "wall_floor_support_mean": floor,
+                 "rel_walls_over_weight": (side + floor) / w,
+                 "rel_dp_plus_walls_minus_weight": (dp_mean + side + floor) / w - 1}
     return {"n_particles": summary["n_particles"], "simulated_s": summary["time"],
             "wall_s": summary["wall_s"], "warmup_s": summary["warmup_s"],
             "sim_seconds_per_wall_hour": summary["sim_seconds_per_wall_hour"],
@@ -294,7 +306,7 @@ def analyse(out: Path, cfg: dict, summary: dict, t_start_override: float | None 
             "bubbles": bubbles,
             "bed_weight_per_area": w, "rel_dp_mean_minus_weight": dp_mean / w - 1,
             "pass_coupling_overhead": bool(summary["coupling_over_dem"] < 0.2),
-            "pass_dp_mean": bool(abs(dp_mean / w - 1) < TOL_DP),
+            "pass_dp_mean": bool(abs(dp_mean / w - 1) < TOL_DP), **walls,
             "_t": t, "_dp": dp, "_hb": hb, "_freqs": freqs, "_psd": psd, "_tracks": tracks}
 
 
@@ -419,6 +431,8 @@ def main_ensemble(args, overrides: list[str]) -> int:
            "dp_mean_after_t_start": ensemble.stats([x["dp_mean_after_t_start"] for x in ok]),
            "dp_std_after_t_start": ensemble.stats([x["dp_std_after_t_start"] for x in ok]),
            "rel_dp_mean_minus_weight": judge,
+           **{k: ensemble.stats([x[k] for x in ok]) for k in WALL_KEYS
+              if all(k in x for x in ok)},
            "dp_dominant_frequency_hz": ensemble.stats(
                [x["dp_dominant_frequency_hz"] for x in ok]),
            "dp_peak_of_mean_spectrum_hz": f_peak,
