@@ -211,17 +211,18 @@ def _mean_to(d, t_end) -> float:
 def late_window(end_time, dpm, runs, extras, weight) -> dict:
     """Mean pressure drop of every run over the late window (module docstring), each cut at
     its own end; None for a run that ends before the window starts."""
-    def stats(t, dp):
-        t1 = min(end_time, float(t[-1]))
+    def stats(d):
+        t1 = min(end_time, float(d["t"][-1]))
         if t1 <= LATE_WINDOW_START:
             return None
-        return {"t1": t1, **window_stats(t, dp, {"t0": LATE_WINDOW_START, "t1": t1}, weight)}
+        win = {"t0": LATE_WINDOW_START, "t1": t1}
+        return {"t1": t1, **window_stats(d["t"], d["dp"], win, weight),
+                **wall_stats(d, win, weight)}
 
     return {"t0": LATE_WINDOW_START,
             "rule": "fixed at 16:59 UTC 2026-12-16 before the data past 0.362 s (docstring)",
-            "dpmfoam": stats(dpm["t"], dpm["dp"]),
-            **{f"cfddem_{name}": stats(d["t"], d["dp"]) for name, _, d in runs},
-            **{label: stats(d["t"], d["dp"]) for label, d in extras}}
+            "dpmfoam": stats(dpm), **{f"cfddem_{name}": stats(d) for name, _, d in runs},
+            **{label: stats(d) for label, d in extras}}
 
 
 def window_stats(t, dp, win, weight) -> dict:
@@ -271,7 +272,9 @@ def read_cfddem(out: Path) -> dict:
     last = max(out.glob("particles_*.vtu"))
     mesh = meshio.read(last)
     v = mesh.point_data["velocity"]
-    return {"summary": summary, "cpu": cpu, "t": mon["time"], "dp": mon["dp_bed"],
+    walls = ({"side": mon["wall_side_support"], "floor": mon["wall_floor_support"]}
+             if "wall_side_support" in mon else {})
+    return {"summary": summary, "cpu": cpu, "t": mon["time"], "dp": mon["dp_bed"], **walls,
             "h": mon["bed_height"], "pos": mesh.points[:, :2].astype(np.float32),
             "r": float(np.mean(mesh.point_data["radius"])),
             "speed": np.linalg.norm(v, axis=1).astype(np.float32), "snapshot_file": last.name}
@@ -298,8 +301,22 @@ def cfddem_figures(d: dict, win: dict, weight: float, span: dict) -> dict:
            "bed_height_window_mean_m": float(np.mean(d["h"][d["t"] >= win["t0"]])),
            "dp_final_Pa": float(d["dp"][-1])}
     out.update(window_stats(d["t"], d["dp"], win, weight))
-    out["over_dpmfoam_span"] = {"t1": span["t1"], **window_stats(d["t"], d["dp"], span, weight)}
+    out.update(wall_stats(d, win, weight))
+    out["over_dpmfoam_span"] = {"t1": span["t1"], **window_stats(d["t"], d["dp"], span, weight),
+                                **wall_stats(d, span, weight)}
     return out
+
+
+def wall_stats(d: dict, win: dict, weight: float) -> dict:
+    """Window means of cfddem's wall-support monitors over the bed weight, and the closure
+    (dp + side walls + floor) / weight (1 up to the particles' mean acceleration); empty for a
+    run without those monitors."""
+    if "side" not in d:
+        return {}
+    sel = (d["t"] >= win["t0"]) & (d["t"] <= win["t1"] + 1e-12)
+    side, floor = float(np.mean(d["side"][sel])), float(np.mean(d["floor"][sel]))
+    return {"wall_side_over_weight": side / weight, "wall_floor_over_weight": floor / weight,
+            "dp_plus_walls_over_weight": (float(np.mean(d["dp"][sel])) + side + floor) / weight}
 
 
 # ----------------------------------------------------------------------------- DPMFoam
@@ -453,8 +470,9 @@ def load_dpmfoam_data() -> dict:
 
 def save_cfddem_data(name: str, d: dict) -> None:
     DATA.mkdir(exist_ok=True)
+    walls = {k: d[k] for k in ("side", "floor") if k in d}
     np.savez_compressed(DATA / f"cfddem_{name}.npz", t=d["t"], dp=d["dp"], h=d["h"],
-                        pos=d["pos"], speed=d["speed"])
+                        pos=d["pos"], speed=d["speed"], **walls)
 
 
 def dpmfoam_figures(d: dict, win: dict, weight: float, r: float) -> dict:
@@ -576,6 +594,8 @@ def main(argv=None) -> int:
         label, _, folder = item.partition("=")
         mon = read_monitors(Path(folder) / "monitors.csv")
         extra = {"t": mon["time"], "dp": mon["dp_bed"], "h": mon["bed_height"], "folder": folder}
+        if "wall_side_support" in mon:
+            extra.update(side=mon["wall_side_support"], floor=mon["wall_floor_support"])
         vtus = list(Path(folder).glob("particles_*.vtu"))
         if vtus:
             import meshio
@@ -614,11 +634,13 @@ def main(argv=None) -> int:
         "cfddem_at_dpmfoam_mean_dem_step": interp,
         "cfddem_extra_runs": {label: {"folder": d["folder"], "end_time_s": float(d["t"][-1]),
                                       "bed_height_final_m": float(d["h"][-1]),
-                                      "over_window": window_stats(d["t"], d["dp"], dict(
-                                          win, t1=min(win["t1"], float(d["t"][-1]))), weight),
-                                      "over_dpmfoam_span": window_stats(d["t"], d["dp"], span,
-                                                                        weight)}
-                              for label, d in extras},
+                                      "over_window": {**window_stats(d["t"], d["dp"], w_e, weight),
+                                                      **wall_stats(d, w_e, weight)},
+                                      "over_dpmfoam_span": {
+                                          **window_stats(d["t"], d["dp"], span, weight),
+                                          **wall_stats(d, span, weight)}}
+                              for label, d in extras
+                              for w_e in [dict(win, t1=min(win["t1"], float(d["t"][-1])))]},
         "late_window": late_window(a.end_time, dpm, runs, extras, weight),
         "startup": {**startup, "dpmfoam_dp_mean_Pa": _mean_to(dpm, STARTUP_WINDOW),
                     **{f"cfddem_{name}_dp_mean_Pa": _mean_to(d, STARTUP_WINDOW)
