@@ -3,8 +3,9 @@
 One :class:`Coupler` per run. Per CFD step ``dt`` (see ``cfddem.simulation``):
 
 1. :meth:`Coupler.locate` places every particle's kernel sub-points in the cells (their faces
-   follow: ``kernel``) and returns the void fraction of the cells (solid volume spread with the kernel, divided by the
-   cell volume ``dx dy depth``, clipped at ``eps_min`` with a warning).
+   follow: ``kernel``) and returns the void fraction of the cells (solid volume spread with
+   the kernel, divided by the cell volume ``dx dy depth``, clipped at ``eps_min`` with a
+   warning).
 2. :meth:`Coupler.exchange` evaluates beta_p of every particle from the current gas velocity and
    returns the per-face fields the gas solver takes: ``beta_u`` [kg m^-3 s^-1], the implicit drag
    coefficient, and ``src_u`` [N m^-3], the explicit source, so that the force on the gas per unit
