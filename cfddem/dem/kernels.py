@@ -344,9 +344,12 @@ def run_steps(n_steps, particles, nbrs, walls, contact, body, box, dt, x_ref, ha
 @njit(cache=True, error_model="numpy")
 def wall_force_totals(particles, walls, contact, dt):
     """(W, 3) [N]: the solid-contact force of each wall on the particles, summed over them, at
-    the current positions and velocities with the stored tangential history: the wall forces
-    the next step applies (:func:`wall_contacts`, the same interaction). The near-contact
-    forces on walls are left out. Reads only."""
+    the current positions and velocities with the stored tangential history, through the
+    interaction :func:`wall_contacts` uses. The step evaluates its damping at the half-step
+    velocity and advances the spring once more, so the two agree where those do not matter
+    (at rest, at the Coulomb limit: tests/dem/test_wall_forces.py) and differ by the damping
+    of the velocity change over half a step elsewhere. The near-contact forces on walls are
+    left out. Reads only."""
     x, v, w, radius, mass, mat = particles.x, particles.v, particles.w, particles.radius, \
         particles.mass, particles.mat
     wall_n, wall_d, wall_mat, whist = walls.normal, walls.offset, walls.mat, walls.hist

@@ -233,7 +233,7 @@ class DEMSystem:
 
     def wall_forces(self) -> np.ndarray:
         """(W, 3) [N]: each wall's solid-contact force on the particles, summed over them,
-        as the next step applies it (:func:`cfddem.dem.kernels.wall_force_totals`)."""
+        at the current state (:func:`cfddem.dem.kernels.wall_force_totals`)."""
         b = self._blocks()
         return wall_force_totals(b.particles, b.walls, b.contact, self.dt)
 
