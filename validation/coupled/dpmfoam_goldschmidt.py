@@ -371,24 +371,31 @@ def _foam_vectors(path: Path) -> np.ndarray:
     return np.array(rows, dtype=np.float64)
 
 
-def _log_segments(work: Path) -> list[str]:
-    """The solver logs of a kept folder in run order: ``log.DPMFoam``, then the logs of runs
-    continued from its latest time (``log.DPMFoam.restart*``, OpenFOAM's ``startFrom
-    latestTime``), ordered by their first time step."""
+def _log_segments(work: Path) -> list[tuple[float, str]]:
+    """``(first time step, text)`` of the solver logs of a kept folder in run order:
+    ``log.DPMFoam``, then the logs of runs continued from a written time
+    (``log.DPMFoam.restart*``, OpenFOAM's ``startFrom latestTime``)."""
     logs = [work / "log.DPMFoam", *work.glob("log.DPMFoam.restart*")]
     texts = [f.read_text() for f in logs if f.is_file()]
     first = [float(re.search(r"^Time = ([0-9.eE+-]+)", t, re.MULTILINE).group(1))
              for t in texts]
-    return [t for _, t in sorted(zip(first, texts))]
+    return sorted(zip(first, texts))
 
 
 def _pressure_rows(work: Path) -> np.ndarray:
     """(time, bottom-patch mean kinematic p) of every step, over all run segments (one
-    ``postProcessing/pBottom/<start time>/`` folder each)."""
+    ``postProcessing/pBottom/<start time>/`` folder each; a segment's steps past the next
+    segment's start are dropped, as are its log's in :func:`extract_dpmfoam`)."""
     files = sorted(work.glob("postProcessing/pBottom/*/surfaceFieldValue.dat"),
                    key=lambda f: float(f.parent.name))
-    rows = [line.split()[:2] for f in files for line in f.read_text().splitlines()
-            if line.strip() and not line.startswith("#")]
+    ends = [float(f.parent.name) for f in files[1:]] + [math.inf]  # the next segment's start
+    rows = []
+    for f, end in zip(files, ends):  # a segment may run on past the write the next one uses
+        for line in f.read_text().splitlines():
+            if line.strip() and not line.startswith("#"):
+                t, p = (float(x) for x in line.split()[:2])
+                if t <= end + 1e-12:
+                    rows.append((t, p))
     return np.array(rows, dtype=np.float64)
 
 
@@ -402,12 +409,14 @@ def extract_dpmfoam(work: Path, rho: float, height: float) -> dict:
     chaotic bed of relative size 1e-6, not a bit-exact continuation."""
     segments = _log_segments(work)
     times, subs, cpu, clock, parcels = [], [], 0.0, 0.0, []
-    for k, log in enumerate(segments):
+    for k, (_, log) in enumerate(segments):
         t_k = [float(t) for t in re.findall(r"^Time = ([0-9.eE+-]+)", log, re.MULTILINE)]
         s_k = [int(s) for s in re.findall(r"(\d+) move-collide subCycles", log)]
         c_k = [float(s) for s in re.findall(r"ExecutionTime = ([0-9.eE+-]+) s", log)]
         w_k = [float(s) for s in re.findall(r"ClockTime = ([0-9.eE+-]+) s", log)]
         n_k = min(len(t_k), len(c_k))  # a running log may end inside a step
+        if k + 1 < len(segments):  # stopped after the write the next segment starts from
+            n_k = sum(1 for t in t_k[:n_k] if t < segments[k + 1][0] - 1e-12)
         times += t_k[:n_k]
         subs += s_k[:n_k]
         cpu += c_k[n_k - 1]
