@@ -201,14 +201,10 @@ def _b_fluxes(w, eps, frame, bc, j, iw, ie, frac, per_b):
     aa = frame.da * frame.depth   # face area normal to b
     fs = 0.0
     fn = 0.0
-    eps_s = 0.0
-    eps_n = 0.0
-    nc = 0
     for ic in (iw, ie):
         if ic >= 0:
             fs += 0.5 * rho * _eps_bface(eps, ic, j, per_b) * w[ic, j] * aa
             fn += 0.5 * rho * _eps_bface(eps, ic, j + 1, per_b) * w[ic, j + 1] * aa
-            nc += 1
     jm = j - 1
     jp = j + 1
     if per_b:
@@ -220,19 +216,7 @@ def _b_fluxes(w, eps, frame, bc, j, iw, ie, frac, per_b):
     a_nb = 0.0
     south_bnd = (not per_b) and j == 0
     north_bnd = (not per_b) and j == nb - 1
-    for ic in (iw, ie):
-        if ic >= 0:
-            if not south_bnd:
-                eps_s += 0.25 * (eps[ic, j] + eps[ic, jm])
-            else:
-                eps_s += 0.5 * eps[ic, j]
-            if not north_bnd:
-                eps_n += 0.25 * (eps[ic, j] + eps[ic, jp])
-            else:
-                eps_n += 0.5 * eps[ic, j]
-    if nc == 1:
-        eps_s *= 2.0
-        eps_n *= 2.0
+    eps_s, eps_n = _eps_corners(eps, iw, ie, j, jm, jp, south_bnd, north_bnd)
     if south_bnd:
         if bc[2] == WALL or bc[2] == INLET:
             a_sb = 2.0 * mu * eps_s * aa * frac / db + max(fs, 0.0)
@@ -327,23 +311,7 @@ def momentum_static(step, frame, bcs, tables):
             jp = (j + 1) % nb if per_b else j + 1
             south_bnd = (not per_b) and j == 0
             north_bnd = (not per_b) and j == nb - 1
-            eps_s = 0.0
-            eps_n = 0.0
-            nc = 0
-            for ic in (iw, ie):
-                if ic >= 0:
-                    nc += 1
-                    if not south_bnd:
-                        eps_s += 0.25 * (eps[ic, j] + eps[ic, jm])
-                    else:
-                        eps_s += 0.5 * eps[ic, j]
-                    if not north_bnd:
-                        eps_n += 0.25 * (eps[ic, j] + eps[ic, jp])
-                    else:
-                        eps_n += 0.5 * eps[ic, j]
-            if nc == 1:
-                eps_s *= 2.0
-                eps_n *= 2.0
+            eps_s, eps_n = _eps_corners(eps, iw, ie, j, jm, jp, south_bnd, north_bnd)
             if south_bnd:
                 fl |= S_BND
                 if bc[2] == WALL or bc[2] == INLET:
@@ -528,6 +496,31 @@ def _eps_aface(eps, i, j, per_a):
     if i == na:
         return eps[na - 1, j]
     return 0.5 * (eps[i - 1, j] + eps[i, j])
+
+
+@njit(cache=True)
+def _eps_corners(eps, iw, ie, j, jm, jp, south_bnd, north_bnd):
+    """Void fraction at the south and north corners of the a-face control volume between cells
+    ``iw`` and ``ie`` (-1: absent) of row ``j``: the mean over its cells and their neighbours
+    in rows ``jm`` / ``jp`` (the row itself on a b-boundary), for the b-side conductances."""
+    eps_s = 0.0
+    eps_n = 0.0
+    nc = 0
+    for ic in (iw, ie):
+        if ic >= 0:
+            nc += 1
+            if not south_bnd:
+                eps_s += 0.25 * (eps[ic, j] + eps[ic, jm])
+            else:
+                eps_s += 0.5 * eps[ic, j]
+            if not north_bnd:
+                eps_n += 0.25 * (eps[ic, j] + eps[ic, jp])
+            else:
+                eps_n += 0.5 * eps[ic, j]
+    if nc == 1:
+        eps_s *= 2.0
+        eps_n *= 2.0
+    return eps_s, eps_n
 
 
 @njit(cache=True)
