@@ -51,12 +51,18 @@ t_fall = 0.173 s: the window is 0.173 s to the end. The rule proved too early fo
 (the gas slows the collapse: the lattice lands at 0.21-0.26 s and DPMFoam's packed plug
 lifts after that); it is kept as fixed, and the spread of the signal over it is reported.
 
-Late window, fixed at 16:59 UTC on 2026-12-16 (session 6), before DPMFoam's run had passed
-0.362 s and before the cfddem runs to 0.5 s were started: ``LATE_WINDOW_START`` = 0.4 s to the
-end. By 0.35 s neither code had passed the start-up (DPMFoam's packed plug was still being
-lifted at 0.30-0.35 s, mean drop 1.22 of the weight); 0.4 s is the end of that span plus the
-0.05 s the lift had lasted. It is a judgement from the earlier data, not a rule from the
-inputs, and is reported as such (``late_window``).
+Late windows, each fixed before the data it averages existed and reported as a judgement
+from the earlier data, not a rule from the inputs (``LATE_WINDOWS``, JSON ``late_windows``):
+
+- from 0.4 s to the end, fixed at 16:59 UTC on 2026-12-16 (session 6), before DPMFoam's run
+  had passed 0.362 s and before the cfddem runs to 0.5 s were started. By 0.35 s neither code
+  had passed the start-up (DPMFoam's packed plug was still being lifted at 0.30-0.35 s, mean
+  drop 1.22 of the weight); 0.4 s is the end of that span plus the 0.05 s the lift had lasted.
+- from 0.6 s to the end, fixed at 19:14 UTC on 2026-12-16 (session 7), when DPMFoam's run
+  was at 0.562 s (none of its data past 0.55 s read) and the cfddem runs past 0.5 s had just
+  been started. The 0.4 s window
+  still held DPMFoam's plug lift (bed top 190 -> 275 mm from 0.35 to 0.5 s, rising at
+  0.5 m/s at the end); 0.6 s is 0.1 s past that, twice the grace of the first window.
 
 Targets (reported, not tuned): cfddem >= 30x DPMFoam's simulated seconds per CPU hour at its
 default DEM step, and the ratio at DPMFoam's DEM step; mean pressure drop within 5 % of the
@@ -92,7 +98,11 @@ DATA = HERE / "dpmfoam_goldschmidt_data"
 TUTORIAL = Path("/usr/share/doc/openfoam-examples/examples/lagrangian/DPMFoam/Goldschmidt")
 G = 9.81
 EPS_PACKED = 0.4  # packed-bed voidage of the window rule (build.EPS_MF_NOMINAL)
-LATE_WINDOW_START = 0.4  # [s], the late window of the module docstring
+LATE_WINDOWS = (  # (start [s], when it was fixed): the late windows of the module docstring
+    (0.4, "fixed at 16:59 UTC 2026-12-16 before the data past 0.362 s (docstring)"),
+    (0.6, "fixed at 19:14 UTC 2026-12-16 before DPMFoam's data past 0.55 s and cfddem's "
+     "past 0.5 s were read (docstring)"),
+)
 SPEED_TARGET = 30.0
 DP_TOLERANCE = 0.05
 STARTUP_WINDOW = 0.035  # s: the first CFD steps, compared with lattice_startup
@@ -208,21 +218,21 @@ def _mean_to(d, t_end) -> float:
     return float(np.mean(d["dp"][sel]))
 
 
-def late_window(end_time, dpm, runs, extras, weight) -> dict:
-    """Mean pressure drop of every run over the late window (module docstring), each cut at
-    its own end; None for a run that ends before the window starts."""
-    def stats(d):
+def late_windows(end_time, dpm, runs, extras, weight) -> list[dict]:
+    """Mean pressure drop of every run over each late window (module docstring), each run cut
+    at its own end; None for a run that ends before the window starts."""
+    def stats(d, t0):
         t1 = min(end_time, float(d["t"][-1]))
-        if t1 <= LATE_WINDOW_START:
+        if t1 <= t0:
             return None
-        win = {"t0": LATE_WINDOW_START, "t1": t1}
+        win = {"t0": t0, "t1": t1}
         return {"t1": t1, **window_stats(d["t"], d["dp"], win, weight),
                 **wall_stats(d, win, weight)}
 
-    return {"t0": LATE_WINDOW_START,
-            "rule": "fixed at 16:59 UTC 2026-12-16 before the data past 0.362 s (docstring)",
-            "dpmfoam": stats(dpm), **{f"cfddem_{name}": stats(d) for name, _, d in runs},
-            **{label: stats(d) for label, d in extras}}
+    return [{"t0": t0, "rule": rule, "dpmfoam": stats(dpm, t0),
+             **{f"cfddem_{name}": stats(d, t0) for name, _, d in runs},
+             **{label: stats(d, t0) for label, d in extras}}
+            for t0, rule in LATE_WINDOWS if t0 < end_time]
 
 
 def window_stats(t, dp, win, weight) -> dict:
@@ -650,7 +660,7 @@ def main(argv=None) -> int:
                                           **wall_stats(d, span, weight)}}
                               for label, d in extras
                               for w_e in [dict(win, t1=min(win["t1"], float(d["t"][-1])))]},
-        "late_window": late_window(a.end_time, dpm, runs, extras, weight),
+        "late_windows": late_windows(a.end_time, dpm, runs, extras, weight),
         "startup": {**startup, "dpmfoam_dp_mean_Pa": _mean_to(dpm, STARTUP_WINDOW),
                     **{f"cfddem_{name}_dp_mean_Pa": _mean_to(d, STARTUP_WINDOW)
                        for name, _, d in runs}},
