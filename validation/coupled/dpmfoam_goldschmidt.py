@@ -60,9 +60,9 @@ from the earlier data, not a rule from the inputs (``LATE_WINDOWS``, JSON ``late
   drop 1.22 of the weight); 0.4 s is the end of that span plus the 0.05 s the lift had lasted.
 - from 0.6 s to the end, fixed at 19:14 UTC on 2026-12-16 (session 7), when DPMFoam's run
   was at 0.562 s (none of its data past 0.55 s read) and the cfddem runs past 0.5 s had just
-  been started. The 0.4 s window
-  still held DPMFoam's plug lift (bed top 190 -> 275 mm from 0.35 to 0.5 s, rising at
-  0.5 m/s at the end); 0.6 s is 0.1 s past that, twice the grace of the first window.
+  been started. The 0.4 s window still held DPMFoam's plug lift (bed top 190 -> 275 mm
+  from 0.35 to 0.5 s, rising at 0.5 m/s at the end); 0.6 s is 0.1 s past that, twice the
+  grace of the first window.
 
 Targets (reported, not tuned): cfddem >= 30x DPMFoam's simulated seconds per CPU hour at its
 default DEM step, and the ratio at DPMFoam's DEM step; mean pressure drop within 5 % of the
