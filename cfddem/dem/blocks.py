@@ -60,6 +60,8 @@ class WallArrays(NamedTuple):
     offset: np.ndarray  # (n_walls,) d [m]
     mat: int            # material index of the walls
     hist: np.ndarray    # (N * n_walls, n_hist) history, row i * n_walls + k
+    near: np.ndarray    # (N,) int64 bit mask: bit k set if particle i may touch wall k
+                        # before the next neighbour-list build (kernels.near_walls)
 
 
 class ContactParams(NamedTuple):

@@ -159,13 +159,17 @@ def wall_interaction(i, k, row, dist, x, v, w, radius, mass, mat, wall_n, wall_m
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def wall_contacts(i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist, pp, n_mat,
-                  model_ids, ncp, table, dt, max_overlap, flags, fvals, time, rec_p, ebuf,
-                  ecount):
+def wall_contacts(i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist, mask, pp,
+                  n_mat, model_ids, ncp, table, dt, max_overlap, flags, fvals, time, rec_p,
+                  ebuf, ecount):
     """Sum of the wall forces and torques on particle i: (fx, fy, fz, tx, ty, tz).
     ``whist`` has one row per (particle i, wall k): i * n_walls + k. A wall acts as partner
     j at twice the signed distance (mirror image): r_eff = r_cut = R_i, m_eff = m_i. The
-    near-contact sub-model acts on walls unless ``model_ids[M_NEAR_WALLS]`` is 0."""
+    near-contact sub-model acts on walls unless ``model_ids[M_NEAR_WALLS]`` is 0. Only the
+    walls of the bit mask ``mask`` (:func:`near_walls`) are visited: the others are out of
+    range with their history closed until the next neighbour-list build."""
+    if mask == 0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     near = model_ids[M_NEAR] * model_ids[M_NEAR_WALLS]
     record = model_ids[M_RECORD] * near
     h_min = ncp[NC_HMIN] if near != 0 else 0.0
@@ -176,6 +180,8 @@ def wall_contacts(i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist
     fx = fy = fz = tx = ty = tz = 0.0
     reach = near_reach(near, ncp, ri, ri) if near != 0 else 0.0
     for k in range(n_walls):
+        if (mask >> k) & 1 == 0:
+            continue
         dist = x[i, 0] * wall_n[k, 0] + x[i, 1] * wall_n[k, 1] + x[i, 2] * wall_n[k, 2] \
             - wall_d[k]
         row = i * n_walls + k
@@ -213,6 +219,32 @@ def wall_contacts(i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist
     return fx, fy, fz, tx, ty, tz
 
 
+MAX_WALLS = 63  # walls a near-wall bit mask (int64) can hold
+
+
+@njit(cache=True, error_model="numpy")
+def near_walls(x, radius, walls, model_ids, ncp, margin):
+    """The near-wall bit masks into ``walls.near``, at a neighbour-list build: bit k of
+    particle i is set if its gap to wall k is below the wall reach (0 dry, the near-contact
+    range with the sub-model on walls) plus ``margin`` [m], or its history with wall k is
+    open. Between builds no centre moves more than half the skin (the rebuild test of
+    :func:`run_steps`), so with ``margin`` = the skin a wall whose bit is clear stays out of
+    range until the next build, and the step skips it."""
+    wall_n, wall_d, whist, out = walls.normal, walls.offset, walls.hist, walls.near
+    near = model_ids[M_NEAR] * model_ids[M_NEAR_WALLS]
+    n_walls = wall_d.shape[0]
+    for i in range(x.shape[0]):
+        ri = radius[i]
+        reach = near_reach(near, ncp, ri, ri) if near != 0 else 0.0
+        m = 0
+        for k in range(n_walls):
+            dist = x[i, 0] * wall_n[k, 0] + x[i, 1] * wall_n[k, 1] + x[i, 2] * wall_n[k, 2] \
+                - wall_d[k]
+            if dist - ri < reach + margin or whist[i * n_walls + k, H_STATE] != 0.0:
+                m |= 1 << k
+        out[i] = m
+
+
 @njit(cache=True, parallel=True, error_model="numpy")
 def walls_kick_drift(particles, walls, contact, body, box, dt, closing, kick, drift, x_ref,
                      time, fail, passages):
@@ -232,6 +264,7 @@ def walls_kick_drift(particles, walls, contact, body, box, dt, closing, kick, dr
     radius, mass, inertia, mat = particles.radius, particles.mass, particles.inertia, \
         particles.mat
     wall_n, wall_d, wall_mat, whist = walls.normal, walls.offset, walls.mat, walls.hist
+    wall_near = walls.near
     pp, n_mat, model_ids, ncp = contact.pp, contact.n_mat, contact.ids, contact.ncp
     f_ext, has_ext, tmask, rmask = body.f_ext, body.has_ext, body.tmask, body.rmask
     gx, gy, gz = body.gravity[0], body.gravity[1], body.gravity[2]
@@ -246,9 +279,9 @@ def walls_kick_drift(particles, walls, contact, body, box, dt, closing, kick, dr
         mi = mass[i]
         if closing:
             fx, fy, fz, tx, ty, tz = wall_contacts(
-                i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist, pp, n_mat,
-                model_ids, ncp, table, dt, max_overlap, flags, fvals, time, rec_p, ebuf,
-                ecount)
+                i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist, wall_near[i],
+                pp, n_mat, model_ids, ncp, table, dt, max_overlap, flags, fvals, time, rec_p,
+                ebuf, ecount)
             fx += f[i, 0]
             fy += f[i, 1]
             fz += f[i, 2]

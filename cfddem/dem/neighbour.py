@@ -53,40 +53,37 @@ def cell_sort(x, lo, cell, dims):
 
 
 @njit(cache=True)
-def _cell_range(c, n):
-    return max(c - 1, 0), min(c + 2, n)
-
-
-@njit(cache=True)
 def near_rows(i, x, radius, extra, cid, order, cell_start, dims, nbr, s):
     """Every j > i with |x_i - x_j| < r_i + r_j + extra, from the 27 cells around i's cell:
     written to ``nbr[s], nbr[s + 1], ...`` unless ``nbr`` is empty (then only counted).
-    Returns the slot after the last one found."""
-    nx, ny = dims[0], dims[1]
+    Returns the slot after the last one found.
+
+    The three cells of a stencil row are consecutive in ``order`` (x varies fastest), so each
+    row is one run of candidates; the distance is computed for every candidate and tested
+    together with j > i, one branch that is rarely taken (a separate j > i test is taken half
+    the time at random and cost a third of the search)."""
+    nx, ny, nz = dims[0], dims[1], dims[2]
     write = nbr.shape[0] > 0
     c = cid[i]
     cx = c % nx
     cy = (c // nx) % ny
     cz = c // (nx * ny)
-    x0, x1 = _cell_range(cx, nx)
-    y0, y1 = _cell_range(cy, ny)
-    z0, z1 = _cell_range(cz, dims[2])
-    for zz in range(z0, z1):
-        for yy in range(y0, y1):
-            for xx in range(x0, x1):
-                cc = xx + nx * (yy + ny * zz)
-                for q in range(cell_start[cc], cell_start[cc + 1]):
-                    j = order[q]
-                    if j <= i:
-                        continue
-                    lim = radius[i] + radius[j] + extra
-                    dx = x[i, 0] - x[j, 0]
-                    dy = x[i, 1] - x[j, 1]
-                    dz = x[i, 2] - x[j, 2]
-                    if dx * dx + dy * dy + dz * dz < lim * lim:
-                        if write:
-                            nbr[s] = j
-                        s += 1
+    xi, yi, zi = x[i, 0], x[i, 1], x[i, 2]
+    ri = radius[i]
+    x0, x1 = max(cx - 1, 0), min(cx + 2, nx)
+    for zz in range(max(cz - 1, 0), min(cz + 2, nz)):
+        for yy in range(max(cy - 1, 0), min(cy + 2, ny)):
+            row = nx * (yy + ny * zz)
+            for q in range(cell_start[row + x0], cell_start[row + x1]):
+                j = order[q]
+                lim = ri + radius[j] + extra
+                dx = xi - x[j, 0]
+                dy = yi - x[j, 1]
+                dz = zi - x[j, 2]
+                if (dx * dx + dy * dy + dz * dz < lim * lim) & (j > i):
+                    if write:
+                        nbr[s] = j
+                    s += 1
     return s
 
 

@@ -21,6 +21,8 @@ from .blocks import (
 )
 from .flags import MAX_OVERLAP, DEMFailure, check_flags, new_flags
 from .kernels import (
+    MAX_WALLS,
+    near_walls,
     pair_forces,
     pair_forces_serial,
     run_steps,
@@ -152,7 +154,11 @@ class DEMSystem:
         self.nlist = NeighbourList(self.lo, self.hi, model.reach(r_max), self.skin, r_max,
                                    n_hist)
         n, nw = state.n, walls.count
+        if nw > MAX_WALLS:
+            raise ValueError(f"{nw} walls: at most {MAX_WALLS} (one bit each in the near-wall "
+                             "mask of a particle)")
         self.whist = np.zeros((n * nw, n_hist), order=HIST_ORDER)
+        self.wall_near = np.zeros(n, dtype=np.int64)  # near-wall bit masks (kernels.near_walls)
         self.f_ext = np.zeros((n, 3))
         self.flags, self.fvals = new_flags()
         self.step = 0
@@ -194,6 +200,8 @@ class DEMSystem:
             cap = 2 * (self._event_room() + self.EVENT_BUFFER_MIN)
             self.ebuf = np.zeros((self.ebuf.shape[0], cap, N_EVENT))
         self._kb = None  # arrays reallocated: the blocks are built again
+        b = self._blocks()
+        near_walls(st.x, st.radius, b.walls, b.contact.ids, b.contact.ncp, self.skin)
 
     def _event_room(self) -> int:
         """Most passage events one step can write into one thread's buffer: one per contact
@@ -212,14 +220,15 @@ class DEMSystem:
         st, nl, kb = self.state, self.nlist, self._kb
         if kb is None or kb.particles.x is not st.x or kb.particles.v is not st.v \
                 or kb.nbrs.hist is not nl.hist or kb.walls.hist is not self.whist \
-                or kb.body.f_ext is not self.f_ext or kb.passages.rec_p is not self.rec_p:
+                or kb.walls.near is not self.wall_near or kb.body.f_ext is not self.f_ext \
+                or kb.passages.rec_p is not self.rec_p:
             m = self.model
             kb = self._kb = SimpleNamespace(
                 particles=ParticleArrays(st.x, st.v, st.w, st.f, st.t, st.radius, st.mass,
                                          st.inertia, st.mat),
                 nbrs=NeighbourArrays(nl.start, nl.nbr, nl.stripe_start, nl.hist),
                 walls=WallArrays(self.walls.normal, self.walls.offset, m.wall_material,
-                                 self.whist),
+                                 self.whist, self.wall_near),
                 contact=ContactParams(m.pp, m.n_mat, m.ids, m.ncp, self.nct),
                 body=BodyForces(self.f_ext, self._has_ext, self.gravity, self.tmask,
                                 self.rmask),
