@@ -3,7 +3,10 @@ vertical load the walls carry."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from numba import njit
 
 from ..physics.constants import G
 
@@ -28,20 +31,27 @@ def overlap_max_over_r(dem) -> float:
     particle pairs and walls, divided by the smaller radius [-]: the ``overlap_max_over_r``
     column of monitors.csv. Not the limit ``contact.max_overlap``, which is measured from
     h_min, where the solid contact engages: the two differ by h_min / R when the near-contact
-    sub-model is on."""
-    st, nl = dem.state, dem.nlist
-    x, r = st.x, st.radius
+    sub-model is on. Pairs from the neighbour list, which holds every pair within the skin."""
+    st, nl, w = dem.state, dem.nlist, dem.walls
+    return _largest_overlap(st.x, st.radius, nl.start, nl.nbr, w.normal, w.offset)
+
+
+@njit(cache=True)
+def _largest_overlap(x, r, start, nbr, wall_n, wall_d):
+    """max(0, overlap / smaller radius) over the listed pairs (CSR ``start``, ``nbr``) and
+    the planar walls n . x = d of :func:`overlap_max_over_r`."""
     worst = 0.0
-    if nl.nbr.size:
-        owner = np.repeat(np.arange(st.n), np.diff(nl.start))
-        j = nl.nbr
-        dist = np.linalg.norm(x[owner] - x[j], axis=1)
-        ov = (r[owner] + r[j] - dist) / np.minimum(r[owner], r[j])
-        worst = max(worst, float(ov.max()))
-    if dem.walls.count:
-        ov = (r[:, None] - dem.walls.signed_distance(x)) / r[:, None]
-        worst = max(worst, float(ov.max()))
-    return max(worst, 0.0)
+    for i in range(x.shape[0]):
+        for s in range(start[i], start[i + 1]):
+            j = nbr[s]
+            d = math.sqrt((x[i, 0] - x[j, 0]) ** 2 + (x[i, 1] - x[j, 1]) ** 2
+                          + (x[i, 2] - x[j, 2]) ** 2)
+            worst = max(worst, (r[i] + r[j] - d) / min(r[i], r[j]))
+        for k in range(wall_d.shape[0]):
+            dist = x[i, 0] * wall_n[k, 0] + x[i, 1] * wall_n[k, 1] + x[i, 2] * wall_n[k, 2] \
+                - wall_d[k]
+            worst = max(worst, (r[i] - dist) / r[i])
+    return worst
 
 
 def wall_support(dem, area: float) -> tuple[float, float]:
