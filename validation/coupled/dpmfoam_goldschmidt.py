@@ -100,8 +100,8 @@ G = 9.81
 EPS_PACKED = 0.4  # packed-bed voidage of the window rule (build.EPS_MF_NOMINAL)
 LATE_WINDOWS = (  # (start [s], when it was fixed): the late windows of the module docstring
     (0.4, "fixed at 16:59 UTC 2026-12-16 before the data past 0.362 s (docstring)"),
-    (0.6, "fixed at 19:14 UTC 2026-12-16 before DPMFoam's data past 0.55 s and cfddem's "
-     "past 0.5 s were read (docstring)"),
+    (0.6, ("fixed at 19:14 UTC 2026-12-16 before DPMFoam's data past 0.55 s and cfddem's "
+           "past 0.5 s were read (docstring)")),
 )
 SPEED_TARGET = 30.0
 DP_TOLERANCE = 0.05
