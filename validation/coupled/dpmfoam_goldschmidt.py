@@ -521,14 +521,22 @@ def plot_series(path, runs, dpm, win, weight):
     if len(dpm["h_written"]):
         b.plot(dpm["written_t"], 1e3 * dpm["h_written"], "ko",
                label="DPMFoam (written particles)")
+    if len(dpm["t"]) > 1:  # DPMFoam's every-step signal is noisy: its 0.01 s running mean
+        k = max(1, round(0.01 / float(np.median(np.diff(dpm["t"])))))
+        a.plot(dpm["t"][k - 1:], np.convolve(dpm["dp"], np.ones(k) / k, mode="valid"), lw=1.2,
+               color="0.45", label="DPMFoam, 0.01 s running mean")
+    t_end = max(float(dpm["t"][-1]), *(float(d["t"][-1]) for _, d in runs))
     for ax in (a, b):
         ax.axvspan(win["t0"], win["t1"], color="0.9", zorder=0)
+        for t0, _ in LATE_WINDOWS:
+            if t0 < t_end:
+                ax.axvline(t0, color="0.3", ls=":", lw=0.9)
     a.axhline(weight, color="0.4", ls="--", lw=0.8, label=f"bed weight {weight:.0f} Pa")
     a.set_ylim(0, 2.8 * weight)
     a.set_ylabel("pressure drop [Pa]")
     a.legend(fontsize=7, loc="upper right")
     b.set_ylabel("bed height (99 % of tops) [mm]")
-    b.set_xlabel("time [s] (shaded: averaging window, fixed from the inputs)")
+    b.set_xlabel("time [s] (shaded: averaging window, fixed from the inputs; dotted: late windows' starts)")
     b.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
