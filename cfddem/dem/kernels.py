@@ -144,6 +144,12 @@ def pair_forces(particles, nbrs, contact, dt, time, fail, passages):
                             rec_p, ebuf, ecount)
 
 
+@njit(cache=True, inline="always")
+def wall_distance(x, i, wall_n, wall_d, k):
+    """Signed distance of centre i from wall k, x . n - d [m] (positive inside)."""
+    return x[i, 0] * wall_n[k, 0] + x[i, 1] * wall_n[k, 1] + x[i, 2] * wall_n[k, 2] - wall_d[k]
+
+
 @njit(cache=True, error_model="numpy", inline="always")
 def wall_interaction(i, k, row, dist, x, v, w, radius, mass, mat, wall_n, wall_mat, whist, pp,
                      n_mat, model_ids, ncp, h_min, hamaker, dt):
@@ -182,8 +188,7 @@ def wall_contacts(i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist
     for k in range(n_walls):
         if (mask >> k) & 1 == 0:
             continue
-        dist = x[i, 0] * wall_n[k, 0] + x[i, 1] * wall_n[k, 1] + x[i, 2] * wall_n[k, 2] \
-            - wall_d[k]
+        dist = wall_distance(x, i, wall_n, wall_d, k)
         row = i * n_walls + k
         if dist - ri >= reach:
             if whist[row, H_STATE] != 0.0:
@@ -238,8 +243,7 @@ def near_walls(x, radius, walls, model_ids, ncp, margin):
         reach = near_reach(near, ncp, ri, ri) if near != 0 else 0.0
         m = 0
         for k in range(n_walls):
-            dist = x[i, 0] * wall_n[k, 0] + x[i, 1] * wall_n[k, 1] + x[i, 2] * wall_n[k, 2] \
-                - wall_d[k]
+            dist = wall_distance(x, i, wall_n, wall_d, k)
             if dist - ri < reach + margin or whist[i * n_walls + k, H_STATE] != 0.0:
                 m |= 1 << k
         out[i] = m
@@ -395,8 +399,7 @@ def wall_force_totals(particles, walls, contact, dt):
     for i in range(x.shape[0]):
         ri = radius[i]
         for k in range(n_walls):
-            dist = x[i, 0] * wall_n[k, 0] + x[i, 1] * wall_n[k, 1] + x[i, 2] * wall_n[k, 2] \
-                - wall_d[k]
+            dist = wall_distance(x, i, wall_n, wall_d, k)
             if dist - ri >= h_min:
                 continue  # no solid contact
             enx, eny, enz, _, _, _, fn, ftx, fty, ftz, _, _, _, _, _, _ = \
