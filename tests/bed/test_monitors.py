@@ -33,7 +33,9 @@ def test_largest_overlap_equals_brute_force(seed):
                         max_overlap=10.0, sort_every=0)
     expected = brute_force(dem.state.x, dem.state.radius, dem.walls)
     assert expected > 0.1  # the test sees real overlaps
-    assert overlap_max_over_r(dem) == pytest.approx(expected, rel=1e-14)
+    # (r_i + r_j - d) / r: ~8 roundings, cancellation (r_i + r_j) / overlap <= 50 at the
+    # asserted overlap > 0.1 r: <= 4.4e-14; 10x
+    assert overlap_max_over_r(dem) == pytest.approx(expected, rel=1e-12, abs=0)
 
 
 def test_no_overlap_is_zero():

@@ -89,7 +89,9 @@ def test_gather_is_transpose_of_spread():
 
 def test_uniform_field_gathers_exactly():
     _grid, c, _pos, _vel, u, _v, _p = setup(True, method="divided", kernel_width=8e-3)
-    assert np.allclose(c.gather(XFACE, np.full_like(u, 0.37)), 0.37, rtol=1e-14)
+    # 0.37 x a sum of ~256 weights (16 sub-points x the kernel's cells) that is 1 up to
+    # rounding: sqrt(256) u = 1.8e-15 (measured 1.5e-16); 10x
+    assert np.allclose(c.gather(XFACE, np.full_like(u, 0.37)), 0.37, rtol=1e-13, atol=0)
 
 
 def test_dem_substeps():

@@ -129,14 +129,17 @@ def test_kernels_against_numpy(periodic):
         vol = c.face_volume(loc)
         one = c.spread_per_volume(loc, amount) * vol
         two = [a * vol for a in c.spread_per_volume(loc, amount, 2 * amount)]
-        # summation order differs from np.add.at: a few ulp (measured <= 4.4e-16 relative)
+        # summation order differs from np.add.at: up to 300 positive terms a node, sqrt(300) u
+        # = 1.9e-15 (measured <= 6.6e-16 relative); 10x
         for got, k in ((one, 1), (two[0], 1), (two[1], 2)):
-            assert np.allclose(got, k * ref, rtol=1e-14, atol=0)
+            assert np.allclose(got, k * ref, rtol=1e-13, atol=0)
         field = rng.normal(size=shape)
         if loc == kernel.XFACE and periodic:
             field[-1] = field[0]  # x face nx is face 0
         want = np.mean([field[ii, jj] for ii, jj in parts], axis=0).mean(axis=1)
-        assert np.allclose(c.gather(loc, field), want, rtol=1e-14, atol=1e-15)
+        # a mean of up to 20 unit-scale values in another order (measured 3.8e-15 relative); 10x,
+        # and the same absolute floor where the mean cancels
+        assert np.allclose(c.gather(loc, field), want, rtol=1e-13, atol=1e-13)
 
 
 def test_subpoints_equal_volume_shells():

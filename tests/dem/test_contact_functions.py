@@ -41,9 +41,11 @@ def test_normal_coeffs_match_formulas(normal):
     else:  # linear spring-dashpot: gamma_n = 2 sqrt(m* k_n) (-ln e) / sqrt(pi^2 + ln^2 e)
         assert k_n == 1e3
         ln_e = math.log(0.8)
+        # ~20 roundings and a log (libm: <= 1 ulp) over both forms: <= 2.3e-15; 10x
         assert g_n == pytest.approx(2 * math.sqrt(6.5e-7 * 1e3) * -ln_e
-                                    / math.sqrt(math.pi ** 2 + ln_e ** 2), rel=1e-14)
-        assert k_t == pytest.approx(2 / 7 * 1e3, rel=1e-15) and g_t == 0.0
+                                    / math.sqrt(math.pi ** 2 + ln_e ** 2), rel=1e-13, abs=0)
+        # 2/7 x k_n both ways: 4 roundings <= 4.4e-16; 10x
+        assert k_t == pytest.approx(2 / 7 * 1e3, rel=1e-14, abs=0) and g_t == 0.0
 
 
 def test_coulomb_limit_against_trial_force_and_reset_spring():
@@ -65,7 +67,8 @@ def test_coulomb_limit_against_trial_force_and_reset_spring():
             assert np.allclose(f, trial, rtol=1e-14, atol=0) and np.array_equal(s_new, s)
         else:
             n_capped += 1
-            assert np.linalg.norm(f) == pytest.approx(f_max, rel=1e-14)
+            # two 3-vector norms, a quotient, products: ~16 roundings <= 1.8e-15; 10x
+            assert np.linalg.norm(f) == pytest.approx(f_max, rel=1e-13, abs=0)
             assert np.allclose(f, trial * f_max / np.linalg.norm(trial), rtol=1e-13, atol=0)
             assert np.allclose(-k_t * s_new - g_t * vt, f, rtol=1e-9, atol=1e-12 * f_max)
     assert 20 < n_capped < 180  # both branches exercised

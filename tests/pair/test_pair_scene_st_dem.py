@@ -21,9 +21,10 @@ def _cfg(**collision):
 def test_st_sets_v0_by_eq_20():
     b = scene.build(_cfg(st=30.0))
     m = b.model
+    # eq. 20 evaluated in another order: 11 roundings <= 1.2e-15; and back: 12 more; 10x
     assert b.v0 == pytest.approx(30.0 * 12 * math.pi * m.mu * m.r_eff ** 2 / m.m_eff,
-                                    rel=1e-15)
-    assert m.stokes_number(b.v0) == pytest.approx(30.0, rel=1e-14)
+                                    rel=1e-13, abs=0)
+    assert m.stokes_number(b.v0) == pytest.approx(30.0, rel=1e-13, abs=0)
     with pytest.raises(ConfigError, match="collision.st: not allowed with collision.v0"):
         scene.build(_cfg(st=30.0, v0=0.1))
 

@@ -91,7 +91,7 @@ def test_every_law_against_its_paper_formula(h):
 
 def test_eq6_and_fig3_half_at_h_equal_r():
     assert nc.lub_resistance(nc.LAW_CLASSICAL, 0.1 * R, R_EFF, R_CUT, MU, 0, nc.EMPTY_TABLE) == \
-        pytest.approx(1.5 * math.pi * MU * R ** 2 / (0.1 * R), rel=1e-14)
+        pytest.approx(1.5 * math.pi * MU * R ** 2 / (0.1 * R), rel=1e-13, abs=0)  # 11 roundings
     ratio = nc.lub_resistance(nc.LAW_PARABOLOID_R, R, R_EFF, R_CUT, MU, 0, nc.EMPTY_TABLE) \
         / nc.lub_resistance(nc.LAW_CLASSICAL, R, R_EFF, R_CUT, MU, 0, nc.EMPTY_TABLE)
     assert ratio == pytest.approx(0.5, rel=1e-12)  # Fig. 3: integrating to R halves F at h0 = R
@@ -141,7 +141,7 @@ def test_sphere_wall_limit():
         g_big = nc.lub_resistance(lid, 0.01 * R, r_eff, R, MU, L0,
                                   nc.law_table(name, R, r2, L0))
         assert g_big == pytest.approx(g_wall, rel=1e-5)
-    assert cut_gap(R, R) == pytest.approx(R / 2, rel=1e-15)
+    assert cut_gap(R, R) == pytest.approx(R / 2, rel=1e-14, abs=0)  # 6 roundings <= 6.7e-16
     # sphere-wall classical law is the well-known 6 pi mu R^2 / h
     assert nc.lub_resistance(nc.LAW_CLASSICAL, 1e-7, R, R, MU, 0, nc.EMPTY_TABLE) == \
         pytest.approx(6 * math.pi * MU * R ** 2 / 1e-7)

@@ -28,8 +28,9 @@ def fcc(law="k1"):
 
 def test_stokes_number_is_eq20_with_one_particle_mass():
     m = FCC_PAIR.m1
+    # 12 roundings over both forms: <= 1.3e-15; 10x
     assert fcc().stokes_number(0.01) == pytest.approx(m * 0.01 / (6 * math.pi * AIR.mu * R ** 2),
-                                                      rel=1e-14)
+                                                      rel=1e-13, abs=0)
     assert fcc().stokes_number(1.0) == pytest.approx(400.9, abs=0.1)
 
 
@@ -135,7 +136,7 @@ def test_reduced_mass_reading_is_the_one_matching_the_paper():
 def test_sphere_wall_and_unequal_pairs():
     wall = PairGeometry(R, math.inf, FCC.rho_p, 0.0)
     assert (wall.r_eff, wall.m_eff, wall.r_cut) == (R, wall.m1, R)
-    assert wall.a_cut == pytest.approx(R / 2, rel=1e-15)
+    assert wall.a_cut == pytest.approx(R / 2, rel=1e-14, abs=0)  # 6 roundings <= 6.7e-16
     big = PairGeometry(R, 1e7 * R, FCC.rho_p, FCC.rho_p)
     assert big.r_eff == pytest.approx(R, rel=1e-6) and big.m_eff == pytest.approx(wall.m1,
                                                                                   rel=1e-6)
@@ -183,12 +184,13 @@ def test_geometry_kernels_against_definitions():
     for r1, r2 in ((R, R), (R, 3 * R), (R, math.inf)):
         wall = math.isinf(r2)
         r_eff = r1 if wall else r1 * r2 / (r1 + r2)
-        assert pg.reduced_radius(r1, r2) == pytest.approx(r_eff, rel=1e-15)
+        # each: 3 roundings a side, <= 6.7e-16; 10x
+        assert pg.reduced_radius(r1, r2) == pytest.approx(r_eff, rel=1e-14, abs=0)
         m1, m2 = 2e-9, (math.inf if wall else 5e-9)
         assert pg.reduced_mass(m1, m2) == pytest.approx(m1 if wall else m1 * m2 / (m1 + m2),
-                                                        rel=1e-15)
+                                                        rel=1e-14, abs=0)
         assert pg.cut_radius(r1, r2) == min(r1, r2)
-        assert pg.cut_gap(r_eff, R) == pytest.approx(R * R / (2 * r_eff), rel=1e-15)
+        assert pg.cut_gap(r_eff, R) == pytest.approx(R * R / (2 * r_eff), rel=1e-14, abs=0)
         r = 0.3 * R
         gap = 1e-7 + r1 - math.sqrt(r1 ** 2 - r ** 2)
         if not wall:

@@ -26,7 +26,7 @@ def test_stats_against_hand_values():
     assert s["n"] == 5
     assert s["mean"] == 3.0
     assert s["sd"] == pytest.approx(math.sqrt(2.5), rel=1e-15)
-    assert s["se"] == pytest.approx(math.sqrt(2.5 / 5), rel=1e-15)
+    assert s["se"] == pytest.approx(math.sqrt(2.5 / 5), rel=1e-14, abs=0)  # 3 roundings
     # t_{0.975, 4} = 2.776 (printed tables, e.g. NIST/SEMATECH e-Handbook 1.3.6.7.2)
     assert s["ci95"] == pytest.approx(2.776 * math.sqrt(0.5), rel=2e-4)
     assert (s["min"], s["max"]) == (1.0, 5.0)
