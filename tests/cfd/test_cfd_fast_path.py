@@ -97,7 +97,7 @@ def test_pressure_kernels_equal_the_numpy_forms(periodic, pin):
     total = imbalance_kernel(u, v, eu, ev, deps, ax, ay, grid.cell_volume, div)
     ref = imbalance(grid, u, v, eu, ev, deps)
     assert np.allclose(div, ref, rtol=1e-13, atol=1e-18)
-    assert total == pytest.approx(np.abs(ref).sum(), rel=1e-13)
+    assert total == pytest.approx(np.abs(ref).sum(), rel=1e-13, abs=0)
     cx, cy = np.empty_like(du), np.empty_like(dv)
     face_coefficients_kernel(du, dv, eu, ev, ax, ay, cx, cy)
     mat = StencilMatrix(nx, ny, wrap1=nx if periodic else 0)

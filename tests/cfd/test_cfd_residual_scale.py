@@ -40,4 +40,4 @@ def test_dilation_alone_drives_a_converged_step(deps):
     # residuals are measured against the displacement speed |d(eps)/dt| / eps max(dx, dy),
     # not against the 1e-30 floor
     speed = abs(deps / dt) / eps_new[0, 0] * max(grid.dx, grid.dy)
-    assert info.ref_flux == pytest.approx(speed * grid.ly * grid.depth, rel=1e-12)
+    assert info.ref_flux == pytest.approx(speed * grid.ly * grid.depth, rel=1e-12, abs=0)

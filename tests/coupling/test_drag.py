@@ -57,17 +57,17 @@ def beta_beetstra_reference(eps, slip, d):
 def test_laws_match_published_formulas(eps, slip, d):
     to_p = v_p(d) / (1 - eps)  # beta -> beta_p
     assert drag.wen_yu_beta_p(eps, slip, d, RHO_F, MU) == pytest.approx(
-        beta_wen_yu_reference(eps, slip, d) * to_p, rel=1e-12)
+        beta_wen_yu_reference(eps, slip, d) * to_p, rel=1e-12, abs=0)
     ref_gid = (beta_ergun_reference if eps < 0.8 else beta_wen_yu_reference)(eps, slip, d)
     assert drag.gidaspow_beta_p(eps, slip, d, RHO_F, MU) == pytest.approx(ref_gid * to_p,
-                                                                          rel=1e-12)
+                                                                          rel=1e-12, abs=0)
     assert drag.di_felice_beta_p(eps, slip, d, RHO_F, MU) * slip == pytest.approx(
-        force_di_felice_reference(eps, slip, d), rel=1e-12)
+        force_di_felice_reference(eps, slip, d), rel=1e-12, abs=0)
     assert drag.beetstra_beta_p(eps, slip, d, RHO_F, MU) == pytest.approx(
-        beta_beetstra_reference(eps, slip, d) * to_p, rel=1e-12)
+        beta_beetstra_reference(eps, slip, d) * to_p, rel=1e-12, abs=0)
     beta_p = drag.beetstra_beta_p(eps, slip, d, RHO_F, MU)
     assert drag.volumetric_beta(beta_p, eps, d) == pytest.approx(
-        beta_beetstra_reference(eps, slip, d), rel=1e-12)
+        beta_beetstra_reference(eps, slip, d), rel=1e-12, abs=0)
 
 
 def beta_p_reference(name, eps, slip, d):
@@ -97,7 +97,7 @@ def test_dispatch_by_id_gives_the_named_law(name):
     law = drag.DRAG_LAWS[name]
     for eps, slip, d in CASES:
         got = drag.drag_beta_p(law, eps, slip, d, RHO_F, MU)
-        assert got == pytest.approx(beta_p_reference(name, eps, slip, d), rel=1e-12), \
+        assert got == pytest.approx(beta_p_reference(name, eps, slip, d), rel=1e-12, abs=0), \
             (eps, slip, d)
 
 
@@ -114,10 +114,10 @@ def test_single_sphere_limit(slip, d):
     dv = (0.63 + 4.8 / math.sqrt(re)) ** 2 * re / 24
     for eps in (1.0, 1 - 1e-9):
         ref_sn = stokes_single_sphere(slip, d, sn)
-        assert drag.wen_yu_beta_p(eps, slip, d, RHO_F, MU) == pytest.approx(ref_sn, rel=1e-7)
-        assert drag.gidaspow_beta_p(eps, slip, d, RHO_F, MU) == pytest.approx(ref_sn, rel=1e-7)
+        assert drag.wen_yu_beta_p(eps, slip, d, RHO_F, MU) == pytest.approx(ref_sn, rel=1e-7, abs=0)
+        assert drag.gidaspow_beta_p(eps, slip, d, RHO_F, MU) == pytest.approx(ref_sn, rel=1e-7, abs=0)
         assert drag.di_felice_beta_p(eps, slip, d, RHO_F, MU) == pytest.approx(
-            stokes_single_sphere(slip, d, dv), rel=1e-7)
+            stokes_single_sphere(slip, d, dv), rel=1e-7, abs=0)
 
 
 def test_beetstra_single_sphere_limit():
@@ -127,7 +127,7 @@ def test_beetstra_single_sphere_limit():
     (the correlation over-predicts dilute drag at high Re; documented, not corrected)."""
     d = 1e-3
     assert drag.beetstra_beta_p(1.0, 0.0, d, RHO_F, MU) == pytest.approx(
-        3 * math.pi * MU * d, rel=1e-14)
+        3 * math.pi * MU * d, rel=1e-14, abs=0)
     assert drag.beetstra_beta_p(1.0, 1e-9, d, RHO_F, MU) == pytest.approx(
         3 * math.pi * MU * d, rel=1e-4)
 

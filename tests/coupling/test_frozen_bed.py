@@ -56,7 +56,7 @@ def test_face_solid_fraction_is_one_minus_gas_face_eps(method, periodic):
             solid, ef = solid[:-1], ef[:-1]  # x-face nx is face 0
         assert np.allclose(solid, 1.0 - ef, rtol=0, atol=1e-13)
         assert np.sum(c.spread_per_volume(loc, vp) * c.face_volume(loc)) == pytest.approx(
-            vp.sum(), rel=1e-13)
+            vp.sum(), rel=1e-13, abs=0)
 
 
 @pytest.mark.parametrize(("u_s", "bottom", "mu_gas", "rel"), [

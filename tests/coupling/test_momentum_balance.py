@@ -73,8 +73,8 @@ def test_forces_have_model_a_form_at_uniform_fields():
         slip = math.sqrt((0.3 - vel[k, 0]) ** 2 + (0.7 - vel[k, 1]) ** 2 + vel[k, 2] ** 2)
         b = drag_beta_p(DRAG_LAWS["gidaspow"], eps_p[k], slip, d[k], RHO_F, MU)
         vp = math.pi * d[k] ** 3 / 6
-        assert drag[k] == pytest.approx(b * (np.array([0.3, 0.7, 0.0]) - vel[k]), rel=1e-12)
-        assert total[k] == pytest.approx(drag[k] - vp * np.array([dpdx, dpdy, 0.0]), rel=1e-9)
+        assert drag[k] == pytest.approx(b * (np.array([0.3, 0.7, 0.0]) - vel[k]), rel=1e-12, abs=0)
+        assert total[k] == pytest.approx(drag[k] - vp * np.array([dpdx, dpdy, 0.0]), rel=1e-9, abs=0)
 
 
 def test_gather_is_transpose_of_spread():

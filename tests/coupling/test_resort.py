@@ -83,8 +83,8 @@ def test_resorting_run_equals_the_unsorted_run(runs):
     (a, resorts), (b, never) = runs
     assert resorts >= 3 and never == 0  # the branch is taken, repeatedly
     # measured: the runs differ only by summation order (pair forces and the momentum source
-    # summed over rows in another order): at most 6e-16 of each field's largest entry after
-    # 40 CFD steps (2000 DEM steps, 3 re-sorts; x and eps bitwise equal). Round-off grows
+    # summed over rows in another order): at most 2.1e-15 of each field's largest entry after
+    # 40 CFD steps (2000 DEM steps, 3 re-sorts; the same on 1 and 2 threads). Round-off grows
     # through collisions, hence 1e-13 (about 500 ulp); a wrongly permuted record is O(1) off.
     for step, (sa, sb) in enumerate(zip(a, b)):
         for name in sa:

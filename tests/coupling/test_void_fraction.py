@@ -33,7 +33,7 @@ def test_solid_volume_conserved_and_bounded(opts, periodic):
         warnings.simplefilter("error")
         eps = c.locate(pos, rad)
     solid = np.sum((1 - eps) * grid.cell_volume)
-    assert solid == pytest.approx(np.sum(4 / 3 * math.pi * rad ** 3), rel=1e-12)
+    assert solid == pytest.approx(np.sum(4 / 3 * math.pi * rad ** 3), rel=1e-12, abs=0)
     assert np.all(eps > 0) and np.all(eps <= 1)
 
 
@@ -44,7 +44,7 @@ def test_particle_straddling_a_wall_with_wide_kernel_keeps_its_volume():
     c = Coupler(grid, 1.2, 1.8e-5, method="divided", kernel_width=5e-3, eps_min=0.0)
     eps = c.locate(pos, rad)
     assert np.sum((1 - eps) * grid.cell_volume) == pytest.approx(
-        np.sum(4 / 3 * math.pi * rad ** 3), rel=1e-12)
+        np.sum(4 / 3 * math.pi * rad ** 3), rel=1e-12, abs=0)
 
 
 @pytest.mark.parametrize("delta_over_r,tol", [(0.0, 1.2e-2), (0.3, 7e-3), (0.7, 7.5e-3)])

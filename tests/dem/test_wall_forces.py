@@ -30,7 +30,7 @@ def test_a_resting_sphere_is_carried_by_the_floor():
     f = dem.wall_forces()
     floor = np.flatnonzero(dem.walls.normal[:, 2] > 0.5)[0]
     # at rest the overlap balances the weight: measured equal to the last bit
-    assert f[floor, 2] == pytest.approx(m * G, rel=1e-12)
+    assert f[floor, 2] == pytest.approx(m * G, rel=1e-12, abs=0)
     assert np.abs(np.delete(f, floor, axis=0)).max() == 0.0  # no other wall touched
     assert np.abs(f[floor, :2]).max() < 1e-12 * m * G
 
@@ -46,7 +46,7 @@ def test_a_sphere_sliding_down_a_side_wall_feels_mu_p():
     f = dem.wall_forces()
     side = np.flatnonzero(dem.walls.normal[:, 0] > 0.5)[0]
     assert dem.state.v[0, 2] < 0  # sliding down
-    assert f[side, 2] == pytest.approx(mu * f[side, 0], rel=1e-12)  # at the Coulomb limit
+    assert f[side, 2] == pytest.approx(mu * f[side, 0], rel=1e-12, abs=0)  # at the Coulomb limit
     # the normal force balances P up to its decaying oscillation: measured 3.9e-4 at 8,000
     # steps (-6.2e-3 at 4,000)
     assert f[side, 0] == pytest.approx(0.5 * m * G, rel=1e-3)

@@ -54,9 +54,9 @@ def _pressure_force(h, l0, upper):
 @pytest.mark.parametrize("h", [0.01 * R, 0.3 * R, R])
 def test_eq11_and_eq14_against_pressure_quadrature(h):
     assert nc.lub_resistance(nc.LAW_PARABOLOID_R, h, R_EFF, R_CUT, MU, 0, nc.EMPTY_TABLE) == \
-        pytest.approx(_pressure_force(h, 0.0, R), rel=1e-8)
+        pytest.approx(_pressure_force(h, 0.0, R), rel=1e-8, abs=0)
     assert nc.lub_resistance(nc.LAW_SLIP, h, R_EFF, R_CUT, MU, L0, nc.EMPTY_TABLE) == \
-        pytest.approx(_pressure_force(h, L0, R), rel=1e-8)
+        pytest.approx(_pressure_force(h, L0, R), rel=1e-8, abs=0)
 
 
 def _k1(x):  # eq. (10), as printed, clamped to its fitted range 0.01 <= h/R <= 1
@@ -102,7 +102,7 @@ def test_numerical_law_table_against_direct_quadrature():
         t = nc.law_table("numerical", R, R, l0)
         for h in (4e-10, 3e-8, 2.5e-6, 1.3e-5, R):
             got = nc.lub_resistance(nc.LAW_NUMERICAL, h, R_EFF, R_CUT, MU, l0, t)
-            assert got == pytest.approx(numerical_resistance(h, R, R, MU, l0), rel=1e-7)
+            assert got == pytest.approx(numerical_resistance(h, R, R, MU, l0), rel=1e-7, abs=0)
 
 
 def test_slip_tends_to_continuum_as_l0_vanishes():
@@ -114,7 +114,10 @@ def test_slip_tends_to_continuum_as_l0_vanishes():
             assert 0.5 * l0 / h < dev < 3.0 * l0 / h  # first order in l0/h (about 2 l0/h)
         cimp = nc.lub_impulse(nc.LAW_PARABOLOID_R, R, h, R_EFF, R_CUT, MU, 0, nc.EMPTY_TABLE)
         simp = nc.lub_impulse(nc.LAW_SLIP, R, h, R_EFF, R_CUT, MU, 1e-12, nc.EMPTY_TABLE)
-        assert simp == pytest.approx(cimp, rel=1e-6)
+        # first order in l0/h as the force above: the impulse from h on within 3 l0 / h
+        # (measured 1.3e-5 at h = 1e-3 R against 1.2e-4; rel=1e-6 held only through pytest's
+        # default abs 1e-12, above these 1e-13 N s impulses)
+        assert simp == pytest.approx(cimp, rel=3 * 1e-12 / h, abs=0)
 
 
 def test_eq15_is_the_small_gap_limit_of_eq14():
@@ -149,12 +152,19 @@ def test_sphere_wall_limit():
 
 def test_vdw_force_and_energy():
     a = 1e-19
-    assert nc.vdw_force(1e-9, R / 2, a, nc.Z0) == pytest.approx(a * R / (12e-18))  # eq. (17)
+    # eq. (17); 3 roundings a side
+    assert nc.vdw_force(1e-9, R / 2, a, nc.Z0) == pytest.approx(a * R / (12e-18), rel=1e-14,
+                                                                abs=0)
     assert nc.vdw_force(1e-11, R / 2, a, nc.Z0) == nc.vdw_force(nc.Z0, R / 2, a, nc.Z0)
     assert nc.vdw_force(1e-9, R / 2, 0.0, nc.Z0) == 0.0
-    e = quad(lambda h: nc.vdw_force(h, R / 2, a, nc.Z0), nc.Z0, np.inf)[0]
-    assert nc.vdw_energy(nc.Z0, R / 2, a, nc.Z0) == pytest.approx(e, rel=1e-10)
-    assert nc.vdw_energy(nc.Z0, R / 2, a, nc.Z0) == pytest.approx(a * R / (12 * nc.Z0))
+    # in ln h up to e^40 Z0 (the tail beyond is 4e-18 of it), epsabs=0: with quad's default
+    # epsabs 1.5e-8 over (Z0, inf) the 5e-16 J integral came out 3e-22, and pytest's default
+    # abs 1e-12 still passed it
+    e = quad(lambda q: nc.vdw_force(math.exp(q), R / 2, a, nc.Z0) * math.exp(q),
+             math.log(nc.Z0), math.log(nc.Z0) + 40.0, epsabs=0, epsrel=1e-12, limit=200)[0]
+    assert nc.vdw_energy(nc.Z0, R / 2, a, nc.Z0) == pytest.approx(e, rel=1e-10, abs=0)
+    assert nc.vdw_energy(nc.Z0, R / 2, a, nc.Z0) == pytest.approx(a * R / (12 * nc.Z0),
+                                                                  rel=1e-14, abs=0)
 
 
 def test_table_validity_check():

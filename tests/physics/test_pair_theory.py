@@ -93,16 +93,17 @@ def test_general_contact_restitution_eq22():
 
 def test_impulse_against_independent_quadrature_of_eq11():
     model = fcc("paraboloid_r")
+    # epsabs=0: quad's default 1.5e-8 exceeds this 1e-13 N s impulse and stopped it at 3e-11
     ref = quad(lambda h: 1.5 * math.pi * AIR.mu * R ** 2 * (1 / h - 1 / (h + R)), 0.1 * R, R,
-               epsrel=1e-13)[0]
-    assert model.impulse(R, 0.1 * R) == pytest.approx(ref, rel=1e-11)
+               epsabs=0, epsrel=1e-13)[0]
+    assert model.impulse(R, 0.1 * R) == pytest.approx(ref, rel=1e-11, abs=0)
 
 
 def test_gb_case3_collapse_distance_order_1e_minus_9():
     h = pt.collapse_distance_eq18(GB_PAIR.r_eff, AIR.mu, AIR.l0, U_T_GB / 5, GB.hamaker)
     assert 1e-9 <= h < 3e-9
     lhs = 0.75 * math.pi * AIR.mu * R ** 2 * (U_T_GB / 5) / AIR.l0 * math.log(6 * AIR.l0 / h)
-    assert lhs == pytest.approx(GB.hamaker * R / (12 * h ** 2), rel=1e-9)  # eq. (18)
+    assert lhs == pytest.approx(GB.hamaker * R / (12 * h ** 2), rel=1e-9, abs=0)  # eq. (18)
 
 
 def test_vdw_vanishing_hamaker_recovers_lubrication_only():
@@ -138,14 +139,15 @@ def test_sphere_wall_and_unequal_pairs():
     assert (wall.r_eff, wall.m_eff, wall.r_cut) == (R, wall.m1, R)
     assert wall.a_cut == pytest.approx(R / 2, rel=1e-14, abs=0)  # 6 roundings <= 6.7e-16
     big = PairGeometry(R, 1e7 * R, FCC.rho_p, FCC.rho_p)
-    assert big.r_eff == pytest.approx(R, rel=1e-6) and big.m_eff == pytest.approx(wall.m1,
-                                                                                  rel=1e-6)
+    assert big.r_eff == pytest.approx(R, rel=1e-6, abs=0) and big.m_eff == pytest.approx(wall.m1,
+                                                                                  rel=1e-6, abs=0)
     for law in ("k1", "slip_k2"):
         a = pt.critical_numbers(pt.PairModel(wall, AIR.mu, AIR.l0, law), R, 0.01 * R)
         b = pt.critical_numbers(pt.PairModel(big, AIR.mu, AIR.l0, law), R, 0.01 * R)
         assert a["st_c"] == pytest.approx(b["st_c"], rel=1e-5)
     same = PairGeometry(R, R, FCC.rho_p, FCC.rho_p)
-    assert (same.r_eff, same.m_eff, same.r_cut) == pytest.approx((R / 2, same.m1 / 2, R))
+    assert (same.r_eff, same.m_eff, same.r_cut) == pytest.approx((R / 2, same.m1 / 2, R),
+                                                                 rel=1e-14, abs=0)
 
 
 def test_eq19_is_eq18_with_the_reduced_mass_energy_balance():
@@ -161,7 +163,7 @@ def test_eq19_is_eq18_with_the_reduced_mass_energy_balance():
         def g(h):
             return 0.75 * math.pi * mu * R ** 2 / l0 * math.log(6 * l0 / h)
 
-        v_c = v0 - quad(g, h_c, h0, epsrel=1e-12)[0] / (m / 2)
+        v_c = v0 - quad(g, h_c, h0, epsabs=0, epsrel=1e-12)[0] / (m / 2)
         dropped = 0.25 * h_c / l0 * math.log(h_c / l0 / 16.3) * 6 * math.pi * mu * R ** 2 / m
         # rel 5e-4: eq. (19) prints 16.3 for 6 e = 16.3097 (a 1e-4 relative effect here)
         assert g(h_c) * (v_c + dropped) == pytest.approx(a * R / (12 * h_c ** 2), rel=5e-4)
@@ -172,7 +174,7 @@ def test_collapse_on_path_is_where_vdw_equals_lubrication():
     v0 = U_T_GB / 5
     h_c = pt.collapse_distance_on_path(model, v0, R, Z0)
     v_c = v0 - model.impulse(R, h_c) / model.m_eff
-    assert model.vdw_at(h_c) == pytest.approx(model.resistance_at(h_c) * v_c, rel=1e-8)
+    assert model.vdw_at(h_c) == pytest.approx(model.resistance_at(h_c) * v_c, rel=1e-8, abs=0)
     assert h_c > pt.collapse_distance(model, v0, Z0, R)  # the slower pair collapses earlier
 
 
@@ -195,7 +197,7 @@ def test_geometry_kernels_against_definitions():
         gap = 1e-7 + r1 - math.sqrt(r1 ** 2 - r ** 2)
         if not wall:
             gap += r2 - math.sqrt(r2 ** 2 - r ** 2)
-        assert pg.exact_gap(1e-7, r, r1, r2) == pytest.approx(gap, rel=1e-12)  # eq. (8)
+        assert pg.exact_gap(1e-7, r, r1, r2) == pytest.approx(gap, rel=1e-12, abs=0)  # eq. (8)
     # eq. (8) for identical spheres, written without cancellation
     assert pg.exact_gap(1e-7, 0.3 * R, R, R) == pytest.approx(
-        1e-7 + 2 * R - 2 * math.sqrt(R ** 2 - (0.3 * R) ** 2), rel=1e-12)
+        1e-7 + 2 * R - 2 * math.sqrt(R ** 2 - (0.3 * R) ** 2), rel=1e-12, abs=0)

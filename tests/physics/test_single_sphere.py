@@ -24,7 +24,7 @@ def test_terminal_velocity_balances_weight_and_drag(law):
     re = AIR.rho_f * u * d / AIR.mu
     cd = ss.drag_coefficient_single(re, ss.CD_LAWS[law])
     weight = math.pi / 6 * d ** 3 * (FCC.rho_p - AIR.rho_f) * ss.G
-    assert cd * math.pi / 8 * d ** 2 * AIR.rho_f * u ** 2 == pytest.approx(weight, rel=1e-10)
+    assert cd * math.pi / 8 * d ** 2 * AIR.rho_f * u ** 2 == pytest.approx(weight, rel=1e-10, abs=0)
     assert u < ss.terminal_velocity(d, FCC.rho_p, AIR.rho_f, AIR.mu, "stokes")
 
 

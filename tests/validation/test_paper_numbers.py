@@ -139,7 +139,7 @@ def test_results_json_is_the_current_output(results):
         so["St_e_exact"], rel=1e-9)
     assert so["u_t_stokes"]["u_t"] == pytest.approx(_u_t(FCC), rel=1e-12)
     h_c = pt.collapse_distance_eq18(0.5 * R, AIR.mu, AIR.l0, _u_t(GB) / 5, GB.hamaker)
-    assert results["results"]["fig07"]["h_collapse_eq18_at_v0"] == pytest.approx(h_c, rel=1e-9)
+    assert results["results"]["fig07"]["h_collapse_eq18_at_v0"] == pytest.approx(h_c, rel=1e-9, abs=0)
     k2 = pt.critical_numbers(_model(GB, "slip_k2", AIR.l0), R, 1e-3 * R)["st_e"]
     assert results["results"]["closed_forms"]["eq27"]["h_min_over_R_0.001"][
         "St_e_exact_slip_k2"] == pytest.approx(k2, rel=1e-9)
