@@ -43,4 +43,5 @@ def test_dem_pair_pulled_apart_loses_the_bond_energy():
     v = dem.state.in_id_order("v")
     v_out = v[1, 0] - v[0, 0]
     w_dem = 0.5 * m_eff * (v_in ** 2 - v_out ** 2)
-    assert w_dem == pytest.approx(bond.energy, rel=1e-3)
+    # abs=0: the 1e-16 J energy is far below pytest's default abs 1e-12 (measured 3.5e-4)
+    assert w_dem == pytest.approx(bond.energy, rel=1e-3, abs=0)
