@@ -9,13 +9,12 @@ costs about 6 us to launch under OpenMP and about 400 us under TBB with two thre
 ``NUMBA_THREADING_LAYER`` to choose another.
 """
 
-import hashlib
 import os
-from pathlib import Path
 
 import numba
 
 from .cachedir import cache_dir
+from .version import SOURCE_HASH, __version__
 
 if "NUMBA_THREADING_LAYER" not in os.environ:
     numba.config.THREADING_LAYER_PRIORITY = ["omp", "tbb", "workqueue"]
@@ -33,15 +32,6 @@ if "NUMBA_THREADING_LAYER" not in os.environ:
 # GOMP_SPINCOUNT (e.g. 1000) or OMP_WAIT_POLICY=passive if you force a thread count there.
 
 
-def source_hash() -> str:
-    """Hash of every ``.py`` file of the package (relative path and content)."""
-    root = Path(__file__).resolve().parent
-    h = hashlib.sha256()
-    for p in sorted(root.rglob("*.py")):
-        h.update(str(p.relative_to(root)).encode() + b"\0" + p.read_bytes() + b"\0")
-    return h.hexdigest()[:16]
-
-
 # Numba cache keyed on the package source. Numba's own freshness check looks only at the file
 # of the cached function, but kernels inline point functions and module constants from other
 # files (a drag constant in physics/drag.py is baked into coupling/forces.py's kernels): a
@@ -50,11 +40,10 @@ def source_hash() -> str:
 # numba.config.CACHE_DIR when each @njit(cache=True) function is defined, so it is set here,
 # before any submodule defines one. The root: $NUMBA_CACHE_DIR if the user set it, else
 # cfddem's user cache (cfddem.cachedir). Old hash directories are not pruned.
-SOURCE_HASH = source_hash()
 _numba_root = os.environ.get("NUMBA_CACHE_DIR") or str(cache_dir("numba"))
 numba.config.CACHE_DIR = os.path.join(_numba_root, f"cfddem-{SOURCE_HASH}")
 
-__version__ = "0.1.0"
+__all__ = ["SOURCE_HASH", "__version__", "plot_sweep", "sweep"]
 
 
 def sweep(case, vary=None, **kwargs):

@@ -7,7 +7,8 @@ location: step, time, particle, file; either may be None):
   allowed values. The CLI prints it as one line (exit 2).
 - :class:`NumericalFailure` (a ``RuntimeError``): a solver met a state it cannot continue
   from (DEM failure flags, gas divergence, non-finite drag, an ODE of the pair theory that
-  did not finish); the message names the step and the key to change.
+  did not finish); the message names the step and the key to change. The gas solver's
+  is :class:`DivergenceError`.
 - :class:`SimulationStopped` (a ``RuntimeError``): the run stopped early because of a
   ``NumericalFailure`` (an unstable run); the CLI prints it as one line (exit 1).
 - :class:`OutputError` (an ``OSError``): an output or restart file is not what it should be
@@ -52,6 +53,11 @@ class ConfigError(CfddemError, ValueError):
 class NumericalFailure(CfddemError, RuntimeError):
     """A solver cannot continue (NaN, divergence, excessive overlap); the message names the
     step and the configuration key to change."""
+
+
+class DivergenceError(NumericalFailure):
+    """The gas solver diverged (SIMPLE iterations, or a pressure solve that did not converge);
+    the message names the equation, where and what to change."""
 
 
 class SimulationStopped(CfddemError, RuntimeError):

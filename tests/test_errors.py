@@ -6,12 +6,12 @@ import dataclasses
 import pytest
 
 from cfddem.bed.schema import SCHEMA
-from cfddem.cfd.solver import DivergenceError
 from cfddem.config import ConfigError, resolve
 from cfddem.coupling.coupler import NonFiniteDrag
 from cfddem.dem.flags import DEMFailure
 from cfddem.errors import (
     CfddemError,
+    DivergenceError,
     Interrupted,
     NumericalFailure,
     OutputError,

@@ -1,5 +1,5 @@
 """Turn a resolved ``bed`` configuration into the physical set-up: materials, the active physics
-(with the reason for each choice), the gas solver, the DEM system and the coupler. Every
+(with the reason for each choice), the contact model, the inlet and the output schedules. Every
 function takes the typed configuration (:data:`CaseConfig`), not the resolved dict.
 
 Axes: the gas grid is (x, y) with gravity along -y; the DEM is 3D with x across, y through the
@@ -14,14 +14,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..agglomeration.theory import PairSetting
 from ..config import ConfigError
 from ..config.typed import section_class
+from ..dem import ContactModel, NearContact, SolidMaterial
 from ..io.schedule import Schedule
 from ..physics.constants import G
 from ..physics.materials import fluid, material
-from ..physics.pair_geometry import PairGeometry
-from ..agglomeration.theory import PairSetting
 from ..physics.near_contact import vdw_force
+from ..physics.pair_geometry import PairGeometry
 from ..physics.regime import select_regime
 from ..physics.single_sphere import (
     min_fluidization_ergun,
@@ -251,6 +252,31 @@ def near_contact_choice(cfg: CaseConfig, mat, gas, h_min, hamaker, u_t,
     reasons.append(f"near contact: law {law!r} (set in the case), h_min = {h_min:.3g} m, "
                    "van der Waals " + (f"on (A = {hamaker:.3g} J)" if vdw else "off"))
     return law, vdw
+
+
+def contact_model(cfg: CaseConfig, ph: Physics, settling: bool = False) -> ContactModel:
+    """The contact chain of the case. ``settling``: the gas-free settling of the initial bed,
+    with the solid contact engaging at h_min and the attraction acting inside it, but no
+    lubrication (the packing has to respect the roughness gap and start with its contacts
+    pulled in, not reproduce a history)."""
+    p, k, nck = cfg.particles, cfg.contact, cfg.near_contact
+    near = None
+    if near_on(ph) or recording(cfg, ph):
+        if settling:
+            near = NearContact(law="none", mu=ph.mu, h_min=ph.h_min, hamaker=ph.hamaker,
+                               z0=nck.z0, h0_over_r=ph.h_min / (0.5 * d_min(cfg)),
+                               walls=nck.walls)
+        else:
+            rec = recording(cfg, ph)
+            near = NearContact(law=ph.near_law, mu=ph.mu, h_min=ph.h_min, l0=ph.l0,
+                               hamaker=ph.hamaker, z0=nck.z0, h0_over_r=nck.h0_over_r,
+                               scheme=nck.scheme, record=rec,
+                               capture_time=cfg.passages.capture_time,
+                               bond_gap=bond_gap(cfg, ph) if rec else 0.0,
+                               walls=nck.walls)
+    return ContactModel([SolidMaterial(ph.young, ph.poisson)], p.restitution, p.friction,
+                        p.rolling_friction, normal=k.normal, tangential=k.tangential,
+                        rolling=k.rolling, near_contact=near)
 
 
 def depth(cfg: CaseConfig) -> float:

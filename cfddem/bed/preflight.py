@@ -79,9 +79,8 @@ def preflight(cfg, ph, case_dir=None) -> list[str]:
     """Run the checks of the module docstring on the typed configuration ``cfg``
     (:data:`cfddem.bed.build.CaseConfig`); returns lines for ``describe``. ``case_dir``:
     where ``bed.positions_file`` lies (bed.method = 'file'; None: that file is not checked)."""
-    from .build import depth
+    from .build import contact_model, depth
     from .initial import file_positions, insertion_lattice
-    from .scene import _contact_model
 
     dom, p, k, c = cfg.domain, cfg.particles, cfg.contact, cfg.coupling
     d, sd = p.diameter, p.diameter_sd
@@ -94,7 +93,7 @@ def preflight(cfg, ph, case_dir=None) -> list[str]:
         raise ConfigError(f"contact.rolling = {k.rolling!r} needs particles.rolling_friction "
                           "> 0 (allowed: a number > 0, or contact.rolling = 'none')")
     try:
-        model = _contact_model(cfg, ph)
+        model = contact_model(cfg, ph)
     except ValueError as exc:
         raise ConfigError(f"contact: the contact model cannot be built: {exc}") from None
     # --- geometry against the grid

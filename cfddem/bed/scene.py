@@ -25,7 +25,7 @@ from ..cfd.solver import GasSolver
 from ..config.typed import typed
 from ..coupling.coupler import Coupler
 from ..coupling.substeps import dem_substeps
-from ..dem import ContactModel, DEMSystem, NearContact, ParticleState, SolidMaterial, Walls
+from ..dem import DEMSystem, ParticleState, Walls
 from ..errors import Interrupted, NumericalFailure
 from ..io import checkpoint
 from ..io.records import MonitorLog, write_json
@@ -80,32 +80,6 @@ def describe(config: dict, case_dir=None) -> list[str]:
     return lines
 
 
-def _contact_model(cfg: build.CaseConfig, ph: build.Physics,
-                   settling: bool = False) -> ContactModel:
-    """The contact chain of the case. ``settling``: the gas-free settling of the initial bed,
-    with the solid contact engaging at h_min and the attraction acting inside it, but no
-    lubrication (the packing has to respect the roughness gap and start with its contacts
-    pulled in, not reproduce a history)."""
-    p, k, nck = cfg.particles, cfg.contact, cfg.near_contact
-    near = None
-    if build.near_on(ph) or build.recording(cfg, ph):
-        if settling:
-            near = NearContact(law="none", mu=ph.mu, h_min=ph.h_min, hamaker=ph.hamaker,
-                               z0=nck.z0, h0_over_r=ph.h_min / (0.5 * build.d_min(cfg)),
-                               walls=nck.walls)
-        else:
-            rec = build.recording(cfg, ph)
-            near = NearContact(law=ph.near_law, mu=ph.mu, h_min=ph.h_min, l0=ph.l0,
-                               hamaker=ph.hamaker, z0=nck.z0, h0_over_r=nck.h0_over_r,
-                               scheme=nck.scheme, record=rec,
-                               capture_time=cfg.passages.capture_time,
-                               bond_gap=build.bond_gap(cfg, ph) if rec else 0.0,
-                               walls=nck.walls)
-    return ContactModel([SolidMaterial(ph.young, ph.poisson)], p.restitution, p.friction,
-                        p.rolling_friction, normal=k.normal, tangential=k.tangential,
-                        rolling=k.rolling, near_contact=near)
-
-
 def _dem_factory(cfg: build.CaseConfig, ph: build.Physics):
     dom = cfg.domain
     thick = build.depth(cfg)
@@ -113,7 +87,8 @@ def _dem_factory(cfg: build.CaseConfig, ph: build.Physics):
     hi = np.array([dom.width, thick, dom.height])
     planar = dom.mode == "2d"
     walls = Walls.box(lo, hi, axes=(0, 2) if planar else (0, 1, 2))
-    models = {False: _contact_model(cfg, ph), True: _contact_model(cfg, ph, settling=True)}
+    models = {False: build.contact_model(cfg, ph),
+              True: build.contact_model(cfg, ph, settling=True)}
 
     def make(state, settling=False):
         return DEMSystem(state, models[settling], walls, lo, hi, gravity=build.gravity_dem(),

@@ -55,6 +55,7 @@ sweeps, pyamg / splu / BiCGStab), ``solver`` (SIMPLE/SIMPLEC loop), ``ghia`` (ca
 reference data).
 """
 
+from ..errors import DivergenceError
 from .boundary import (
     Boundaries,
     FreeSlipWall,
@@ -65,7 +66,7 @@ from .boundary import (
 )
 from .grid import Grid
 from .options import Fluid, SolverOptions
-from .solver import DivergenceError, GasSolver, StepInfo
+from .solver import GasSolver, StepInfo
 
 __all__ = [
     "Boundaries",

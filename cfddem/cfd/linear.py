@@ -19,6 +19,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numba import njit
 
+from ..errors import DivergenceError
 from .momentum import stencil_columns
 
 
@@ -284,8 +285,6 @@ class PressureSolver:
             x, info, its = self._cg(a, b, tol, self._ml, x0=x)
             self.last_iterations += its
             if info != 0:
-                from .solver import DivergenceError
-
                 raise DivergenceError(f"AMG-CG pressure solve did not converge (info={info})")
         return x
 

@@ -99,7 +99,7 @@ class SolverOptions:
     divergence_limit : float
         A normalised residual above this, a velocity above this many times the velocity
         scale, or any non-finite value stops the run with
-        :class:`~cfddem.cfd.solver.DivergenceError`, -.
+        :class:`~cfddem.errors.DivergenceError`, -.
     """
 
     algorithm: str = "simplec"

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import NumericalFailure
+from ..errors import DivergenceError
 from ..statedict import generic_state, load_generic_state
 from .blocks import Frame, MomentumBC, MomentumRows, MomentumTables, SchemeChoice, StepTerms
 from .boundary import INLET, OUTLET, Boundaries
@@ -30,10 +30,6 @@ from .pressure import (
     imbalance_kernel,
     max_relative_change,
 )
-
-
-class DivergenceError(NumericalFailure):
-    """The SIMPLE iterations diverged; the message names the equation, where and what to change."""
 
 
 @dataclass

@@ -89,7 +89,7 @@ def main(args) -> int:
     except ConfigError as exc:
         raise ConfigError(_option_names(str(exc))) from None
     if args.dem:
-        from ..dem.pair_run import simulate_pair
+        from ..pair.dem_run import simulate_pair
 
         dem = simulate_pair(scene.build(config), args.dem_scheme, args.dem_dt)
         dem["e_exact"] = summary["exact"]["e"]

@@ -23,7 +23,7 @@ step (automatic when ``dt=None``: ``dem.dt_auto``, ``dem.dt_reason``). Threads: 
 Near-contact passages (``NearContact(record=True)``): ``dem.event_table()`` rows
 (time, id_i, id_j or -2-k for wall k, v_in, touched, v_out) of pairs that left h0, and
 ``dem.open_passages()`` for pairs still inside (captured or in passage).
-The isolated-pair scene through the DEM: :func:`cfddem.dem.pair_run.simulate_pair`
+The isolated-pair scene through the DEM: :func:`cfddem.pair.dem_run.simulate_pair`
 (``cfddem pair --dem``).
 """
 

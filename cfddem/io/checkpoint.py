@@ -19,6 +19,7 @@ import numpy as np
 
 from ..config import ConfigError
 from ..statedict import dumps, loads
+from ..version import SOURCE_HASH, __version__
 from .atomic import atomic_path
 
 KEEP = 2
@@ -38,9 +39,7 @@ def case_key(cfg: dict) -> str:
 
 
 def _version() -> tuple[str, str]:
-    import cfddem
-
-    return cfddem.__version__, cfddem.SOURCE_HASH
+    return __version__, SOURCE_HASH
 
 
 def checkpoint_path(out_dir, step: int) -> Path:

@@ -11,7 +11,7 @@ Gaps given ``*_over_r`` are relative to r_cut = min(R1, R2) (R for identical sph
 paper). ``collision.v0`` unset means ``v0_over_ut`` x u_t of particle 1 (u_t by
 ``collision.ut_law``; ``stokes`` is the paper's definition, u_t = 0.098 m/s for FCC 50 um);
 ``collision.st`` sets v0 from the Stokes number instead. ``dem.run = true`` also simulates the
-collision with the DEM (``cfddem.dem.pair_run.simulate_pair``, automatic time step) and adds its
+collision with the DEM (``cfddem.pair.dem_run.simulate_pair``, automatic time step) and adds its
 result under ``dem`` in the summary (``e_dem``, ``error`` = e_DEM - e_exact, steps, wall time).
 """
 
@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass
 from pathlib import Path
 
 from ..config.keys import ConfigError, Key
@@ -37,6 +36,7 @@ from ..physics.regime import select_regime
 from ..physics.single_sphere import CD_LAWS, min_fluidization_wen_yu, terminal_velocity
 from ..physics.submodels import LAW_IDS, SCHEME_IDS
 from .integrator import pair_path
+from .setup import PairSetup
 
 LAW_CHOICES = ("auto",) + LAW_IDS.choices()
 
@@ -95,7 +95,7 @@ SCHEMA = {
     },
     "dem": {
         "run": Key(False, "", "also simulate the collision with the DEM (e_DEM beside e_exact; "
-                   "cfddem.dem.pair_run)", type=bool),
+                   "cfddem.pair.dem_run)", type=bool),
         "scheme": Key("path", "", "DEM near-contact time integration", type=str,
                       choices=SCHEME_IDS.choices()),
     },
@@ -107,44 +107,10 @@ SCHEMA = {
 }
 
 
-@dataclass(frozen=True)
-class PairSetup:
-    """The physical set-up of a validated pair configuration (SI), what the layers below the
-    scene take (the theory, :mod:`cfddem.dem.pair_run`) instead of the configuration dict.
-
-    Attributes
-    ----------
-    material : cfddem.physics.materials.Material
-    fluid : cfddem.physics.materials.FluidPreset
-    geometry : cfddem.physics.pair_geometry.PairGeometry
-    v0 : float
-        Approach velocity [m/s].
-    u_t, u_mf : float
-        Terminal and (Wen & Yu) minimum fluidization velocity of particle 1 [m/s].
-    h0, h_min : float
-        Lubrication cut-off and roughness-set minimum gap [m].
-    e_c : float
-        Restitution of the solid contact [-].
-    regime : cfddem.physics.regime.Regime
-    model : cfddem.physics.pair_theory.PairModel
-    """
-
-    material: object
-    fluid: object
-    geometry: PairGeometry
-    v0: float
-    u_t: float
-    u_mf: float
-    h0: float
-    h_min: float
-    e_c: float
-    regime: object
-    model: PairModel
-
-
 def build(config: dict) -> PairSetup:
     """Resolve presets and derived inputs of a validated configuration (SI) into a
-    :class:`PairSetup`. Raises ConfigError naming the key for inconsistent inputs.
+    :class:`~cfddem.pair.setup.PairSetup`. Raises ConfigError naming the key for inconsistent
+    inputs.
     """
     p, f, c, mdl = config["particle"], config["fluid"], config["collision"], config["model"]
     mat = material(p["material"], rho_p=p["rho_p"], hamaker=p["hamaker"],
@@ -301,7 +267,7 @@ def run(case_dir, config: dict, out_dir) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     summary = evaluate(config, path=True)
     if config["dem"]["run"]:
-        from ..dem.pair_run import simulate_pair
+        from .dem_run import simulate_pair
 
         dem = simulate_pair(build(config), config["dem"]["scheme"])
         summary["dem"] = _finite_or_none(dem | {"error": dem["e_dem"] - summary["exact"]["e"]})

@@ -16,11 +16,11 @@ import pytest
 from cfddem.agglomeration.passages import events_frame
 from cfddem.dem import ContactModel, DEMSystem, NearContact, ParticleState, SolidMaterial, Walls
 from cfddem.dem.layout import E_THIRD
-from cfddem.dem.pair_run import pair_dem_system
 from cfddem.pair import scene
-from tests.dem.test_pair_dem import CASES, config_for
+from cfddem.pair.dem_run import pair_dem_system
+from tests.pair.test_pair_dem import CASES, config_for
 
-DEM_PAIR_TOL = 0.005  # tests/dem/test_pair_dem.py
+DEM_PAIR_TOL = 0.005  # tests/pair/test_pair_dem.py
 
 
 def _table(dem, built):

@@ -1,5 +1,5 @@
 """The pair scene's ``collision.st`` (v0 from the Stokes number, eq. 20) and ``dem.run`` (e_DEM
-in the summary), against the formula and against cfddem.dem.pair_run called directly."""
+in the summary), against the formula and against cfddem.pair.dem_run called directly."""
 
 import math
 
@@ -7,8 +7,8 @@ import pytest
 
 from cfddem.config import ConfigError
 from cfddem.config.keys import resolve
-from cfddem.dem.pair_run import simulate_pair
 from cfddem.pair import scene
+from cfddem.pair.dem_run import simulate_pair
 
 
 def _cfg(**collision):

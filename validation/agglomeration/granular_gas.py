@@ -89,7 +89,7 @@ COS_MIN = 0.9        # passages.clean default
 MIN_BIN = 20         # events for a bin to be judged
 EARLY_T = 0.85       # early window: T(t) > EARLY_T T0
 LEVEL = 0.95
-DEM_PAIR_TOL = 0.005  # the DEM's accuracy for one isolated pair (tests/dem/test_pair_dem.py)
+DEM_PAIR_TOL = 0.005  # the DEM's accuracy for one isolated pair (tests/pair/test_pair_dem.py)
 
 
 def case1_setting(radius: float = RADIUS) -> PairSetting:

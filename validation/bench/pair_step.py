@@ -2,9 +2,9 @@
 
 usage: python validation/bench/pair_step.py [--st 100 1000] [--repeats 3]
 
-For each pair case of tests/dem/test_pair_dem.py (Case 1 fcc, Case 2 gb, Case 3 gb with van
+For each pair case of tests/pair/test_pair_dem.py (Case 1 fcc, Case 2 gb, Case 3 gb with van
 der Waals, a fcc sphere on a wall) and each Stokes number, runs
-:func:`cfddem.dem.pair_run.simulate_pair` (path scheme, automatic dt; compilation excluded by
+:func:`cfddem.pair.dem_run.simulate_pair` (path scheme, automatic dt; compilation excluded by
 a warm-up run) and prints one JSON line: steps, process CPU time per step [us] (median of
 ``--repeats``), wall time per step [us], and e_DEM as ``repr`` so that two versions of the
 code can be compared digit by digit.
@@ -22,8 +22,8 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 from cfddem.config.keys import resolve
-from cfddem.dem.pair_run import simulate_pair
 from cfddem.pair import scene
+from cfddem.pair.dem_run import simulate_pair
 from cfddem.physics.constants import Z0
 
 CASES = {

@@ -25,7 +25,6 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 from cfddem.bed import build  # noqa: E402
-from cfddem.bed.scene import _contact_model  # noqa: E402
 from cfddem.bed.schema import SCHEMA  # noqa: E402
 from cfddem.config.typed import typed  # noqa: E402
 from cfddem.dem import ContactModel, DEMSystem, ParticleState, Walls  # noqa: E402
@@ -33,7 +32,7 @@ from cfddem.scenes import load_case  # noqa: E402
 
 
 def system(cfg, ph, bed, record: bool) -> DEMSystem:
-    model = _contact_model(typed(cfg, SCHEMA), ph)
+    model = build.contact_model(typed(cfg, SCHEMA), ph)
     near = dataclasses.replace(model.near, record=record,
                                bond_gap=model.near.bond_gap if record else 0.0)
     model = ContactModel(model.materials, cfg["particles"]["restitution"],

@@ -2,7 +2,7 @@
 
 usage: python validation/dem/near_contact_schemes.py [--out DIR] [--dt-factors 1 4 16]
 
-Scenes (isolated pair, cfddem.dem.pair_run): FCC 50 um in air (Case 1, St 10), glass beads in
+Scenes (isolated pair, cfddem.pair.dem_run): FCC 50 um in air (Case 1, St 10), glass beads in
 air (Case 2, St 10), and soft smooth glass beads in water (E = 1e7 Pa, no slip, paraboloid_r
 law, St 100) at h_min = 1e-9, 1e-8, 1e-7 m. Each scheme (explicit, exponential, path) runs at
 dt = factor x the automatic time step of the path scheme. A run fails if it stops with a
@@ -30,8 +30,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 from cfddem.config.keys import resolve
 from cfddem.dem import DEMFailure
-from cfddem.dem.pair_run import pair_dem_system, simulate_pair
 from cfddem.pair import scene
+from cfddem.pair.dem_run import pair_dem_system, simulate_pair
 
 TOLERANCE = 0.005
 SCHEMES = ("explicit", "exponential", "path")

@@ -7,7 +7,7 @@ Cases: FCC 50 um, h_min = R/10, K1 law (paper Case 1); glass beads 50 um, h_min 
 K2 slip law (Case 2); smooth glass beads, h_min = Z0, slip law with K2 = 1.5 and van der Waals
 (Case 3); FCC sphere against a plane wall (Case 1 law). e_exact is the exact integration of the
 same law (cfddem.physics.pair_theory via cfddem.pair.scene), e_DEM the DEM run of the same
-scene (cfddem.dem.pair_run) at the automatic time step. Pass: |e_DEM - e_exact| <= 0.005 for
+scene (cfddem.pair.dem_run) at the automatic time step. Pass: |e_DEM - e_exact| <= 0.005 for
 every point. Writes pair_restitution.json and pair_restitution.png into --out
 (default validation/dem/out).
 

@@ -9,8 +9,8 @@ import pytest
 from cfddem.config.keys import resolve
 from cfddem.dem import DEMFailure
 from cfddem.dem.layout import E_V_OUT
-from cfddem.dem.pair_run import CAPTURE_ENERGY, pair_dem_system, simulate_pair, vdw_work
 from cfddem.pair import scene
+from cfddem.pair.dem_run import CAPTURE_ENERGY, pair_dem_system, simulate_pair, vdw_work
 from cfddem.physics.constants import Z0
 from cfddem.physics.pair_theory import PairModel
 
@@ -53,7 +53,7 @@ def test_van_der_waals_capture_is_found():
 def test_verlet_energy_error_of_a_vdw_collision_is_inside_the_capture_margin():
     """Without lubrication and contact damping the vdW + Hertz collision conserves energy:
     the exit speed equals v0. The DEM's energy error over the collision, at the automatic
-    dt, must be well inside the capture margin CAPTURE_ENERGY x W(h_min) (cfddem.dem.pair_run)."""
+    dt, must be well inside the capture margin CAPTURE_ENERGY x W(h_min) (cfddem.pair.dem_run)."""
     built = scene.build(config_for(CASES["case3_gb_vdw"], 30.0))
     m = built.model
     built = dataclasses.replace(built, model=PairModel(built.geometry, m.mu, m.l0, "none",

@@ -22,7 +22,7 @@ are checked between chunks of steps:
   conservative forces (vdW, Hertz): bounded (no drift, the scheme is symplectic), measured
   at most 4.8e-4 of W(h_min) + m_eff v0^2 / 2 per collision for Cases 2 and 3 at St 1-30,
   against the margin 1e-2 W(h_min) (a bound pair brings less than W(h_min) into any later
-  collision); ``tests/dem/test_pair_dem.py`` checks that error. A bound pair's e = 0 is
+  collision); ``tests/pair/test_pair_dem.py`` checks that error. A bound pair's e = 0 is
   then exact. With van der Waals every approach reaches contact (St_c* = 0), so a pair
   found bound before touching is reported as ``bound`` (e = 0), after touching ``captured``.
 """
@@ -31,21 +31,18 @@ from __future__ import annotations
 
 import math
 import time
-from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..dem.layout import E_TOUCHED, E_V_IN, E_V_OUT, H_STATE
+from ..dem.model import ContactModel, NearContact, SolidMaterial
+from ..dem.state import ParticleState
+from ..dem.system import DEMSystem
+from ..dem.walls import Walls
 from ..physics.constants import Z0
 from ..physics.contact import P_YEFF
 from ..physics.near_contact import vdw_energy, vdw_force
-from .layout import E_TOUCHED, E_V_IN, E_V_OUT, H_STATE
-from .model import ContactModel, NearContact, SolidMaterial
-from .state import ParticleState
-from .system import DEMSystem
-from .walls import Walls
-
-if TYPE_CHECKING:  # the scene's set-up object; the DEM does not import the scene
-    from ..pair.scene import PairSetup
+from .setup import PairSetup
 
 CAPTURE_SPEED = 1e-3
 CAPTURE_ENERGY = 1e-2  # bound pair: E < -CAPTURE_ENERGY W(h_min) (module docstring)
@@ -57,7 +54,7 @@ BOX_HEIGHT = 0.05  # m: room along z for a chunk of free flight after the exit a
 def pair_dem_system(built: PairSetup, scheme: str = "path", dt: float | None = None,
                     capture_time: float = math.inf) -> DEMSystem:
     """A DEMSystem for the pair set-up ``built`` (``cfddem.pair.scene.build(config)``, a
-    frozen :class:`cfddem.pair.scene.PairSetup`)
+    frozen :class:`cfddem.pair.setup.PairSetup`)
     (``capture_time``: see :class:`cfddem.dem.NearContact`)."""
     geo, mat, mdl = built.geometry, built.material, built.model
     v0, h0, h_min, e_c = built.v0, built.h0, built.h_min, built.e_c
