@@ -328,8 +328,9 @@ def jet_profile(cfg: CaseConfig):
     return lambda t: u * min(1.0, t / ramp) if ramp > 0 else u
 
 
-def describe_inlet(cfg: CaseConfig, ph: Physics) -> str:
-    """One line: the distributor's velocities and their ratio to u_mf."""
+def describe_inlet(cfg: CaseConfig, ph: Physics, mask: np.ndarray) -> str:
+    """One line: the distributor's velocities and their ratio to u_mf (``mask``: the jet's
+    faces, :func:`jet_faces`)."""
     inl = cfg.inlet
     if inl.profile:
         u_max = max(float(v) for _t, v in inl.profile)
@@ -341,7 +342,6 @@ def describe_inlet(cfg: CaseConfig, ph: Physics) -> str:
         line = (f"inlet: uniform {inl.velocity:g} m/s superficial "
                 f"({inl.velocity / ph.u_mf_wen_yu:.2g} x u_mf of Wen & Yu)"
                 + (f", ramped over {inl.ramp_time:g} s" if inl.ramp_time > 0 else ""))
-    mask = jet_faces(cfg)
     if mask.any():
         w = mask.sum() * cfg.domain.width / cfg.domain.nx
         line += (f"; central jet {inl.jet_velocity:g} m/s over {mask.sum()} cell(s) "
@@ -369,12 +369,10 @@ def pair_setting(cfg: CaseConfig, ph: Physics) -> PairSetting:
                        h0_over_r=cfg.near_contact.h0_over_r,
                        e_c=cfg.particles.restitution)
 
-def check(cfg: CaseConfig) -> Physics:
-    """Every cross-key check that needs no heavy work; returns the physics."""
-    ph = physics(cfg)
-    schedules(cfg)
-    inlet_profile(cfg)
-    jet_faces(cfg)
+
+def check(cfg: CaseConfig, ph: Physics) -> None:
+    """The cross-key checks that need no heavy work (``ph``: :func:`physics` of ``cfg``); a
+    warning goes into ``ph.reasons``."""
     dom = cfg.domain
     dmax = ph.d + 2.0 * cfg.particles.diameter_sd
     if dom.mode == "pseudo3d" and dom.depth < dmax:
@@ -386,7 +384,6 @@ def check(cfg: CaseConfig) -> Physics:
     if cfg.coupling.void_fraction == "centroid" and cell < 3.0 * dmax:
         ph.reasons.append(f"warning: cells ({cell:g} m) are below 3 particle diameters: the "
                           "centroid void fraction will be noisy; 'divided' is smoother")
-    return ph
 
 
 def gravity_dem() -> tuple[float, float, float]:

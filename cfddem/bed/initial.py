@@ -207,14 +207,17 @@ def settle(make_dem, state: ParticleState, settle_time: float) -> DEMSystem:
 
 
 def initial_bed(case_dir: Path, cfg, n: int, rho_p: float, make_dem,
-                log=print, gap: float = 0.0, *, depth: float) -> ParticleState:
-    """The settled bed: loaded from ``bed.file`` if its hash matches, else inserted (every gap
-    above ``gap`` [m]) in a box ``depth`` [m] thick (``cfddem.bed.build.depth``), settled, and
-    (with ``bed.cache``) saved. ``cfg``: the typed configuration; ``make_dem(state,
-    settling=True)`` builds the DEMSystem for settling."""
+                log=print, gap: float = 0.0, *, depth: float,
+                positions: tuple[np.ndarray, np.ndarray] | None = None) -> ParticleState:
+    """The initial bed: with ``bed.method = 'file'`` the particles of ``positions`` (``(x,
+    radius)`` of :func:`file_positions`, read once: ``BedSetup.positions``); else loaded from
+    ``bed.file`` if its hash matches, else inserted (every gap above ``gap`` [m]) in a box
+    ``depth`` [m] thick (``cfddem.bed.build.depth``), settled, and (with ``bed.cache``) saved.
+    ``cfg``: the typed configuration; ``make_dem(state, settling=True)`` builds the DEMSystem
+    for settling."""
     dom, bc = cfg.domain, cfg.bed
     if bc.method == "file":
-        x, radius = file_positions(case_dir, cfg, n, depth)
+        x, radius = positions
         log(f"initial bed: {n} particle(s) at rest from {bc.positions_file} "
             "(bed.method = 'file')")
         return ParticleState.spheres(x, radius, rho_p)

@@ -1,10 +1,12 @@
-"""Set-up checks of a ``bed`` case that need more than one key, run by ``cfddem check`` and
-again by ``cfddem run`` (through ``scene.describe``) before any work starts, so that whatever
-``run`` would reject at set-up ``check`` rejects first, with one line naming the keys.
+"""Set-up checks of a ``bed`` case that weigh the whole set-up (:class:`~cfddem.bed.setup.BedSetup`)
+against the grid, the machine and the DEM step, run once by ``cfddem check`` and once by
+``cfddem run`` (through ``describe``) before any work starts, so that whatever ``run`` would
+reject at set-up ``check`` rejects first, with one line naming the keys. (That the contact
+model can be built and that ``bed.positions_file`` is sound, the set-up checks as it builds
+them: :func:`cfddem.bed.setup.bed_setup`.)
 
 Checks (each a :class:`~cfddem.config.ConfigError` naming the key, the value and the limit):
 
-- the contact model can be built (rolling model and its coefficients);
 - the DEM step: ``contact.dt_dem`` at most ``DT_DEM_MAX_FACTOR`` x the automatic step
   (:mod:`cfddem.dem.timestep`: the automatic step is 1/50 of the contact time, so the factor
   keeps >= 20 steps per contact) and ``coupling.dem_substeps`` against the DEM limit
@@ -25,11 +27,17 @@ from __future__ import annotations
 
 import math
 import os
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..config import ConfigError
 from ..coupling.substeps import dem_substeps
+from ..dem.timestep import auto_time_step
+from .initial import insertion_lattice
+
+if TYPE_CHECKING:
+    from .setup import BedSetup
 
 DT_DEM_MAX_FACTOR = 2.5
 KERNEL_MAX_CELLS = 3.0
@@ -58,16 +66,14 @@ def machine_memory() -> float:
         return math.inf
 
 
-def memory_estimate(cfg, n: int, reach: float) -> tuple[float, float]:
+def memory_estimate(cfg, n: int, reach: float, depth: float) -> tuple[float, float]:
     """(estimated peak bytes, neighbour-grid cells) of a run with ``n`` particles (``cfg``:
-    the typed configuration)."""
-    from .build import depth
-
+    the typed configuration; ``depth``: the cells' thickness [m])."""
     dom, p, c = cfg.domain, cfg.particles, cfg.coupling
     r_max = 0.5 * (p.diameter + 2.0 * p.diameter_sd)
     skin = cfg.contact.skin if cfg.contact.skin is not None else 0.4 * r_max
     width = 2.0 * r_max + reach + skin
-    spans = (dom.width, depth(cfg), dom.height)
+    spans = (dom.width, depth, dom.height)
     grid_cells = math.prod(max(1.0, math.floor(s / width)) for s in spans)
     m = 1 if c.void_fraction == "centroid" else c.n_shells * c.n_directions
     total = (BASE_BYTES + n * (BYTES_PER_PARTICLE + BYTES_PER_SUBPOINT * m)
@@ -75,27 +81,15 @@ def memory_estimate(cfg, n: int, reach: float) -> tuple[float, float]:
     return total, grid_cells
 
 
-def preflight(cfg, ph, case_dir=None) -> list[str]:
-    """Run the checks of the module docstring on the typed configuration ``cfg``
-    (:data:`cfddem.bed.build.CaseConfig`); returns lines for ``describe``. ``case_dir``:
-    where ``bed.positions_file`` lies (bed.method = 'file'; None: that file is not checked)."""
-    from .build import contact_model, depth
-    from .initial import file_positions, insertion_lattice
-
+def preflight(setup: BedSetup) -> list[str]:
+    """Run the checks of the module docstring on ``setup``; returns lines for ``describe``."""
+    cfg, ph, model = setup.cfg, setup.physics, setup.contact_model
     dom, p, k, c = cfg.domain, cfg.particles, cfg.contact, cfg.coupling
     d, sd = p.diameter, p.diameter_sd
     d_max, d_min = d + 2.0 * sd, max(d - 2.0 * sd, 0.05 * d)
     dx, dy = dom.width / dom.nx, dom.height / dom.ny
     cell = min(dx, dy)
     lines = []
-    # --- contact model
-    if k.rolling != "none" and p.rolling_friction <= 0.0:
-        raise ConfigError(f"contact.rolling = {k.rolling!r} needs particles.rolling_friction "
-                          "> 0 (allowed: a number > 0, or contact.rolling = 'none')")
-    try:
-        model = contact_model(cfg, ph)
-    except ValueError as exc:
-        raise ConfigError(f"contact: the contact model cannot be built: {exc}") from None
     # --- geometry against the grid
     if d_max > cell:
         raise ConfigError(f"particles.diameter = {d:g} m (largest {d_max:g} m) is wider than a "
@@ -113,7 +107,7 @@ def preflight(cfg, ph, case_dir=None) -> list[str]:
                           f"{KERNEL_MAX_CELLS * cell:.3g} m")
     # --- resources
     n = ph.n
-    mem, grid_cells = memory_estimate(cfg, n, model.reach(0.5 * d_max))
+    mem, grid_cells = memory_estimate(cfg, n, model.reach(0.5 * d_max), setup.depth)
     avail = machine_memory()
     lines.append(f"resources: {n} particles, {dom.nx * dom.ny} gas cells, "
                  f"{grid_cells:.3g} neighbour-grid cells; memory estimate {mem / 1e9:.3g} GB "
@@ -125,7 +119,7 @@ def preflight(cfg, ph, case_dir=None) -> list[str]:
                           f"than {MEMORY_FRACTION:.0%} of this machine's {avail / 1e9:.3g} GB; "
                           "lower particles.count / particles.bed_mass or the domain size")
     # --- packing
-    thick = depth(cfg)
+    thick = setup.depth
     mean_d3 = d ** 3 + 3.0 * d * sd ** 2
     solid = n * math.pi / 6.0 * mean_d3 / (dom.width * dom.height * thick)
     limit = PACKING_LIMIT[dom.mode]
@@ -135,10 +129,10 @@ def preflight(cfg, ph, case_dir=None) -> list[str]:
                           f"limit {limit:g}; lower particles.count / particles.bed_mass or "
                           "raise domain.height")
     if cfg.bed.method == "file":
-        if case_dir is None:
+        if setup.positions is None:
             lines.append("bed: bed.positions_file not checked here (no case directory)")
         else:
-            x, _ = file_positions(case_dir, cfg, n, thick)
+            x = setup.positions[0]
             lines.append(f"bed: {n} particles from bed.positions_file, top centre at "
                          f"{x[:, 2].max():.4g} m (checked: inside the domain, overlaps <= "
                          f"{cfg.bed.positions_max_overlap:g} R)")
@@ -152,8 +146,6 @@ def preflight(cfg, ph, case_dir=None) -> list[str]:
     # --- DEM step and sub-steps
     r = np.array([0.5 * d_min, 0.5 * d_max])
     mass = ph.rho_p * 4.0 / 3.0 * math.pi * r ** 3
-    from ..dem.timestep import auto_time_step
-
     try:
         dt_auto, reason = auto_time_step(model, r, mass, k.impact_velocity,
                                          model.law_tables(r))

@@ -22,7 +22,6 @@ from ..cfd.boundary import Boundaries, NoSlipWall, PressureOutlet, VelocityInlet
 from ..cfd.grid import Grid
 from ..cfd.options import Fluid, SolverOptions
 from ..cfd.solver import GasSolver
-from ..config.typed import typed
 from ..coupling.coupler import Coupler
 from ..coupling.substeps import dem_substeps
 from ..dem import DEMSystem, ParticleState, Walls
@@ -38,6 +37,7 @@ from .initial import initial_bed
 from .monitors import bed_height, overlap_max_over_r, pressure_drop, wall_support
 from .preflight import preflight
 from .schema import SCHEMA
+from .setup import BedSetup, bed_setup
 
 __all__ = ["SCHEMA", "describe", "run"]
 
@@ -57,38 +57,44 @@ weight)."""
 def describe(config: dict, case_dir=None) -> list[str]:
     """The active physics of a resolved configuration, each line saying why it is on or off
     (``case_dir``: where bed.positions_file is checked; None skips that file)."""
-    cfg = typed(config, SCHEMA)
-    ph = build.check(cfg)
+    return _describe(bed_setup(config, case_dir))
+
+
+def _describe(setup: BedSetup) -> list[str]:
+    """:func:`describe` of a built set-up: its physics, the preflight's lines, the inlet, the
+    record, the grid and the clock."""
+    cfg, ph = setup.cfg, setup.physics
     c = cfg.coupling
-    lines = list(ph.reasons) + preflight(cfg, ph, case_dir)
-    lines.append(build.describe_inlet(cfg, ph))
-    if build.recording(cfg, ph):
-        gap = build.bond_gap(cfg, ph)
+    lines = list(ph.reasons) + preflight(setup)
+    lines.append(build.describe_inlet(cfg, ph, setup.jet_faces))
+    if setup.recording:
+        gap = setup.contact_model.near.bond_gap
         lines.append("passages: recorded into passages/ (a passage still inside the range "
                      f"after {cfg.passages.capture_time:g} s counts as captured); "
                      f"agglomerates: bonds are pairs closer than {gap:.3g} m for "
                      f"{cfg.agglomerates.persistence:g} s"
-                     + ("" if build.near_on(ph) else "; CONTROL run: no near-contact forces, "
+                     + ("" if setup.near_on else "; CONTROL run: no near-contact forces, "
                         "solid contact at h_min"))
     lines.append(f"grid: {cfg.domain.nx} x {cfg.domain.ny} cells of "
                  f"{cfg.domain.width / cfg.domain.nx:.3g} x "
                  f"{cfg.domain.height / cfg.domain.ny:.3g} m, depth "
-                 f"{build.depth(cfg):.3g} m")
+                 f"{setup.depth:.3g} m")
     lines.append(f"time: CFD step {cfg.run.dt_cfd:g} s to {cfg.run.end_time:g} s;"
                  " DEM sub-steps " + (str(c.dem_substeps) if c.dem_substeps else
                                       "from the DEM contact-time limit (run prints it)"))
     return lines
 
 
-def _dem_factory(cfg: build.CaseConfig, ph: build.Physics):
+def _dem_factory(setup: BedSetup):
+    """``make(state, settling=False)``: the DEMSystem of the run (or of the gas-free
+    settling) with the set-up's contact model, walls and DEM keys."""
+    cfg = setup.cfg
     dom = cfg.domain
-    thick = build.depth(cfg)
     lo = np.zeros(3)
-    hi = np.array([dom.width, thick, dom.height])
+    hi = np.array([dom.width, setup.depth, dom.height])
     planar = dom.mode == "2d"
     walls = Walls.box(lo, hi, axes=(0, 2) if planar else (0, 1, 2))
-    models = {False: build.contact_model(cfg, ph),
-              True: build.contact_model(cfg, ph, settling=True)}
+    models = {False: setup.contact_model, True: setup.settling_model}
 
     def make(state, settling=False):
         return DEMSystem(state, models[settling], walls, lo, hi, gravity=build.gravity_dem(),
@@ -99,7 +105,7 @@ def _dem_factory(cfg: build.CaseConfig, ph: build.Physics):
     return make
 
 
-def _gas(cfg: build.CaseConfig, ph: build.Physics, grid: Grid, inlet) -> GasSolver:
+def _gas(cfg: build.CaseConfig, ph: build.Physics, grid: Grid, inlet: _Inlet) -> GasSolver:
     bcs = Boundaries(west=NoSlipWall(), east=NoSlipWall(),
                      south=VelocityInlet(velocity=lambda t, s: inlet.v),
                      north=PressureOutlet(0.0))
@@ -142,10 +148,10 @@ class _Inlet:
     velocity U(t), and the jet's on its faces, into the interstitial velocity ``v`` on the
     south faces that the gas solver's inlet condition reads."""
 
-    def __init__(self, cfg: build.CaseConfig, nx: int):
-        self.u_of_t = build.inlet_profile(cfg)
-        self.jet_of_t, self.jet = build.jet_profile(cfg), build.jet_faces(cfg)
-        self.v, self.U = np.zeros(nx), 0.0
+    def __init__(self, setup: BedSetup):
+        self.u_of_t = setup.inlet_profile
+        self.jet_of_t, self.jet = setup.jet_profile, setup.jet_faces
+        self.v, self.U = np.zeros(self.jet.size), 0.0
 
     def set(self, t, eps):
         self.U = self.u_of_t(t)
@@ -157,15 +163,15 @@ class _Inlet:
                                    "and inlet.jet_velocity", key="inlet.velocity")
 
 
-def _initial_state(case_dir, cfg: build.CaseConfig, ph: build.Physics, make_dem, ck, ck_path, log):
-    """(particle state, seconds spent settling or loading): the settled bed, or the particles
+def _initial_state(setup: BedSetup, case_dir, make_dem, ck, ck_path, log):
+    """(particle state, seconds spent settling or loading): the initial bed, or the particles
     of the checkpoint ``ck`` (every evolving array is restored later from it)."""
+    cfg, ph = setup.cfg, setup.physics
     t0 = time.perf_counter()
     if ck is None:
         state = initial_bed(Path(case_dir), cfg, ph.n, ph.rho_p, make_dem,
-                            log=log, depth=build.depth(cfg),
-                            gap=ph.h_min if build.near_on(ph) or build.recording(cfg, ph)
-                            else 0.0)
+                            log=log, depth=setup.depth, positions=setup.positions,
+                            gap=ph.h_min if setup.near_on or setup.recording else 0.0)
     else:  # the particles as they were; every evolving array is restored below
         saved = ck["state"]["dem"]["state"]
         state = ParticleState.spheres(saved["x"], saved["radius"], ph.rho_p)
@@ -174,35 +180,35 @@ def _initial_state(case_dir, cfg: build.CaseConfig, ph: build.Physics, make_dem,
     return state, time.perf_counter() - t0
 
 
-def _simulation(cfg: build.CaseConfig, ph: build.Physics, dem: DEMSystem,
-                log) -> tuple[Simulation, _Inlet]:
+def _simulation(setup: BedSetup, dem: DEMSystem, log) -> tuple[Simulation, _Inlet]:
     """The coupled loop: the DEM sub-step, the gas grid and solver, the coupler, the inlet."""
+    cfg, ph = setup.cfg, setup.physics
     dt = cfg.run.dt_cfd
     n_sub, dt_dem = dem_substeps(dt, dem.dt, cfg.coupling.dem_substeps)
     dem.dt = dt_dem
     log(f"  DEM: dt {dt_dem:.3g} s ({n_sub} per CFD step; limit {dem.dt_auto:.3g} s by "
         f"{dem.dt_reason})")
     dom = cfg.domain
-    grid = Grid(dom.nx, dom.ny, dom.width, dom.height, depth=build.depth(cfg))
+    grid = Grid(dom.nx, dom.ny, dom.width, dom.height, depth=setup.depth)
     c = cfg.coupling
     coupler = Coupler(grid, ph.rho_f, ph.mu, drag_law=c.drag, method=c.void_fraction,
                       kernel_width=c.kernel_width, n_shells=c.n_shells,
                       n_directions=c.n_directions, eps_min=c.eps_min,
                       implicit=c.scheme == "semi_implicit", axes=build.COUPLING_AXES)
-    inlet = _Inlet(cfg, grid.nx)
+    inlet = _Inlet(setup)
     gas = _gas(cfg, ph, grid, inlet)
     gas.eps = coupler.locate(dem.state.x, dem.state.radius)
     sim = Simulation(gas, dem, coupler, dt, n_sub, cfg.run.end_time, set_inlet=inlet.set)
     return sim, inlet
 
 
-def _add_writers(sim: Simulation, cfg: build.CaseConfig, config: dict, ph: build.Physics,
-                 out: Path, inlet: _Inlet, ck):
+def _add_writers(sim: Simulation, setup: BedSetup, config: dict, out: Path, inlet: _Inlet,
+                 ck):
     """Monitors, passage record and agglomerates, VTK series (writers, in that order) and the
     checkpointer on their schedules (:mod:`cfddem.callbacks`), their files resumed from the
     checkpoint ``ck`` as far as its writers' state says (``config``: the resolved dict, for the
     checkpoints); returns the BedRecorder or None."""
-    scheds = build.schedules(cfg)
+    cfg, ph, scheds = setup.cfg, setup.physics, setup.schedules
     dem, grid = sim.dem, sim.gas.grid
     saved = ck["state"] if ck else None
     resume = Callback.saved_output(saved, "monitors")
@@ -258,9 +264,10 @@ def _bed_weight(sim: Simulation, ph: build.Physics) -> float:
     return float(np.sum(sim.dem.state.mass) * G * (1.0 - ph.rho_f / ph.rho_p)) / w_area
 
 
-def _summary(sim: Simulation, cfg: build.CaseConfig, ph: build.Physics, out: Path, recorder,
-             status: str, message: str, settle_s: float, weight: float, figures: dict) -> dict:
+def _summary(sim: Simulation, setup: BedSetup, out: Path, recorder, status: str, message: str,
+             settle_s: float, weight: float, figures: dict) -> dict:
     """summary.json's content (with the final snapshot, if on)."""
+    cfg, ph = setup.cfg, setup.physics
     dem, gas = sim.dem, sim.gas
     summary = {"title": cfg.case.title, "status": status, "message": message,
                "settle_or_load_s": settle_s, **figures,
@@ -285,12 +292,14 @@ def run(case_dir, config: dict, out_dir, restart: str | None = None) -> dict:
     ``run.max_steps`` or ``run.max_wall_time`` returns its summary with status ``paused``
     (the message names the key, the step and the checkpoint to continue from).
 
-    Steps: check the configuration, load the checkpoint, write the resolved configuration,
-    the initial state (:func:`_initial_state`), the coupled loop (:func:`_simulation`), its
-    writers (:func:`_add_writers`), the run, the summary (:func:`_summary`)."""
+    Steps: build the set-up once (:func:`cfddem.bed.setup.bed_setup`: typed, checked,
+    contact models, positions file), load the checkpoint, write the resolved configuration,
+    describe the set-up (with the preflight), the initial state (:func:`_initial_state`), the
+    coupled loop (:func:`_simulation`), its writers (:func:`_add_writers`), the run, the
+    summary (:func:`_summary`)."""
     wall_start = time.perf_counter()  # run.max_wall_time counts set-up and settling too
-    cfg = typed(config, SCHEMA)
-    ph = build.check(cfg)
+    setup = bed_setup(config, case_dir)
+    cfg, ph = setup.cfg, setup.physics
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     ck = ck_path = None
@@ -303,13 +312,13 @@ def run(case_dir, config: dict, out_dir, restart: str | None = None) -> dict:
     def log(msg):
         print(msg, file=sys.stderr)
 
-    for line in describe(config, case_dir):
+    for line in _describe(setup):
         log("  " + line)
-    make_dem = _dem_factory(cfg, ph)
-    state, settle_s = _initial_state(case_dir, cfg, ph, make_dem, ck, ck_path, log)
-    sim, inlet = _simulation(cfg, ph, make_dem(state), log)
+    make_dem = _dem_factory(setup)
+    state, settle_s = _initial_state(setup, case_dir, make_dem, ck, ck_path, log)
+    sim, inlet = _simulation(setup, make_dem(state), log)
     weight = _bed_weight(sim, ph)
-    recorder = _add_writers(sim, cfg, config, ph, out, inlet, ck)
+    recorder = _add_writers(sim, setup, config, out, inlet, ck)
     if ck:
         sim.load_state_dict(ck["state"])
     rc = cfg.run
@@ -329,7 +338,7 @@ def run(case_dir, config: dict, out_dir, restart: str | None = None) -> dict:
     except Interrupted as exc:
         status, message, interrupted = "interrupted", str(exc), exc
         figures = sim.figures(time.perf_counter() - t_start)
-    summary = _summary(sim, cfg, ph, out, recorder, status, message, settle_s, weight, figures)
+    summary = _summary(sim, setup, out, recorder, status, message, settle_s, weight, figures)
     write_json(out / "summary.json", summary)
     if interrupted is not None:
         raise Interrupted(interrupted.signum, f"{interrupted.where or sim.where()}; checkpoint "

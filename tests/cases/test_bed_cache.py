@@ -8,9 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cfddem.bed import build
 from cfddem.bed.initial import bed_cache_path, bed_hash, initial_bed
 from cfddem.bed.scene import _dem_factory
+from cfddem.bed.setup import bed_setup
 from cfddem.config import ConfigError
 from cfddem.config.keys import apply_overrides, resolve
 from cfddem.config.loader import read_case_toml
@@ -26,10 +26,10 @@ def _cfg(overrides=()):
 
 
 def _bed(case_dir, cfg, logs):
-    cfg = typed(cfg, SCHEMA)
-    ph = build.check(cfg)
-    return initial_bed(case_dir, cfg, ph.n, ph.rho_p, _dem_factory(cfg, ph),
-                       log=logs.append, depth=build.depth(cfg))
+    setup = bed_setup(cfg, case_dir)
+    ph = setup.physics
+    return initial_bed(case_dir, setup.cfg, ph.n, ph.rho_p, _dem_factory(setup),
+                       log=logs.append, depth=setup.depth)
 
 
 def _digest(p):

@@ -51,7 +51,7 @@ def main(argv=None) -> int:
     ap.add_argument("--steps", type=int, default=3000)
     args = ap.parse_args(argv)
     case_dir, _, _, cfg = load_case(args.case, [])
-    ph = build.check(typed(cfg, SCHEMA))
+    ph = build.physics(typed(cfg, SCHEMA))
     bed = np.load(case_dir / cfg["bed"]["file"])
     times = {False: [], True: []}
     for rep in range(4):

@@ -120,7 +120,7 @@ def make_solver(cfg, k, pressure_solver, first):
     from cfddem.bed import build
     from cfddem.bed.schema import SCHEMA
     from cfddem.config.typed import typed
-    ph = build.check(typed(cfg, SCHEMA))
+    ph = build.physics(typed(cfg, SCHEMA))
     opts = SolverOptions(max_iter=cfg["run"]["gas_max_iter"], tol=cfg["run"]["gas_tol"],
                          pressure_solver=pressure_solver)
     gas = GasSolver(grid, Fluid(rho=ph.rho_f, mu=ph.mu, gravity=(0.0, -9.81)), bcs, opts,
