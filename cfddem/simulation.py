@@ -20,13 +20,20 @@ import math
 import time as _time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from . import signals
 from .callbacks import Callback, Checkpointer, Progress, Writer
+from .cfd.solver import StepInfo
 from .errors import Interrupted, NumericalFailure, SimulationStopped
 from .io.schedule import Schedule
+
+if TYPE_CHECKING:
+    from .cfd.solver import GasSolver
+    from .coupling.coupler import Coupler
+    from .dem.system import DEMSystem
 
 
 @dataclass
@@ -68,9 +75,9 @@ class Simulation:
         void fraction (so a superficial inlet velocity can be turned into the interstitial one).
     """
 
-    gas: object
-    dem: object
-    coupler: object
+    gas: GasSolver
+    dem: DEMSystem
+    coupler: Coupler
     dt: float
     n_sub: int
     end_time: float
@@ -79,8 +86,8 @@ class Simulation:
     t: float = 0.0
     step: int = 0
     timers: Timers = field(default_factory=Timers)
-    callbacks: list = field(default_factory=list)
-    last_info: object = None
+    callbacks: list[Callback] = field(default_factory=list)
+    last_info: StepInfo | None = None
     fluid_force: np.ndarray | None = None
     gas_iterations: int = 0
     checkpointer: Checkpointer | None = None
@@ -142,16 +149,17 @@ class Simulation:
         st, c, gas = self.dem.state, self.coupler, self.gas
         t0 = _time.perf_counter()
         eps = c.locate(st.x, st.radius)
-        fields = c.exchange(gas.u, gas.v, st.v)
+        drag = c.exchange(gas.u, gas.v, st.v)
         eps_old = gas.eps if self.step > 0 else eps
         t1 = _time.perf_counter()
         if self.set_inlet is not None:
             self.set_inlet(self.t + self.dt, eps)
-        self.last_info = gas.step(self.dt, eps, eps_old, fields[0], fields[2], fields[1],
-                                  fields[3])
+        self.last_info = gas.step(self.dt, eps, eps_old, beta_u=drag.beta_u, beta_v=drag.beta_v,
+                                  src_u=drag.src_u, src_v=drag.src_v)
         self.gas_iterations += self.last_info.iterations
         t2 = _time.perf_counter()
-        total, _drag = c.particle_forces(gas.u, gas.v, *gas.pressure_gradient())
+        dpdx, dpdy = gas.pressure_gradient()
+        total = c.particle_forces(gas.u, gas.v, dpdx, dpdy).total
         self.fluid_force = total
         t3 = _time.perf_counter()
         pid_before = st.pid
@@ -257,13 +265,10 @@ class Simulation:
     def load_state_dict(self, d: dict) -> None:
         """Restore :meth:`state_dict` into a simulation built from the same configuration
         (the same writers and callbacks added, with the same names)."""
-        import types
-
         self.t, self.step = float(d["t"]), int(d["step"])
         self.gas_iterations = int(d["gas_iterations"])
         self.fluid_force = None if d["fluid_force"] is None else np.array(d["fluid_force"])
-        self.last_info = None if d["last_info"] is None else \
-            types.SimpleNamespace(**d["last_info"])
+        self.last_info = None if d["last_info"] is None else StepInfo(**d["last_info"])
         saved = d["callbacks"]
         mine = {c.name for c in self._all() if c.restart}
         if set(saved) != mine:

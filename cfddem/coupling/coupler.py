@@ -7,7 +7,8 @@ One :class:`Coupler` per run. Per CFD step ``dt`` (see ``cfddem.simulation``):
    the kernel, divided by the cell volume ``dx dy depth``, clipped at ``eps_min`` with a
    warning).
 2. :meth:`Coupler.exchange` evaluates beta_p of every particle from the current gas velocity and
-   returns the per-face fields the gas solver takes: ``beta_u`` [kg m^-3 s^-1], the implicit drag
+   returns the per-face fields the gas solver takes (a :class:`FaceDrag`, named as
+   ``GasSolver.step``'s keywords): ``beta_u`` [kg m^-3 s^-1], the implicit drag
    coefficient, and ``src_u`` [N m^-3], the explicit source, so that the force on the gas per unit
    volume of face control volume is ``src_u - beta_u u`` (and the same for v).
    Semi-implicit: ``beta_u = sum w beta_p / V``, ``src_u = sum w beta_p v_p / V``.
@@ -18,7 +19,8 @@ One :class:`Coupler` per run. Per CFD step ``dt`` (see ``cfddem.simulation``):
    ``GasSolver.pressure_gradient`` returns from that half control volume's balance.
 3. After the gas step, :meth:`Coupler.particle_forces` gathers the gas velocity (the new one in the
    semi-implicit scheme, the old one in the explicit) and the pressure gradient with the same
-   kernel and returns the fluid force on every particle: ``beta_p (u(x_p) - v_p) - V_p grad p``.
+   kernel and returns the fluid force on every particle (a :class:`FluidForce`):
+   ``beta_p (u(x_p) - v_p) - V_p grad p``.
 
 Because gathering is the exact transpose of spreading and both use the same beta_p and particle
 velocities, the in-plane drag on the particles plus the force on the gas sums to zero to round-off
@@ -33,6 +35,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from typing import NamedTuple
 
 import numpy as np
 
@@ -53,6 +56,31 @@ from .kernel import (
 )
 
 VOID_FRACTION_METHODS = ("centroid", "divided")
+
+
+class FaceDrag(NamedTuple):
+    """The interphase momentum on the gas's faces (:meth:`Coupler.exchange`): the force on the
+    gas per unit volume of face control volume is ``src - beta q`` (q: the face velocity).
+    The names are :meth:`cfddem.cfd.solver.GasSolver.step`'s keywords."""
+
+    beta_u: np.ndarray
+    """Implicit drag coefficient on the x faces (nx+1, ny) [kg m^-3 s^-1]."""
+    src_u: np.ndarray
+    """Explicit source on the x faces (nx+1, ny) [N m^-3]."""
+    beta_v: np.ndarray
+    """Implicit drag coefficient on the y faces (nx, ny+1) [kg m^-3 s^-1]."""
+    src_v: np.ndarray
+    """Explicit source on the y faces (nx, ny+1) [N m^-3]."""
+
+
+class FluidForce(NamedTuple):
+    """The fluid force on every particle (:meth:`Coupler.particle_forces`), rows in the DEM's
+    order."""
+
+    total: np.ndarray
+    """Drag plus pressure-gradient force (N, 3) [N]: what the DEM is given."""
+    drag: np.ndarray
+    """The drag part (N, 3) [N]."""
 
 
 class NonFiniteDrag(NumericalFailure):
@@ -83,6 +111,27 @@ class Coupler:
         DEM axes mapped onto the grid's x, y and the depth (depth -1 for in-plane 2D DEM).
     periodic_x : bool
         The grid is periodic in x.
+
+    Attributes
+    ----------
+    eps : ndarray (nx, ny) or None
+        Cell void fraction of the last :meth:`locate` (after the floor).
+    n_clipped : int
+        Cells held at the floor ``eps_min`` by the last :meth:`locate`.
+    radius : ndarray (N,) or None
+        Particle radii of the last :meth:`locate` [m].
+    vel : ndarray (N, 3) or None
+        Particle velocities of the last :meth:`exchange` [m/s].
+    eps_p, ug_old, vg_old : ndarray (N,) or None
+        The gas the last :meth:`exchange` saw at the particles: void fraction [-] and
+        in-plane velocity [m/s].
+    beta_p : ndarray (N,) or None
+        Drag coefficient of every particle of the last :meth:`exchange` [kg/s].
+    ug_p, vg_p : ndarray (N,) or None
+        The in-plane gas velocity the particles felt in the last :meth:`particle_forces`
+        [m/s] (:meth:`gas_velocity_at_particles`).
+
+    None marks a record not made yet; ``state_dict`` leaves it out.
     """
 
     def __init__(self, grid, rho_f, mu, drag_law="gidaspow", method="divided",
@@ -105,11 +154,21 @@ class Coupler:
         self.periodic_x = bool(periodic_x)
         self.n_clipped = 0
         self._cells = {}  # locate's per-particle cell lists (rebuilt every step, not state)
+        self.eps: np.ndarray | None = None
+        self.radius: np.ndarray | None = None
+        self.vel: np.ndarray | None = None
+        self.eps_p: np.ndarray | None = None
+        self.ug_old: np.ndarray | None = None
+        self.vg_old: np.ndarray | None = None
+        self.beta_p: np.ndarray | None = None
+        self.ug_p: np.ndarray | None = None
+        self.vg_p: np.ndarray | None = None
 
     @property
     def m(self) -> int:
         """Sub-points per particle."""
         return self.offsets.shape[0]
+
 
     def locate(self, pos: np.ndarray, radius: np.ndarray) -> np.ndarray:
         """Place the particles' sub-points; return the cell void fraction (nx, ny)."""
@@ -185,9 +244,9 @@ class Coupler:
         out = tuple(cells_to_faces(loc, a, self.periodic_x) / vol for a in cells)
         return out[0] if len(out) == 1 else out
 
-    def exchange(self, u: np.ndarray, v: np.ndarray, vel: np.ndarray):
-        """Per-face drag fields ``(beta_u, src_u, beta_v, src_v)`` for the gas step, from the gas
-        velocity ``u`` (nx+1, ny), ``v`` (nx, ny+1) [m/s] and the particle velocities (N, 3)."""
+    def exchange(self, u: np.ndarray, v: np.ndarray, vel: np.ndarray) -> FaceDrag:
+        """Per-face drag fields for the gas step, from the gas velocity ``u`` (nx+1, ny),
+        ``v`` (nx, ny+1) [m/s] and the particle velocities (N, 3) [m/s]."""
         self.vel = vel
         at_p = self.gather_many((CELL, self.eps), (XFACE, u), (YFACE, v))
         self.eps_p, self.ug_old, self.vg_old = at_p
@@ -212,11 +271,13 @@ class Coupler:
             beta_u = np.zeros((self.grid.nx + 1, self.grid.ny))
             beta_v = np.zeros((self.grid.nx, self.grid.ny + 1))
         vol_u, vol_v = self.face_volume(XFACE), self.face_volume(YFACE)
-        return (beta_u / vol_u, cells_to_faces(XFACE, src_x, self.periodic_x) / vol_u,
-                beta_v / vol_v, cells_to_faces(YFACE, src_y, False) / vol_v)
+        return FaceDrag(beta_u=beta_u / vol_u,
+                        src_u=cells_to_faces(XFACE, src_x, self.periodic_x) / vol_u,
+                        beta_v=beta_v / vol_v, src_v=cells_to_faces(YFACE, src_y, False) / vol_v)
 
-    def particle_forces(self, u: np.ndarray, v: np.ndarray, dpdx: np.ndarray, dpdy: np.ndarray):
-        """Fluid force on every particle after the gas step: ``(total, drag)``, each (N, 3) [N].
+    def particle_forces(self, u: np.ndarray, v: np.ndarray, dpdx: np.ndarray,
+                        dpdy: np.ndarray) -> FluidForce:
+        """Fluid force on every particle after the gas step, drag and total, each (N, 3) [N].
 
         ``dpdx`` (nx+1, ny) and ``dpdy`` (nx, ny+1) are the pressure gradient on the faces
         [Pa/m] (``GasSolver.pressure_gradient``). The drag uses the beta_p and particle
@@ -234,23 +295,22 @@ class Coupler:
         total = np.zeros((n, 3))
         fluid_forces(self.beta_p, ug, vg, dpdx_p, dpdy_p,
                      self.vel, self.ax, self.ay, self.az, self.radius, drag, total)
-        return total, drag
+        return FluidForce(total=total, drag=drag)
 
     def gas_velocity_at_particles(self, n: int) -> tuple[np.ndarray, np.ndarray] | None:
         """``(u_g, v_g)`` [m/s], each (n,): the in-plane gas velocity (grid x, y) the particles
         felt in the last :meth:`particle_forces`, in the DEM's current row order; None before
         the first call or if it was for another number of particles."""
-        ug = getattr(self, "ug_p", None)
-        if ug is None or ug.shape[0] != n:
+        if self.ug_p is None or self.ug_p.shape[0] != n:
             return None
-        return ug, self.vg_p
+        return self.ug_p, self.vg_p
 
     def reorder_particles(self, perm: np.ndarray) -> None:
         """The DEM re-sorted its rows (new row k holds old row ``perm[k]``): carry the
         per-particle records read between steps (the gas velocity at the particles) along.
         The other per-particle arrays are recomputed by the next :meth:`locate` /
         :meth:`exchange` before they are used."""
-        if getattr(self, "ug_p", None) is not None:
+        if self.ug_p is not None:
             self.ug_p, self.vg_p = self.ug_p[perm], self.vg_p[perm]
 
     # ------------------------------------------------------------------ checkpoint
