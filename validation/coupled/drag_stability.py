@@ -59,13 +59,14 @@ def relaxation_run(dt: float, implicit: bool, steps: int, d: float = 50e-6,
     probe = Coupler(grid, rho_f, mu, drag_law=drag_law, method="centroid", implicit=True,
                     periodic_x=True)
     probe.locate(pos, np.full(pos.shape[0], r))
-    beta = float(np.mean(probe.exchange(gas.u, gas.v, vel)[0][:-1]))
+    beta = float(np.mean(probe.exchange(gas.u, gas.v, vel).beta_u[:-1]))
     a = dt * beta / (float(np.mean(eps_cells)) * rho_f)
     history, diverged = [u0], False
     for _ in range(steps):
-        fields = coupler.exchange(gas.u, gas.v, vel)
+        drag = coupler.exchange(gas.u, gas.v, vel)
         try:
-            gas.step(dt, eps_cells, eps_cells, fields[0], fields[2], fields[1], fields[3])
+            gas.step(dt, eps_cells, eps_cells, beta_u=drag.beta_u, beta_v=drag.beta_v,
+                     src_u=drag.src_u, src_v=drag.src_v)
         except (RuntimeError, FloatingPointError):  # DivergenceError or a failed projection
             diverged = True
             break
