@@ -57,6 +57,21 @@ numba.config.CACHE_DIR = os.path.join(_numba_root, f"cfddem-{SOURCE_HASH}")
 __version__ = "0.1.0"
 
 
+_API = {"Case": "cfddem.case", "CheckReport": "cfddem.case", "Run": "cfddem.results",
+        "Frames": "cfddem.results"}
+__all__ = ["Case", "CheckReport", "Frames", "Run", "plot_sweep", "sweep"]
+
+
+def __getattr__(name):
+    """The Python API (:class:`cfddem.case.Case`, :class:`cfddem.results.Run`), imported on
+    first use so that ``import cfddem`` stays light."""
+    if name in _API:
+        import importlib
+
+        return getattr(importlib.import_module(_API[name]), name)
+    raise AttributeError(f"module 'cfddem' has no attribute {name!r}")
+
+
 def sweep(case, vary=None, **kwargs):
     """Run ``case`` over the product (or ``zip=True``) of ``vary = {key: [values]}`` on
     dask.distributed; returns a pandas.DataFrame. See :func:`cfddem.sweeps.runner.sweep`."""

@@ -102,8 +102,8 @@ class Checkpointer(Callback):
 
 
 class Progress(Callback):
-    """The tqdm progress bar (simulated time, steps/s, ETA); after every CFD step. Not part of
-    the result: no state in checkpoints."""
+    """The tqdm progress bar (simulated time, steps/s, ETA; ``tqdm.auto``: a widget in a
+    notebook); after every CFD step. Not part of the result: no state in checkpoints."""
 
     restart = False
 
@@ -115,7 +115,7 @@ class Progress(Callback):
     def begin(self, sim) -> None:
         import time
 
-        from tqdm import tqdm
+        from tqdm.auto import tqdm  # the notebook's bar in Jupyter, the terminal's elsewhere
 
         self._wall0, self._step0, self._clock = time.perf_counter(), sim.step, time.perf_counter
         self.bar = tqdm(total=sim.n_steps * sim.dt, unit="s(sim)", disable=not self.enabled,

@@ -20,10 +20,16 @@ import pandas as pd
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
-SAMPLE_COLUMNS = ["time", "n_particles", "n_bonds", "coordination", "n_agglomerates",
-                  "fraction_agglomerated", "mean_size_number", "mean_size_mass",
-                  "mean_agglomerate_size", "largest", "births", "deaths", "growth",
-                  "breakage"]
+SAMPLE_UNITS = {"time": "s", "n_particles": "-", "n_bonds": "-", "coordination": "-",
+                "n_agglomerates": "-", "fraction_agglomerated": "-", "mean_size_number": "-",
+                "mean_size_mass": "-", "mean_agglomerate_size": "-", "largest": "-",
+                "births": "-", "deaths": "-", "growth": "-", "breakage": "-"}
+"""agglomerates.csv columns and their units (sizes in particles): sample time, particles,
+bonds, coordination number (2 bonds / particles), agglomerates (clusters of 2 or more),
+fraction of particles in them, number- and mass-weighted mean cluster size (singles
+included), mean agglomerate size, largest cluster, and per sample the births, deaths, growth
+and breakage of tracked agglomerates."""
+SAMPLE_COLUMNS = list(SAMPLE_UNITS)
 
 
 def clusters(n: int, bonds: np.ndarray) -> np.ndarray:

@@ -35,8 +35,16 @@ from ..dem.layout import (
 
 )
 
-COLUMNS = ["id_i", "id_j", "wall", "t_in", "t_out", "v_in", "v_t_in", "v_out", "h_low",
-           "touched", "outcome", "phi", "third", "r_eff", "m_eff", "st", "e", "impact_cos"]
+UNITS = {"id_i": "", "id_j": "", "wall": "", "t_in": "s", "t_out": "s", "v_in": "m/s",
+         "v_t_in": "m/s", "v_out": "m/s", "h_low": "m", "touched": "", "outcome": "",
+         "phi": "-", "third": "-", "r_eff": "m", "m_eff": "kg", "st": "-", "e": "-",
+         "impact_cos": "-"}
+"""Passage columns and their units: particle ids (``id_j`` -1 and ``wall`` the wall index for
+a sphere-wall passage), times in and out, normal velocity at entry (negative: approaching),
+tangential velocity at entry, normal velocity at exit, smallest gap, touched (reached h_min),
+outcome, local solids fraction, third bodies in range, r_eff, m_eff, St (eq. 20), e at h0,
+impact cosine |v_n| / |v_rel| ("": ids, flags and names)."""
+COLUMNS = list(UNITS)
 
 
 def events_frame(events: np.ndarray, radius_by_id: np.ndarray, mass_by_id: np.ndarray,

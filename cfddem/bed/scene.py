@@ -41,17 +41,19 @@ from .schema import SCHEMA
 
 __all__ = ["SCHEMA", "describe", "run"]
 
-MONITOR_COLUMNS = ["time", "inlet_velocity", "dp_bed", "bed_height", "kinetic_energy",
-                   "overlap_max_over_r", "gas_iterations", "residual_u", "residual_v",
-                   "continuity", "eps_g_min", "clipped_cells", "wall_side_support",
-                   "wall_floor_support"]
-"""monitors.csv columns: time [s], superficial inlet velocity [m/s], bed pressure drop [Pa],
-bed height [m], particle kinetic energy [J], largest overlap / smaller radius [-] (measured;
+MONITOR_UNITS = {
+    "time": "s", "inlet_velocity": "m/s", "dp_bed": "Pa", "bed_height": "m",
+    "kinetic_energy": "J", "overlap_max_over_r": "-", "gas_iterations": "-",
+    "residual_u": "-", "residual_v": "-", "continuity": "-", "eps_g_min": "-",
+    "clipped_cells": "-", "wall_side_support": "Pa", "wall_floor_support": "Pa"}
+"""monitors.csv columns and their units: time, superficial inlet velocity, bed pressure drop,
+bed height, particle kinetic energy, largest overlap / smaller radius (measured;
 ``contact.max_overlap`` is the limit), SIMPLE iterations, residuals and continuity of the last
-gas step, smallest cell void fraction eps_g [-] (after the floor ``coupling.eps_min``), cells
-held at that floor, and the upward force of the side walls and of the floor (and lid) on the
-particles per bed area [Pa] (``monitors.wall_support``: with dp_bed, they close the bed's
+gas step, smallest cell void fraction eps_g (after the floor ``coupling.eps_min``), cells held
+at that floor, and the upward force of the side walls and of the floor (and lid) on the
+particles per bed area (``monitors.wall_support``: with dp_bed, they close the bed's
 weight)."""
+MONITOR_COLUMNS = list(MONITOR_UNITS)
 
 
 def describe(config: dict, case_dir=None) -> list[str]:

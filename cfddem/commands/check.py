@@ -1,10 +1,9 @@
-"""``cfddem check CASE``: validate a case and print the active physics and why."""
+"""``cfddem check CASE``: validate a case and print the active physics and why
+(:meth:`cfddem.case.Case.check` gives the same as data)."""
 
 from __future__ import annotations
 
-import inspect
-
-from ..scenes import load_case
+from ..case import Case
 
 
 def add_arguments(p):
@@ -14,11 +13,5 @@ def add_arguments(p):
 
 
 def main(args) -> int:
-    case_dir, name, scene, config = load_case(args.case, args.overrides)
-    # the bed scene checks the files a case names (bed.positions_file) in its directory
-    takes_dir = "case_dir" in inspect.signature(scene.describe).parameters
-    lines = scene.describe(config, case_dir) if takes_dir else scene.describe(config)
-    print(f"{args.case}: valid ({name} scene)")
-    for line in lines:
-        print("  " + line)
+    print(Case.load(args.case, args.overrides).check())
     return 0

@@ -182,3 +182,20 @@ def apply_overrides(user: dict, overrides: list[str]) -> dict:
                 raise ConfigError(f"--set {text!r}: {k} is not a table")
         node[keys[-1]] = value
     return out
+
+
+def set_keys(user: dict, values: dict) -> dict:
+    """Return a copy of ``user`` with each dotted key of ``values`` set to its (Python)
+    value, as :func:`apply_overrides` sets ``--set`` strings."""
+    out = apply_overrides(user, [])
+    for dotted, value in values.items():
+        keys = [k for k in dotted.split(".") if k]
+        if not keys:
+            raise ConfigError(f"{dotted!r}: empty key")
+        node = out
+        for k in keys[:-1]:
+            node = node.setdefault(k, {})
+            if not isinstance(node, dict):
+                raise ConfigError(f"{dotted}: {k} is not a table", key=dotted)
+        node[keys[-1]] = value
+    return out

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..config import ConfigError
-from ..config.keys import apply_overrides, parse_override, resolve
+from ..config.keys import apply_overrides, parse_override, resolve, set_keys
 from ..config.loader import read_case_toml
 from ..scenes import scene_module
 
@@ -99,20 +99,6 @@ def combine(vary: dict, zipped: bool = False) -> list[dict]:
     return [dict(zip(keys, row)) for row in rows]
 
 
-def set_values(raw: dict, values: dict) -> dict:
-    """Copy of the raw case table with each dotted key set (as :func:`apply_overrides` does)."""
-    out = apply_overrides(raw, [])
-    for dotted, value in values.items():
-        keys = [k for k in dotted.split(".") if k]
-        node = out
-        for k in keys[:-1]:
-            node = node.setdefault(k, {})
-            if not isinstance(node, dict):
-                raise ConfigError(f"--vary {dotted}: {k} is not a table")
-        node[keys[-1]] = value
-    return out
-
-
 def config_hash(scene: str, config: dict) -> str:
     """SHA-256 (hex) of the scene name and the resolved configuration (canonical JSON)."""
     text = json.dumps({"scene": scene, "config": config}, sort_keys=True, allow_nan=True,
@@ -130,7 +116,7 @@ def resolve_points(case, points: list[dict], overrides: list[str] = ()) -> tuple
     raw = apply_overrides(raw, list(overrides))
     out, seen = [], {}
     for i, values in enumerate(points):
-        table = set_values(raw, values)
+        table = set_keys(raw, values)
         try:
             module = scene_module(table)
             config = resolve(table, module.SCHEMA)

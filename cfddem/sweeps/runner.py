@@ -296,7 +296,7 @@ def sweep(case, vary: dict | None = None, *, points: list[dict] | None = None,
 def _drive(client, case_dir, todo, out, keys, done_before, threads, retries, progress):
     """Submit the points, collect results as they finish, resubmit failures; Ctrl-C cancels."""
     from distributed import as_completed
-    from tqdm import tqdm
+    from tqdm.auto import tqdm  # the notebook bar in Jupyter
 
     by_key, attempts, new = {}, {}, []
 
