@@ -89,7 +89,8 @@ def test_a_paused_sweep_point_is_not_done(tmp_path, monkeypatch):
     msg = "paused: run.max_steps = 1 reached at t = 0.0002 s (CFD step 1 of 12); checkpoint c"
     monkeypatch.setattr(bed_scene, "run", lambda case, cfg, out: {"status": "paused",
                                                                   "message": msg})
-    res = run_point(str(CASE), "bed", {}, str(tmp_path / "point"), 1)
+    config = load_case(CASE, SETS)[3]
+    res = run_point(str(CASE), config, str(tmp_path / "point"), 1)
     assert res["status"] == "failed" and res["error"].startswith(msg)
     monkeypatch.setattr(bed_scene, "run", lambda case, cfg, out: {"status": "completed"})
-    assert run_point(str(CASE), "bed", {}, str(tmp_path / "point"), 1)["status"] == "done"
+    assert run_point(str(CASE), config, str(tmp_path / "point"), 1)["status"] == "done"

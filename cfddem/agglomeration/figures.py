@@ -4,15 +4,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure  # no pyplot: the caller's backend is left alone
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-
-from .compare import binned_probability, binned_restitution, log_bins  # noqa: E402
-from .theory import PairSetting, critical_stokes, restitution_curve  # noqa: E402
+from .compare import binned_probability, binned_restitution, log_bins
+from .theory import PairSetting, critical_stokes, restitution_curve
 
 
 def bed_vs_pair_figure(path: str | Path, clean_events: pd.DataFrame, setting: PairSetting,
@@ -22,7 +19,8 @@ def bed_vs_pair_figure(path: str | Path, clean_events: pd.DataFrame, setting: Pa
     against the theory's step at St_e*)."""
     path = Path(path)
     crit = critical_stokes(setting)
-    fig, (ax_e, ax_p) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    fig = Figure(figsize=(10, 4), layout="constrained")
+    ax_e, ax_p = fig.subplots(1, 2)
     ev = clean_events[clean_events["st"] > 0]
     if len(ev):
         edges = log_bins(ev["st"])
@@ -53,5 +51,4 @@ def bed_vs_pair_figure(path: str | Path, clean_events: pd.DataFrame, setting: Pa
     if title:
         fig.suptitle(title, fontsize=10)
     fig.savefig(path, dpi=120)
-    plt.close(fig)
     return path

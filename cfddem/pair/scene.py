@@ -264,15 +264,13 @@ def describe(config: dict) -> list[str]:
 
 def write_figure(summary: dict, png: Path) -> None:
     """Fig. 9-like plot: relative velocity and lubrication force against h / r_cut."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure  # no pyplot: the caller's backend is left alone
 
     rc = min(summary["inputs"]["r1"], summary["inputs"]["r2"]) \
         if summary["inputs"]["r2"] != "wall" else summary["inputs"]["r1"]
     v0 = summary["inputs"]["v0"]
-    fig, (ax_v, ax_f) = plt.subplots(1, 2, figsize=(10, 4))
+    fig = Figure(figsize=(10, 4))
+    ax_v, ax_f = fig.subplots(1, 2)
     f_ref = summary["path"][0]["f_lub"][0]
     for stage in summary["path"]:
         style = "-" if stage["approach"] else "--"
@@ -292,7 +290,6 @@ def write_figure(summary: dict, png: Path) -> None:
                  f"{summary['st']:.3g}, e = {ex['e']:.4f} ({ex['stage']})")
     fig.tight_layout()
     fig.savefig(png, dpi=120)
-    plt.close(fig)
 
 
 def run(case_dir, config: dict, out_dir) -> dict:

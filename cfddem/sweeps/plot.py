@@ -15,11 +15,8 @@ def plot_sweep(table, y: str, x: str | None = None, hue: str | None = None, path
     ``table`` is a DataFrame from :func:`cfddem.sweep` or a sweep directory. Writes ``path``
     (default ``DIR/<y>.png`` for a directory) when given or derivable; returns the figure.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     import numpy as np
+    from matplotlib.figure import Figure  # no pyplot: the caller's backend is left alone
 
     from .table import read_table
 
@@ -38,7 +35,8 @@ def plot_sweep(table, y: str, x: str | None = None, hue: str | None = None, path
     if x is None:
         raise ConfigError("plot: no varied key to put on the x axis; give x=")
     ok = table[table["status"] == "done"] if "status" in table.columns else table
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig = Figure(figsize=(6, 4))
+    ax = fig.subplots()
     groups = [(None, ok)] if hue is None else list(ok.groupby(hue, sort=True))
     for value, g in groups:
         g = g.sort_values(x)
@@ -55,5 +53,4 @@ def plot_sweep(table, y: str, x: str | None = None, hue: str | None = None, path
         path = out_dir / f"{y}.png"
     if path is not None:
         fig.savefig(path, dpi=120)
-    plt.close(fig)
     return fig

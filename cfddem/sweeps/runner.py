@@ -1,6 +1,6 @@
 """Run sweep points on dask.distributed: a LocalCluster by default, or any running scheduler.
 
-Each point runs ``scene.run(case_dir, config, DIR/<hash>/)`` in a worker process; the scene's
+Each point runs ``cfddem.case.run_case`` into ``DIR/<hash>/`` in a worker process; the scene's
 prints go to ``DIR/<hash>/log.txt``. Threads: a LocalCluster gets ``threads_per_worker=1``
 (one point at a time per process) and each point sets numba to ``cores // workers`` threads
 (``NUMBA_NUM_THREADS`` and ``OPENBLAS_NUM_THREADS=1`` in the workers' environment), so workers
@@ -101,17 +101,17 @@ def numba_cache_cold() -> bool:
     return not any(True for _ in root.rglob("*.nbi"))
 
 
-def run_point(case_dir: str, scene: str, config: dict, folder: str, threads) -> dict:
-    """Run one point in a worker (module-level so that dask pickles it by reference).
+def run_point(case_dir: str, config: dict, folder: str, threads) -> dict:
+    """Run one point in a worker (module-level so that dask pickles it by reference), through
+    :func:`cfddem.case.run_case` like ``cfddem run`` (so the folder is an ordinary run folder:
+    ``cfddem.Run.open`` reads it).
 
     ``threads`` is an int, or a dict {host: threads} resolved against this worker's host.
     Returns {status, wall_s, summary, error}; exceptions of the run are caught and returned.
     """
-    import importlib
-
     import numba
 
-    from ..scenes import SCENES
+    from ..case import Case, run_case
 
     if isinstance(threads, dict):
         from distributed import get_worker
@@ -127,8 +127,7 @@ def run_point(case_dir: str, scene: str, config: dict, folder: str, threads) -> 
     status, error, summary = "done", None, None
     with open(out / "log.txt", "a") as log, _log_to(log):
         try:
-            module = importlib.import_module(SCENES[scene])
-            summary = module.run(Path(case_dir), config, out)
+            summary = run_case(Case(case_dir, config), out)
             if isinstance(summary, dict) and summary.get("status") == "paused":
                 # a sweep point is not continued: a run limit leaves it unfinished
                 status, error = "failed", (f"{summary['message']} (a sweep runs each point "
@@ -302,7 +301,7 @@ def _drive(client, case_dir, todo, out, keys, done_before, threads, retries, pro
 
     def submit(p):
         attempts[p.hash] = attempts.get(p.hash, 0) + 1
-        fut = client.submit(run_point, str(case_dir), p.scene, p.config, str(out / p.name),
+        fut = client.submit(run_point, str(case_dir), p.config, str(out / p.name),
                             threads, key=f"cfddem-point-{p.hash[:16]}-{attempts[p.hash]}",
                             pure=False)
         by_key[fut.key] = p
