@@ -102,12 +102,12 @@ def test_write_text_replaces(tmp_path):
 def test_full_disk_is_one_line_exit_2(tmp_path, monkeypatch, capsys):
     import errno
 
-    import cfddem.commands.run as run_command
+    import cfddem.case as run_case  # the run the CLI calls
 
     def full(*a, **k):
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(tmp_path / "summary.json"))
 
-    monkeypatch.setattr(run_command, "write_json", full)
+    monkeypatch.setattr(run_case, "write_json", full)
     assert main(["run", str(ROOT / "cases/pair_fcc"), "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err == [f"cfddem run: error: No space left on device: {tmp_path / 'summary.json'}"]
