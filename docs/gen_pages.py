@@ -44,17 +44,17 @@ def case_reference() -> str:
     from cfddem.scenes import SCENES
 
     out = ["# Case-file reference", "",
-           "Generated at every build from the schemas (`SCHEMA` of each scene module): every "
+           ("Generated at every build from the schemas (`SCHEMA` of each scene module): every "
            "key of `case.toml` with its default, SI unit (`-` dimensionless), allowed values "
            "and meaning. An unknown key, a wrong type or a value out of range is an error "
            "naming the key, reported before any work starts. `unset` means the key is "
            "derived when absent (its description says from what). Any key can be changed "
            "without editing the file: `cfddem run CASE --set section.key=value` or "
-           "`cfddem.Case.load(CASE).set(**{\"section.key\": value})`.", ""]
+           "`cfddem.Case.load(CASE).set(**{\"section.key\": value})`."), ""]
     for scene, module_name in SCENES.items():
         schema = importlib.import_module(module_name).SCHEMA
-        out += [f"## Scene `{scene}`", "", f"`[case] scene = \"{scene}\"`; module "
-                f"`{module_name}`.", ""]
+        out += [f"## Scene `{scene}`", "",
+                f"`[case] scene = \"{scene}\"`; module `{module_name}`.", ""]
         for section, table in schema.items():
             out += [f"### `[{section}]`", "", "| key | default | unit | allowed | meaning |",
                     "|---|---|---|---|---|"]
@@ -66,9 +66,10 @@ def case_reference() -> str:
 
 
 def cases_page() -> str:
-    out = ["# Shipped cases", "", "Each folder of `cases/` holds a `case.toml` (its keys: "
-           "[case-file reference](reference/case-file.md)) and the README below; run one with "
-           "`cfddem run cases/<name>` or `cfddem.Case.load(\"cases/<name>\").run()`.", ""]
+    out = ["# Shipped cases", "",
+           ("Each folder of `cases/` holds a `case.toml` (its keys: [case-file reference]"
+            "(reference/case-file.md)) and the README below; run one with `cfddem run "
+            "cases/<name>` or `cfddem.Case.load(\"cases/<name>\").run()`."), ""]
     for readme in sorted(ROOT.glob("cases/*/README.md")):
         text = readme.read_text()
         # the README's headings one level down: its title is the case's section
@@ -87,10 +88,10 @@ def validation_page(name: str, figures: list[str]) -> str:
 
 
 def validation_index() -> str:
-    out = ["# Validation", "", "Each folder of `validation/` reproduces a published result "
+    out = ["# Validation", "", ("Each folder of `validation/` reproduces a published result "
            "or a benchmark with one command and commits its figures and a JSON of its numbers "
            "with pass/fail against stated tolerances; its README (the pages of this section, "
-           "figures appended) gives the measured numbers and every disagreement.", ""]
+           "figures appended) gives the measured numbers and every disagreement."), ""]
     for name in VALIDATION:
         first = (ROOT / "validation" / name / "README.md").read_text().splitlines()[0]
         out.append(f"- [{first.lstrip('# ').strip()}]({name}.md): `validation/{name}/`")

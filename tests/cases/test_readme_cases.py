@@ -18,7 +18,7 @@ ROOT = Path(__file__).parents[2]
 def _table() -> dict:
     text = (ROOT / "README.md").read_text()
     block = text.split("Shipped cases (")[1].split("\n\n")[1]
-    return {m.group(1): m.group(2) for m in re.finditer(r"^\| `(\w+)` \| (.*) \|$", block, re.M)}
+    return {m.group(1): m.group(2) for m in re.finditer(r"^\| `(\w+)` \| (.*) \|$", block, re.MULTILINE)}
 
 
 def test_every_shipped_case_is_in_the_readme_table():
