@@ -46,13 +46,13 @@ numba.config.CACHE_DIR = os.path.join(_numba_root, f"cfddem-{SOURCE_HASH}")
 __all__ = ["SOURCE_HASH", "__version__", "plot_sweep", "sweep"]
 
 
-_API = {"Case": "cfddem.case", "CheckReport": "cfddem.case", "Run": "cfddem.results",
+_API = {"Case": "cfddem.case", "CheckReport": "cfddem.case", "Run": "cfddem.case",
         "Frames": "cfddem.results"}
 __all__ = ["Case", "CheckReport", "Frames", "Run", "plot_sweep", "sweep"]
 
 
 def __getattr__(name):
-    """The Python API (:class:`cfddem.case.Case`, :class:`cfddem.results.Run`), imported on
+    """The Python API (:class:`cfddem.case.Case`, :class:`cfddem.case.Run`), imported on
     first use so that ``import cfddem`` stays light."""
     if name in _API:
         import importlib

@@ -28,10 +28,11 @@ from . import signals
 from .config import ConfigError
 from .config.keys import apply_overrides, resolve, set_keys
 from .config.loader import read_case_toml
-from .errors import Interrupted
+from .errors import Interrupted, OutputError
 from .io.checkpoint import RESTART_FREE_KEYS
 from .io.outdir import OutputLock, clear_previous
 from .io.records import write_json
+from .results import RunOutput
 from .scenes import scene_module
 
 RESTART_KEYS = tuple(f"{s}.{k}" for s, k in RESTART_FREE_KEYS)
@@ -124,7 +125,7 @@ class Case:
         return CheckReport(self.name, self.scene, tuple(lines))
 
     def run(self, out=None, restart=None, progress: bool | None = None):
-        """Run the case; returns its :class:`cfddem.results.Run`.
+        """Run the case; returns its :class:`Run`.
 
         Parameters
         ----------
@@ -140,14 +141,12 @@ class Case:
         Notes
         -----
         A run stopped by ``run.max_steps`` / ``run.max_wall_time`` returns with status
-        ``paused`` (continue with :meth:`cfddem.results.Run.restart`). An unstable run raises
+        ``paused`` (continue with :meth:`Run.restart`). An unstable run raises
         :class:`cfddem.errors.SimulationStopped`; SIGINT (the notebook's interrupt) or SIGTERM
         stop the run at the next CFD step and raise :class:`cfddem.errors.Interrupted`,
         leaving ``summary.json`` status ``interrupted`` and every file whole
         (``cfddem.Run.open(out)`` reads them).
         """
-        from .results import Run
-
         if progress is not None:
             self.set(**{"run.progress": bool(progress)})
         out_dir = Path(out) if out is not None else self.dir / "output"
@@ -234,3 +233,29 @@ def run_case(case: Case, out_dir, restart: str | None = None) -> dict:
         if previous is not None:
             signals.restore(previous)
     return summary
+
+
+class Run(RunOutput):
+    """The output folder of a run (:class:`cfddem.results.RunOutput`: summary, tables, frames,
+    pair theory), and its continuation from the newest checkpoint."""
+
+    def restart(self, progress: bool | None = None, **run_keys) -> Run:
+        """Continue the run from its newest checkpoint into the same folder; returns it.
+
+        ``run_keys``: new run limits, by their names in the ``[run]`` section: ``end_time``
+        [s], ``max_steps`` (CFD steps of this invocation), ``max_wall_time`` [s] (None:
+        unset). The outputs continue those of the run, bit for bit as if it had not
+        stopped. Raises ConfigError for any other key."""
+        values = {f"run.{k}": v for k, v in run_keys.items()}
+        if progress is not None:
+            values["run.progress"] = bool(progress)
+        bad = sorted(set(values) - set(RESTART_KEYS))
+        if bad:
+            raise ConfigError(f"{bad[0]}: cannot change on a restart; allowed: "
+                              + ", ".join(RESTART_KEYS), key=bad[0])
+        if self.case_dir is None:
+            raise OutputError(f"{self.path}: summary.json names no case directory",
+                              where=str(self.path))
+        case = Case(self.case_dir, self.config).set(**values)
+        run_case(case, self.path, restart="latest")
+        return self

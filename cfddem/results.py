@@ -1,6 +1,7 @@
-"""A run's output folder from Python: summary, tables, frames, theory, restart.
+"""A run's output folder from Python: summary, tables, frames, theory.
 
-:class:`Run` reads what a run wrote (``cfddem run`` or :meth:`cfddem.case.Case.run`) and
+:class:`RunOutput` (``cfddem.Run``, which adds ``restart``: :class:`cfddem.case.Run`) reads
+what a run wrote (``cfddem run`` or :meth:`cfddem.case.Case.run`) and
 knows the layouts, so an analysis starts from data, not from file names:
 
 ==================  =====================================  ===================================
@@ -84,7 +85,7 @@ class Frames(Sequence):
         return f"Frames({self.path.name}: {len(self)} frames{span})"
 
 
-class Run:
+class RunOutput:
     """The output folder of a run.
 
     Every attribute reads the files when it is asked for, so a Run opened on a folder that
@@ -103,7 +104,7 @@ class Run:
                               "cfddem run)", where=str(self.path))
 
     @classmethod
-    def open(cls, path) -> Run:
+    def open(cls, path) -> RunOutput:
         """The run whose output folder is ``path``."""
         return cls(path)
 
@@ -233,7 +234,7 @@ class Run:
             raise OutputError(f"{self.path}: a {self.scene!r} run; the pair setting is that of "
                               "a bed's passage record", where=str(self.path))
         cfg = typed(self.config, SCHEMA)
-        return build.pair_setting(cfg, build.check(cfg))
+        return build.pair_setting(cfg, build.physics(cfg))
 
     def pair_e(self, st) -> np.ndarray:
         """The isolated pair's restitution e(St) at the Stokes numbers ``st`` (0 where it is
@@ -257,31 +258,6 @@ class Run:
         from .io.checkpoint import list_checkpoints
 
         return list_checkpoints(self.path)
-
-    def restart(self, progress: bool | None = None, **run_keys) -> Run:
-        """Continue the run from its newest checkpoint into the same folder; returns it.
-
-        ``run_keys``: new run limits, by their names in the ``[run]`` section: ``end_time``
-        [s], ``max_steps`` (CFD steps of this invocation), ``max_wall_time`` [s] (None:
-        unset). The outputs continue those of the run, bit for bit as if it had not
-        stopped. Raises ConfigError for any other key."""
-        from .case import RESTART_KEYS, Case, run_case
-
-        values = {f"run.{k}": v for k, v in run_keys.items()}
-        if progress is not None:
-            values["run.progress"] = bool(progress)
-        bad = sorted(set(values) - set(RESTART_KEYS))
-        if bad:
-            from .config import ConfigError
-
-            raise ConfigError(f"{bad[0]}: cannot change on a restart; allowed: "
-                              + ", ".join(RESTART_KEYS), key=bad[0])
-        if self.case_dir is None:
-            raise OutputError(f"{self.path}: summary.json names no case directory",
-                              where=str(self.path))
-        case = Case(self.case_dir, self.config).set(**values)
-        run_case(case, self.path, restart="latest")
-        return self
 
     def __repr__(self) -> str:
         return f"Run({str(self.path)!r}, status={self.status!r})"

@@ -15,10 +15,11 @@ of a lower layer, never one of its own layer or above:
 3. ``agglomeration`` (the bed's passages and clusters), ``signals``, ``callbacks``;
 4. ``simulation`` (the clock and the coupling loop);
 5. ``bed``, ``pair`` (the scenes);
-6. ``scenes`` (the registry of scene kinds);
-7. ``sweeps``;
-8. ``commands``;
-9. ``cli`` and the package ``cfddem`` itself (its ``sweep`` / ``plot_sweep`` façade).
+6. ``scenes`` (the registry of scene kinds), ``results`` (reading a run's output folder);
+7. ``case`` (the Python API's case and run: one code path with the CLI);
+8. ``sweeps``;
+9. ``commands``;
+10. ``cli`` and the package ``cfddem`` itself (its ``sweep`` / ``plot_sweep`` façade).
 
 This is the README's ``physics <- dem, cfd, coupling <- simulation <- cli`` with every
 subpackage placed.
@@ -39,7 +40,8 @@ LAYERS = [
     {"agglomeration", "signals", "callbacks"},
     {"simulation"},
     {"bed", "pair"},
-    {"scenes"},
+    {"scenes", "results"},
+    {"case"},
     {"sweeps"},
     {"commands"},
     {"cli", "cfddem"},
