@@ -29,13 +29,14 @@ def test_sections_mirror_the_schema_and_are_frozen(schema):
         with pytest.raises(dataclasses.FrozenInstanceError):
             setattr(part, name, None)
     with pytest.raises(AttributeError):
-        cfg.domain.widht  # noqa: B018  (a misspelt key fails where it is read)
+        cfg.domain.widht  # a misspelt key fails where it is read
     assert section_class(schema) is type(cfg)  # generated once per schema
 
 
 def test_bed_hash_is_the_hash_of_the_resolved_sections():
     resolved = resolve({"case": {"scene": "bed"}, "particles": {"count": 10}}, BED)
-    skip = {**GAS_ONLY, "bed": FILE_ONLY}  # the grid and bed.method = 'file' keys shape no settled bed
+    # the grid and bed.method = 'file' keys shape no settled bed
+    skip = {**GAS_ONLY, "bed": FILE_ONLY}
     sub = {k: {kk: v for kk, v in resolved[k].items() if kk not in skip.get(k, ())}
            for k in BED_KEYS}
     want = hashlib.sha256(json.dumps(sub, sort_keys=True, default=str).encode()).hexdigest()

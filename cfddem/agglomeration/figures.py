@@ -7,12 +7,12 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
 
-from .compare import binned_probability, binned_restitution, log_bins  # noqa: E402
-from .theory import PairSetting, critical_stokes, restitution_curve  # noqa: E402
+from .compare import binned_probability, binned_restitution, log_bins
+from .theory import PairSetting, critical_stokes, restitution_curve
 
 
 def bed_vs_pair_figure(path: str | Path, clean_events: pd.DataFrame, setting: PairSetting,

@@ -32,7 +32,6 @@ from ..dem.layout import (
     OUTCOME_CAPTURED,
     OUTCOME_ESCAPED,
     OUTCOME_NAMES,
-
 )
 
 COLUMNS = ["id_i", "id_j", "wall", "t_in", "t_out", "v_in", "v_t_in", "v_out", "h_low",

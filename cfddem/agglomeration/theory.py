@@ -14,8 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..physics.pair_geometry import PairGeometry
-from ..physics.pair_theory import PairModel, collide, critical_escape_velocity, \
-    critical_numbers
+from ..physics.pair_theory import PairModel, collide, critical_escape_velocity, critical_numbers
 
 
 @dataclass(frozen=True)

@@ -14,14 +14,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..agglomeration.theory import PairSetting
 from ..config import ConfigError
 from ..config.typed import section_class
 from ..io.schedule import Schedule
 from ..physics.constants import G
 from ..physics.materials import fluid, material
-from ..physics.pair_geometry import PairGeometry
-from ..agglomeration.theory import PairSetting
 from ..physics.near_contact import vdw_force
+from ..physics.pair_geometry import PairGeometry
 from ..physics.regime import select_regime
 from ..physics.single_sphere import (
     min_fluidization_ergun,

@@ -104,8 +104,8 @@ AXES = ("x", "y", "z")
 
 def file_positions(case_dir, cfg, n: int, depth: float) -> tuple[np.ndarray, np.ndarray]:
     """``(x, radius)`` of ``bed.positions_file`` in the DEM frame (x across, y through the
-    depth ``depth`` [m] thick, z up) [m], checked before any work starts; a bad file is a ConfigError naming the
-    key.
+    depth ``depth`` [m] thick, z up) [m], checked before any work starts; a bad file is a
+    ConfigError naming the key.
 
     Mapping: the file's point p (its own frame, metres) becomes, in cfddem's output frame
     (width, up, depth), ``q[k] = p[a_k] - origin[a_k]`` with ``a = bed.positions_axes`` and

@@ -5,10 +5,11 @@ The kernels of :mod:`cfddem.cfd.momentum` take their inputs grouped by meaning i
 named tuples instead of 20-30 positional arguments; numba passes a named tuple of arrays and
 scalars as a plain struct (nopython mode), and each kernel unpacks the fields it needs once, at
 its top: each read of an array field updates the array's reference count, and per-row reads
-made the assembly 10x slower. Every block is in the kernel's frame ``(a, b)`` (``a`` the direction of the assembled
-component ``q``; for ``v`` every array is transposed, see :mod:`cfddem.cfd.momentum`).
-:class:`cfddem.cfd.solver.GasSolver` builds the per-solver blocks (frame, tables, rows) once
-and the per-step ones (step terms, boundary values, scheme) once per time step.
+made the assembly 10x slower. Every block is in the kernel's frame ``(a, b)`` (``a`` the direction
+of the assembled component ``q``; for ``v`` every array is transposed, see
+:mod:`cfddem.cfd.momentum`). :class:`cfddem.cfd.solver.GasSolver` builds the per-solver blocks
+(frame, tables, rows) once and the per-step ones (step terms, boundary values, scheme) once per time
+step.
 """
 
 from __future__ import annotations

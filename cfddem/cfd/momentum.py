@@ -241,11 +241,11 @@ def momentum_static(step, frame, bcs, tables):
     """The parts of :func:`assemble_momentum` that stay fixed over a time step's iterations.
 
     Writes into ``tables`` (MomentumTables of :mod:`cfddem.cfd.blocks`; ``step``, ``frame``,
-    ``bcs`` as in :func:`assemble_momentum`) per row ``r``: ``kind`` (free, fixed value, periodic twin), ``flags`` (neighbour
-    cells, b-boundaries) and ``stat[r] = [d_w, d_e, d_s, d_n, d_sb, d_nb, a_tr + beta V,
-    b_0, eps_f A]``: the diffusion conductances (``d_sb``, ``d_nb``: to a wall or inlet on
-    the b-sides), the transient and drag diagonal, the source ``b_0 = a_tr q_tr + src V +
-    eps_f rho g_a V + d_sb q_t,lo + d_nb q_t,hi`` (the fixed value on fixed rows) and the
+    ``bcs`` as in :func:`assemble_momentum`) per row ``r``: ``kind`` (free, fixed value, periodic
+    twin), ``flags`` (neighbour cells, b-boundaries) and ``stat[r] = [d_w, d_e, d_s, d_n, d_sb,
+    d_nb, a_tr + beta V, b_0, eps_f A]``: the diffusion conductances (``d_sb``, ``d_nb``: to a wall
+    or inlet on the b-sides), the transient and drag diagonal, the source ``b_0 = a_tr q_tr +
+    src V + eps_f rho g_a V + d_sb q_t,lo + d_nb q_t,hi`` (the fixed value on fixed rows) and the
     pressure-force area. ``ga`` ``(na+1, nb)``: ``rho eps A`` on the a-faces (mass flux per
     unit velocity); ``gb`` ``(na, nb+1)``: half of ``rho eps A`` on the b-faces.
 

@@ -445,8 +445,8 @@ class GasSolver:
         The velocity correction takes its d from the kept face coefficients (d = c / (eps_f
         A_f) with the current eps_f), so the corrected velocities satisfy the discrete
         continuity of the matrix exactly; the converged SIMPLE solution does not depend on d
-        (d only scales the corrections, Patankar 1980 sec. 6.7). A new matrix (new LU factors or AMG hierarchy)
-        is built when a face coefficient eps_f A_f d_f moved by more than
+        (d only scales the corrections, Patankar 1980 sec. 6.7). A new matrix (new LU factors or
+        AMG hierarchy) is built when a face coefficient eps_f A_f d_f moved by more than
         ``pressure_refresh_tol`` from the kept one, or after ``pressure_refresh_every``
         solves. Returns ``(matrix, same_matrix)``.
         """

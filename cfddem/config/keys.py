@@ -34,7 +34,8 @@ class Key:
     doc : str
         One-line description.
     type : type
-        ``float``, ``int``, ``str``, ``bool``, ``list`` or ``dict``. Integers are accepted for floats.
+        ``float``, ``int``, ``str``, ``bool``, ``list`` or ``dict``. Integers are accepted for
+        floats.
     lo, hi : float, optional
         Bounds; ``lo_open`` / ``hi_open`` make them strict.
     choices : tuple, optional

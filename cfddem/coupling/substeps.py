@@ -5,7 +5,8 @@ from __future__ import annotations
 import math
 
 
-def dem_substeps(dt_cfd: float, dt_dem_max: float, override: int | None = None) -> tuple[int, float]:
+def dem_substeps(dt_cfd: float, dt_dem_max: float,
+                 override: int | None = None) -> tuple[int, float]:
     """Return ``(n, dt_dem)``: the DEM takes ``n`` steps of ``dt_dem = dt_cfd / n`` per CFD step.
 
     ``n = ceil(dt_cfd / dt_dem_max)`` unless ``override`` is given (``coupling.dem_substeps``);

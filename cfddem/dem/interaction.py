@@ -37,6 +37,7 @@ from ..physics.contact import (
 from ..physics.near_contact import vdw_force
 from .layout import H_SX, H_SY, H_SZ
 
+
 @njit(cache=True, error_model="numpy", inline="always")
 def solid_contact(normal, tangential, rolling, pp, row, delta, r_eff, m_eff, enx, eny, enz, vn,
                   vrx, vry, vrz, wrx, wry, wrz, wlx, wly, wlz, sx, sy, sz, dt, f_adh):

@@ -4,15 +4,15 @@ The force laws are those of :mod:`cfddem.physics.near_contact` (``lub_resistance
 ``lub_impulse``, ``vdw_force``); this module only decides where they act and how they are
 integrated in time.
 
-Range. Lubrication acts for h_min <= h < h0 with h0 = ``h0_over_r`` x r_cut (r_cut =
-min(R1, R2), the lubrication-area radius: the default 1 is the paper's h0 = R, and R for a
-sphere and a wall, as in :mod:`cfddem.pair.scene`). Below h_min (the roughness-set minimum gap)
-the solid contact carries the load and lubrication is off (the laws are applied in
-h_min <= h < h0 only, as the isolated-pair theory assumes). Van der Waals (eq. 17, A > 0) acts for h < h0 at the gap
-max(h, h_min) (and floored at z0): in contact the asperities hold the mean surfaces at the
-roughness gap h_min, so the attraction stays at its h_min value however far the (softened)
-contact overlaps, as in the isolated-pair theory, which stops the approach at h_min; the Bond
-number F_vdW(h_min) / (m g) is then the adhesion the contact feels.
+Range. Lubrication acts for h_min <= h < h0 with h0 = ``h0_over_r`` x r_cut (r_cut = min(R1, R2),
+the lubrication-area radius: the default 1 is the paper's h0 = R, and R for a sphere and a wall, as
+in :mod:`cfddem.pair.scene`). Below h_min (the roughness-set minimum gap) the solid contact carries
+the load and lubrication is off (the laws are applied in h_min <= h < h0 only, as the isolated-pair
+theory assumes). Van der Waals (eq. 17, A > 0) acts for h < h0 at the gap max(h, h_min) (and floored
+at z0): in contact the asperities hold the mean surfaces at the roughness gap h_min, so the
+attraction stays at its h_min value however far the (softened) contact overlaps, as in the
+isolated-pair theory, which stops the approach at h_min; the Bond number F_vdW(h_min) / (m g) is
+then the adhesion the contact feels.
 
 Time integration of the lubrication force (``SCHEME_IDS``, the registry of
 :mod:`cfddem.physics.submodels`):
@@ -49,10 +49,9 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 from numba import njit
-
-import numba
 
 from ..physics.near_contact import lub_impulse, lub_resistance, vdw_force
 from ..physics.submodels import (  # noqa: F401  (SCHEME_IDS re-exported)

@@ -55,8 +55,9 @@ class ParticleState:
         inertia = 0.4 * mass * radius ** 2
 
         def vec(a):
-            return np.zeros((n, 3)) if a is None else \
-                np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=np.float64), (n, 3))).copy()
+            if a is None:
+                return np.zeros((n, 3))
+            return np.broadcast_to(np.asarray(a, dtype=np.float64), (n, 3)).copy()
 
         mat = np.zeros(n, dtype=np.int64) if mat is None else \
             np.broadcast_to(np.asarray(mat, dtype=np.int64), (n,)).copy()

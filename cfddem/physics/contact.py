@@ -35,8 +35,6 @@ import math
 import numpy as np
 from numba import njit
 
-SQRT_5_6 = math.sqrt(5.0 / 6.0)
-
 from .submodels import (  # noqa: F401  (the registries are re-exported here)
     NORMAL_HERTZ,
     NORMAL_IDS,
@@ -48,6 +46,8 @@ from .submodels import (  # noqa: F401  (the registries are re-exported here)
     TANGENTIAL_IDS,
     TANGENTIAL_NONE,
 )
+
+SQRT_5_6 = math.sqrt(5.0 / 6.0)
 
 # Columns of the per-material-pair parameter row (float64), derived once in Python.
 P_YEFF = 0      # Y* [Pa]

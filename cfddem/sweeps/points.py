@@ -61,7 +61,8 @@ def split_values(text: str) -> list[str]:
 
 
 def parse_vary(text: str) -> tuple[str, list]:
-    """``section.key=V1,V2,...`` -> (dotted key, [values]); each value read as ``--set`` reads it."""
+    """``section.key=V1,V2,...`` -> (dotted key, [values]); each value read as ``--set`` reads
+    it."""
     if "=" not in text:
         raise ConfigError(f"--vary {text!r}: expected section.key=V1,V2,...")
     key, raw = text.split("=", 1)

@@ -11,11 +11,11 @@ import pytest
 from cfddem.bed import build
 from cfddem.bed.initial import bed_cache_path, bed_hash, initial_bed
 from cfddem.bed.scene import _dem_factory
+from cfddem.bed.schema import SCHEMA
 from cfddem.config import ConfigError
 from cfddem.config.keys import apply_overrides, resolve
 from cfddem.config.loader import read_case_toml
 from cfddem.config.typed import typed
-from cfddem.bed.schema import SCHEMA
 
 CASE = Path(__file__).parents[2] / "cases" / "bed_2d"
 

@@ -24,7 +24,8 @@ def falling(dt, max_overlap=0.1, v=-2.0):
 
 def test_overlap_failure_names_particle_step_and_setting():
     dem = falling(dt=2e-4)
-    with pytest.raises(DEMFailure, match=r"particle 7 \(with wall 0\) at step \d+.*contact\.dt_dem"):
+    with pytest.raises(DEMFailure,
+                       match=r"particle 7 \(with wall 0\) at step \d+.*contact\.dt_dem"):
         dem.advance(100)
 
 

@@ -182,7 +182,7 @@ def check_one(data: bytes, workdir: Path, timeout: int = 20):
         with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(err):
             code = main(["check", str(case)])
         return code, None, err.getvalue()
-    except Exception:  # noqa: BLE001 - the fuzz test counts exactly these
+    except Exception:  # the fuzz test counts exactly these
         return None, traceback.format_exc(), err.getvalue()
     finally:
         signal.alarm(0)

@@ -150,8 +150,9 @@ def test_bed_scene_points(client, tmp_path):
     bed = CASE.parent / "bed_2d"
     out = tmp_path / "bed"
     df = cfddem.sweep(bed, {"inlet.velocity": [0.8, 1.2]}, out=out, client=client,
-                      progress=False, overrides=["bed.method=place", "run.end_time=0.002", "run.progress=false",
-                                                 "output.snapshot=false", "output.vtk=false"])
+                      progress=False,
+                      overrides=["bed.method=place", "run.end_time=0.002", "run.progress=false",
+                                 "output.snapshot=false", "output.vtk=false"])
     assert df["status"].tolist() == ["done", "done"]
     for _, row in df.iterrows():
         summary = json.loads((out / row["point"] / "summary.json").read_text())

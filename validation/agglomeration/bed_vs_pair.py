@@ -35,11 +35,11 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
 
-from cfddem.agglomeration.compare import (  # noqa: E402
+from cfddem.agglomeration.compare import (
     binned_probability,
     binned_restitution,
     fit_escape_stokes,
@@ -47,13 +47,13 @@ from cfddem.agglomeration.compare import (  # noqa: E402
     prediction_table,
     with_theory,
 )
-from cfddem.agglomeration.passages import clean  # noqa: E402
-from cfddem.agglomeration.theory import critical_stokes, restitution_curve  # noqa: E402
-from cfddem.bed import build  # noqa: E402
-from cfddem.bed.schema import SCHEMA  # noqa: E402
-from cfddem.config import resolve  # noqa: E402
-from cfddem.config.typed import typed  # noqa: E402
-from cfddem.io.tables import read_parts  # noqa: E402
+from cfddem.agglomeration.passages import clean
+from cfddem.agglomeration.theory import critical_stokes, restitution_curve
+from cfddem.bed import build
+from cfddem.bed.schema import SCHEMA
+from cfddem.config import resolve
+from cfddem.config.typed import typed
+from cfddem.io.tables import read_parts
 
 HERE = Path(__file__).resolve().parent
 MIN_BIN = 10

@@ -19,14 +19,14 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
 
-import cfddem  # noqa: E402
-from cfddem.agglomeration.theory import critical_stokes  # noqa: E402
-from cfddem.bed import build  # noqa: E402
-from cfddem.bed.schema import SCHEMA  # noqa: E402
-from cfddem.config import resolve  # noqa: E402
-from cfddem.config.typed import typed  # noqa: E402
+import cfddem
+from cfddem.agglomeration.theory import critical_stokes
+from cfddem.bed import build
+from cfddem.bed.schema import SCHEMA
+from cfddem.config import resolve
+from cfddem.config.typed import typed
 
 HERE = Path(__file__).resolve().parent
 H_MIN = [3e-9, 5e-9, 1e-8, 2e-8, 5e-8]

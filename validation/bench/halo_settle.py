@@ -35,7 +35,7 @@ from scipy.spatial import cKDTree
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from dem_settle import D, settle_system  # noqa: E402
+from dem_settle import D, settle_system
 
 FWD_B, REV_B = 9 * 8, 6 * 8  # per ghost per step
 PARTICLE_B = 14 * 8  # per migrant; per migrating contact: its history row + 2 pids (main)

@@ -29,10 +29,10 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from cfddem.dem import (  # noqa: E402, I001
+from cfddem.dem import (  # noqa: I001
     ContactModel, DEMSystem, NearContact, SolidMaterial, Walls)
-from cfddem.dem.kernels import pair_forces  # noqa: E402
-import dem_settle  # noqa: E402
+from cfddem.dem.kernels import pair_forces
+import dem_settle
 
 VARIANTS = ("dry", "none-path", "k1-exponential", "k1-path")
 H_MIN = 0.05 * dem_settle.D  # R/10, as dem_settle.py --near-contact

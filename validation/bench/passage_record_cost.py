@@ -24,12 +24,12 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
-from cfddem.bed import build  # noqa: E402
-from cfddem.bed.scene import _contact_model  # noqa: E402
-from cfddem.bed.schema import SCHEMA  # noqa: E402
-from cfddem.config.typed import typed  # noqa: E402
-from cfddem.dem import ContactModel, DEMSystem, ParticleState, Walls  # noqa: E402
-from cfddem.scenes import load_case  # noqa: E402
+from cfddem.bed import build
+from cfddem.bed.scene import _contact_model
+from cfddem.bed.schema import SCHEMA
+from cfddem.config.typed import typed
+from cfddem.dem import ContactModel, DEMSystem, ParticleState, Walls
+from cfddem.scenes import load_case
 
 
 def system(cfg, ph, bed, record: bool) -> DEMSystem:

@@ -22,7 +22,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from dem_settle import D, settle_system  # noqa: E402
+from dem_settle import D, settle_system
 
 
 def main(argv=None) -> int:

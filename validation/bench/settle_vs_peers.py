@@ -1,4 +1,5 @@
-"""The settle benchmark, cfddem beside LIGGGHTS 3.8 and LAMMPS (Debian 2021, PyPI 2025), back to back.
+"""The settle benchmark, cfddem beside LIGGGHTS 3.8 and LAMMPS (Debian 2021, PyPI 2025), back
+to back.
 
 usage: python validation/bench/settle_vs_peers.py [--sizes 20x20x20 40x40x20] [--steps 20000]
        [--repeats 3] [--codes cfddem-1 cfddem-2 cfddem-near-1 liggghts lammps lammps-wheel]
@@ -12,9 +13,10 @@ harnesses of ../shared/bench (their loop time from the peer's own log); cfddem t
 and say so. Reported per code and size: the median particle-steps per second of the repeats, all
 repeats, the mean height and final kinetic energy, and the 1-minute load average before each run.
 Rates are given per wall second and per CPU second (cfddem: its loop; a peer: its whole process):
-on a shared machine the CPU figure is the steadier one. Checks: cfddem (one thread) >= 1.3x LIGGGHTS; cfddem two threads >= 1.8x one thread; near
-contact <= 3x the dry cost; mean height within 0.5 % of LIGGGHTS. Writes the JSON and a chart
-of particle-steps per second against N (one marker per code, medians with the repeat range).
+on a shared machine the CPU figure is the steadier one. Checks: cfddem (one thread) >= 1.3x
+LIGGGHTS; cfddem two threads >= 1.8x one thread; near contact <= 3x the dry cost; mean height within
+0.5 % of LIGGGHTS. Writes the JSON and a chart of particle-steps per second against N (one marker
+per code, medians with the repeat range).
 """
 
 from __future__ import annotations
@@ -181,11 +183,13 @@ def main(argv=None) -> int:
                                   "particle_steps_per_s": rec["particle_steps_per_s"],
                                   "per_cpu_s": rec["particle_steps_per_cpu_s"],
                                   "load": rec["loadavg_1m_before"]}), file=sys.stderr)
-    result = {size: {name: dict(summarise(rs), n=math.prod(lattice(size))) for name, rs in per.items()}
+    result = {size: {name: dict(summarise(rs), n=math.prod(lattice(size)))
+                     for name, rs in per.items()}
               for size, per in runs.items()}
     out = {"steps": args.steps, "repeats": args.repeats, "skipped": skipped,
            "results": result, "checks": checks(result), "runs": runs,
-           "command": "python validation/bench/settle_vs_peers.py " + " ".join(argv or sys.argv[1:])}
+           "command": "python validation/bench/settle_vs_peers.py "
+                      + " ".join(argv or sys.argv[1:])}
     args.json.write_text(json.dumps(out, indent=1))
     figure(result, args.figure)
     print(json.dumps({"results": {s: {k: v["median_particle_steps_per_s"] for k, v in per.items()}

@@ -76,7 +76,8 @@ def main() -> int:
         rows.append(bench(n, steps, iters))
         print({k: (f"{v:.3g}" if isinstance(v, float) else v) for k, v in rows[-1].items()},
               flush=True)
-    write_json("benchmark", {"case": "transient cavity Re=100, default SolverOptions (vanleer, SIMPLEC 0.8/1)",
+    write_json("benchmark", {"case": "transient cavity Re=100, default SolverOptions "
+                                     "(vanleer, SIMPLEC 0.8/1)",
                              "rows": rows, "pass": True})
     return 0
 

@@ -6,8 +6,8 @@ against accuracy of both convection schemes.
     python validation/cfd/cavity.py --replot             # redraw the PNGs from cavity.json
 
 Steady SIMPLEC (alpha_u 0.8, alpha_p 1) to normalised residuals below 1e-8 (at 1e-6 the 64^2
-extrema still moved by 4e-4). Pass criterion of the sweep (stated before running): van Leer at n >= 64 within 0.01 of Ghia
-(Re = 100) and 0.02 (Re = 400, the suspected misprint v(0.9063) excluded).
+extrema still moved by 4e-4). Pass criterion of the sweep (stated before running): van Leer at n >=
+64 within 0.01 of Ghia (Re = 100) and 0.02 (Re = 400, the suspected misprint v(0.9063) excluded).
 """
 
 from __future__ import annotations
@@ -44,7 +44,8 @@ def sweep() -> int:
                            "tolerance": TOLERANCE[r["re"]],
                            "pass": r["max_dev_without_suspect"] <= TOLERANCE[r["re"]]})
     passed = all(c["pass"] for c in checks) and all(r["converged"] for r in runs)
-    write_json("cavity", {"self_convergence": self_convergence(runs),"reference": "Ghia, Ghia & Shin, J. Comput. Phys. 48 (1982) "
+    write_json("cavity", {"self_convergence": self_convergence(runs),
+                          "reference": "Ghia, Ghia & Shin, J. Comput. Phys. 48 (1982) "
                           "387-411, Tables I and II", "runs": runs, "checks": checks,
                           "pass": passed})
     plot_profiles(runs)

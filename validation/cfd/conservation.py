@@ -12,6 +12,7 @@ solver, relative to the inlet flux. Pass: below 1e-8 after every step for both s
 from __future__ import annotations
 
 import argparse
+
 import _common  # noqa: F401  (sets the BLAS threads before numpy)
 import matplotlib.pyplot as plt
 import numpy as np

@@ -31,7 +31,6 @@ import statistics
 import sys
 import tempfile
 import time
-from pathlib import Path
 
 import _common  # noqa: F401  (sets the BLAS threads before numpy)
 import matplotlib.pyplot as plt
@@ -198,7 +197,8 @@ def main(argv=None) -> int:
                "pass": spread <= FLAT_FACTOR}]
     passed = all(c["pass"] for c in checks)
     for c in checks:
-        print(("PASS " if c["pass"] else "FAIL ") + c["check"] + f": {c.get('value_ms', c.get('value')):.3g}")
+        value = c.get('value_ms', c.get('value'))
+        print(("PASS " if c["pass"] else "FAIL ") + c["check"] + f": {value:.3g}")
     if a.quick:
         return 0 if passed else 1
     write_json("step_cost", {

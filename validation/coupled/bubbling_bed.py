@@ -48,8 +48,8 @@ spectrum (common segment length), and passes the dp check when |mean of the real
 relative errors| < 10 % (also reported: whether the 95 % interval lies inside, and how many
 realisations pass alone) and every realisation's coupling share < 20 % of the DEM. Seed 1
 writes the single-run files (bubbling_bed.json, the figures); the ensemble writes
-bubbling_bed_ensemble.json / .png. Timings depend on the machine load (2 cores shared): the JSON records
-them as measured.
+bubbling_bed_ensemble.json / .png. Timings depend on the machine load (2 cores shared): the JSON
+records them as measured.
 """
 
 from __future__ import annotations

@@ -45,11 +45,12 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-HERE = Path(__file__).parent
-sys.path.insert(0, str(HERE.parents[1]))
+sys.path.insert(0, str(Path(__file__).parents[2]))
 
 import cfddem
 from cfddem.sweeps.table import read_result
+
+HERE = Path(__file__).parent
 
 CASE = HERE.parents[1] / "cases" / "bubbling_bed"
 BASE_N, BASE_NX, BASE_NY, CELL = 2500, 15, 30, 0.003

@@ -3,24 +3,24 @@ lagrangian/DPMFoam/Goldschmidt, OpenFOAM v1912 from Debian's openfoam / openfoam
 
 ``python validation/coupled/dpmfoam_goldschmidt.py`` runs ``cases/goldschmidt`` twice over
 ``--end-time`` (default 0.3 s; the committed comparison runs both codes to 0.95 s: ``--end-time 0.95
---dpmfoam-dir DIR --cfddem-dir DIR --cfddem-dpm-dir DIR --perturbed-dir DIR``): at cfddem's default DEM step and at DPMFoam's (its
-mean move-collide sub-step, ``DPM_DT_DEM``), each on ``--threads`` numba threads (default 1),
-reads DPMFoam's results and prints both codes' figures side by side as JSON
-(``dpmfoam_goldschmidt.json``), with ``dpmfoam_goldschmidt.png`` (pressure drop and bed height
+--dpmfoam-dir DIR --cfddem-dir DIR --cfddem-dpm-dir DIR --perturbed-dir DIR``): at cfddem's default
+DEM step and at DPMFoam's (its mean move-collide sub-step, ``DPM_DT_DEM``), each on ``--threads``
+numba threads (default 1), reads DPMFoam's results and prints both codes' figures side by side as
+JSON (``dpmfoam_goldschmidt.json``), with ``dpmfoam_goldschmidt.png`` (pressure drop and bed height
 against time) and ``dpmfoam_goldschmidt_snapshot.png`` (final particles coloured by speed).
 
-Where DPMFoam's results come from: ``--run-dpmfoam`` runs the tutorial (needs OpenFOAM; measured 7,703 CPU s
-for the first 0.25 s and 4,237 for the next 0.1 s, 3.3 CPU hours for 0.35 s) unchanged except ``endTime``, ``writeInterval`` = end time, ASCII
-output and a bottom-patch area average of p written every step (the set-up of
-``../shared/bench/run_dpmfoam_goldschmidt.sh``), and keeps its case folder;
-``--dpmfoam-dir DIR`` reads such a kept folder (log.DPMFoam,
-postProcessing/pBottom/*/surfaceFieldValue.dat, the latest written time's lagrangian
-positions and U; a run continued from a written time with ``startFrom latestTime`` adds a
-``log.DPMFoam.restart*`` and a pressure folder per segment, which are joined); without either, the copy committed in ``dpmfoam_goldschmidt_data/`` (extracted from the
-kept folder by ``--dpmfoam-dir``: the pressure series, the log figures and the final
-particles) is used, so the figures can be rebuilt without OpenFOAM. ``--cfddem-dir`` /
-``--cfddem-dpm-dir`` read earlier cfddem output folders instead of running (their
-``cpu.json`` holds the CPU time measured when they ran).
+Where DPMFoam's results come from: ``--run-dpmfoam`` runs the tutorial (needs OpenFOAM; measured
+7,703 CPU s for the first 0.25 s and 4,237 for the next 0.1 s, 3.3 CPU hours for 0.35 s) unchanged
+except ``endTime``, ``writeInterval`` = end time, ASCII output and a bottom-patch area average of p
+written every step (the set-up of ``../shared/bench/run_dpmfoam_goldschmidt.sh``), and keeps its
+case folder; ``--dpmfoam-dir DIR`` reads such a kept folder (log.DPMFoam,
+postProcessing/pBottom/*/surfaceFieldValue.dat, the latest written time's lagrangian positions and
+U; a run continued from a written time with ``startFrom latestTime`` adds a ``log.DPMFoam.restart*``
+and a pressure folder per segment, which are joined); without either, the copy committed in
+``dpmfoam_goldschmidt_data/`` (extracted from the kept folder by ``--dpmfoam-dir``: the pressure
+series, the log figures and the final particles) is used, so the figures can be rebuilt without
+OpenFOAM. ``--cfddem-dir`` / ``--cfddem-dpm-dir`` read earlier cfddem output folders instead of
+running (their ``cpu.json`` holds the CPU time measured when they ran).
 
 Figures of each code:
 
@@ -697,7 +697,8 @@ def plot_series(path, runs, dpm, win, weight, members=()):
     a.set_ylabel("pressure drop [Pa]")
     a.legend(fontsize=7, loc="upper right")
     b.set_ylabel("bed height (99 % of tops) [mm]")
-    b.set_xlabel("time [s] (shaded: averaging window, fixed from the inputs; dotted: late windows' starts)")
+    b.set_xlabel("time [s] (shaded: averaging window, fixed from the inputs; "
+                 "dotted: late windows' starts)")
     b.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
@@ -811,8 +812,9 @@ def main(argv=None) -> int:
     result = {
         "case": "cases/goldschmidt vs OpenFOAM v1912 DPMFoam tutorial lagrangian/DPMFoam/"
                 "Goldschmidt", "end_time_s": a.end_time, "bed_weight_per_area_Pa": weight,
-        "window": win, "window_common_to_both": span, "machine": {"cores": os.cpu_count(), "load_avg_script_start": load_start,
-                                   "load_avg_script_end": os.getloadavg()},
+        "window": win, "window_common_to_both": span,
+        "machine": {"cores": os.cpu_count(), "load_avg_script_start": load_start,
+                    "load_avg_script_end": os.getloadavg()},
         "cfddem": figs, "dpmfoam": dpm_figs,
         "speed_ratio_cfddem_over_dpmfoam": speed,
         "dem_step_ratio_dpmfoam_over_cfddem": {name: dpm_figs["mean_dt_dem_s"] / f["dt_dem_s"]

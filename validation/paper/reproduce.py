@@ -211,7 +211,8 @@ def main() -> int:
               "conventions": {"u_t": "Stokes (the paper's value); Schiller-Naumann beside it",
                               "St": "m v0 / (6 pi mu R^2), reduced mass m/2 in eq. (2)",
                               "h0": "R", "e_c": 1.0},
-              "stated_numbers": checks, "all_stated_pass": all(c["pass"] for c in checks if c["kind"] == "stated"),
+              "stated_numbers": checks,
+              "all_stated_pass": all(c["pass"] for c in checks if c["kind"] == "stated"),
               "results": r, "timings_s": timings,
               "total_s": round(time.perf_counter() - t0, 1)}
     (OUT / "results.json").write_text(json.dumps(_clean(result), indent=1))

@@ -77,7 +77,7 @@ def check_folder(out: Path) -> list[str]:
                     [z[k] for k in z.files]
             elif p.suffix == ".vtu":
                 pv.read(p)
-        except Exception as exc:  # noqa: BLE001 - any failure to parse is the finding
+        except Exception as exc:  # any failure to parse is the finding
             problems.append(f"{p.name}: {type(exc).__name__}: {exc}")
     return problems
 
