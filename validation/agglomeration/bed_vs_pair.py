@@ -4,8 +4,9 @@
 
 Runs the case (and its control: near-contact forces off, same contact geometry and record,
 ``near_contact.law = 'none'``, ``van_der_waals = false``, ``passages.record = true``) unless
-their output folders already hold a completed run, then writes into ``--out`` (default
-validation/agglomeration/out/<case>/):
+their output folders already hold a completed run (default validation/agglomeration/out/<case>/
+run and control, not committed), then writes into ``--out`` (default
+validation/agglomeration/<case>/, the committed reference results):
 
 - ``e_vs_st.png``: e measured at h0 against St for clean events (no third body in range, impact
   cosine >= 0.9), binned median and interquartile range, over the theory's e(St) (exact
@@ -152,10 +153,12 @@ def main(argv=None) -> int:
                     help="skip the control run (and the agglomerate comparison)")
     ap.add_argument("--set", dest="overrides", action="append", default=[])
     args = ap.parse_args(argv)
-    out = args.out or HERE / "out" / args.case.name
+    out = args.out or HERE / args.case.name
+    runs = HERE / "out" / args.case.name
     out.mkdir(parents=True, exist_ok=True)
-    run_dir = args.run_dir or out / "run"
-    control_dir = args.control or out / "control"
+    runs.mkdir(parents=True, exist_ok=True)
+    run_dir = args.run_dir or runs / "run"
+    control_dir = args.control or runs / "control"
     ensure_run(args.case, run_dir, args.overrides)
     if not args.no_control:
         ensure_run(args.case, control_dir, args.overrides + CONTROL

@@ -6,7 +6,8 @@ Runs ``cfddem.sweep`` over ``near_contact.h_min`` (the roughness-limited minimum
 case, each point for ``--end-time`` simulated seconds; the Bond number F_vdW(h_min)/(m g)
 (eq. 17) and the isolated pair's St_e* (exact integration of the law each point runs with)
 are computed from each point's resolved configuration. Writes
-validation/agglomeration/out/bond_sweep/{bond_sweep.png, bond_sweep.json}.
+validation/agglomeration/bond_sweep/{bond_sweep.png, bond_sweep.json} (the run folders: in
+validation/agglomeration/out/bond_sweep/, not committed).
 """
 
 from __future__ import annotations
@@ -37,10 +38,12 @@ def main(argv=None) -> int:
     ap.add_argument("--case", type=Path, default=HERE.parents[1] / "cases" / "cohesive_bed")
     ap.add_argument("--end-time", type=float, default=0.05)
     ap.add_argument("--workers", type=int, default=None)
-    ap.add_argument("--out", type=Path, default=HERE / "out" / "bond_sweep")
+    ap.add_argument("--out", type=Path, default=HERE / "bond_sweep")
+    ap.add_argument("--runs", type=Path, default=HERE / "out" / "bond_sweep",
+                    help="the sweep's run folders")
     args = ap.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
-    table = cfddem.sweep(args.case, vary={"near_contact.h_min": H_MIN}, out=args.out / "runs",
+    table = cfddem.sweep(args.case, vary={"near_contact.h_min": H_MIN}, out=args.runs,
                          overrides=[f"run.end_time={args.end_time}", "output.vtk=false",
                                     "output.snapshot=false", "run.progress=false"],
                          workers=args.workers)

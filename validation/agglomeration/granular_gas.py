@@ -37,8 +37,9 @@ Checks (each pass/fail in granular_gas.json):
     Carlo sample of Maxwellian collisions. (b3, reported, no criterion) the capture fraction
     of the early near-head-on entries whatever their third bodies against the closed-form
     P(St < St_rec | cos >= 0.9).
-Writes granular_gas.json, granular_gas.png and the raw run granular_gas_run.npz (events,
-T(t); used by haff_cooling.py).
+Writes granular_gas.json and granular_gas.png into ``--out`` (default: this folder, the committed
+reference results) and the raw run out/granular_gas_run.npz (events, T(t); used by
+haff_cooling.py; not committed).
 """
 
 from __future__ import annotations
@@ -511,17 +512,20 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--t-end", type=float, default=10.0, help="in initial mean free times")
     ap.add_argument("--capture-time", type=float, default=0.03, help="s")
-    ap.add_argument("--out", default=str(HERE / "out"))
+    ap.add_argument("--out", default=str(HERE))
+    ap.add_argument("--runs", default=str(HERE / "out"), help="folder of the raw run")
     ap.add_argument("--reuse", action="store_true",
                     help="analyse the saved granular_gas_run.npz instead of running")
     args = ap.parse_args(argv)
     out_dir = Path(args.out)
+    runs_dir = Path(args.runs)
     out_dir.mkdir(parents=True, exist_ok=True)
+    runs_dir.mkdir(parents=True, exist_ok=True)
     if args.reuse:
-        run = load_run(out_dir / "granular_gas_run.npz")
+        run = load_run(runs_dir / "granular_gas_run.npz")
     else:
         run = run_gas(args.n, args.phi, args.seed, args.t_end, args.capture_time)
-        save_run(run, out_dir / "granular_gas_run.npz")
+        save_run(run, runs_dir / "granular_gas_run.npz")
     out = analyse(run)
     figure(out, run, out_dir / "granular_gas.png")
     res = {"run": {k: run[k] for k in ("n", "phi", "side", "sigma0", "dt", "steps",

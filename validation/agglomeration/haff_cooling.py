@@ -274,14 +274,17 @@ def main(argv=None) -> int:
     ap.add_argument("--seeds", type=int, default=6)
     ap.add_argument("--e", type=float, default=E_CONST)
     ap.add_argument("--t-end", type=float, default=T_END, help="in predicted Haff times")
-    ap.add_argument("--out", default=str(HERE / "out"))
+    ap.add_argument("--out", default=str(HERE))
+    ap.add_argument("--runs", default=str(HERE / "out"), help="folder of the raw runs")
     ap.add_argument("--reuse", action="store_true", help="analyse the saved runs")
     args = ap.parse_args(argv)
     out_dir = Path(args.out)
+    runs_dir = Path(args.runs)
     out_dir.mkdir(parents=True, exist_ok=True)
+    runs_dir.mkdir(parents=True, exist_ok=True)
 
     # part A
-    cache = out_dir / "haff_runs.npz"
+    cache = runs_dir / "haff_runs.npz"
     if args.reuse and cache.exists():
         z = np.load(cache, allow_pickle=True)
         runs = list(z["runs"])
@@ -329,7 +332,7 @@ def main(argv=None) -> int:
         print("    collisions", s)
 
     # part B
-    npz = out_dir / "granular_gas_run.npz"
+    npz = runs_dir / "granular_gas_run.npz"
     if npz.exists():
         nc_run = load_run(npz)
     else:

@@ -62,7 +62,7 @@ def built_for(table, st, young):
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default=str(Path(__file__).parent / "out"))
+    ap.add_argument("--out", default=str(Path(__file__).parent))
     ap.add_argument("--dt-factors", type=float, nargs="+", default=[1.0, 4.0, 16.0])
     ap.add_argument("--scenes", nargs="+", default=list(scenes()))
     args = ap.parse_args(argv)

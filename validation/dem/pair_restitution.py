@@ -9,15 +9,15 @@ K2 slip law (Case 2); smooth glass beads, h_min = Z0, slip law with K2 = 1.5 and
 same law (cfddem.physics.pair_theory via cfddem.pair.scene), e_DEM the DEM run of the same
 scene (cfddem.dem.pair_run) at the automatic time step. Pass: |e_DEM - e_exact| <= 0.005 for
 every point. Writes pair_restitution.json and pair_restitution.png into --out
-(default validation/dem/out).
+(default validation/dem/, the committed reference results).
 
-The rows are one sweep (cfddem.sweep) of the pair scene ``pair_restitution.toml`` (DEM on)
-over particle.material, particle.wall, collision.hmin and collision.st: ``--jobs N`` dask
-workers (a LocalCluster), or ``--scheduler ADDRESS`` for a running cluster. Each row runs in
-``--sweep-dir/<hash>/`` (default ``out/pair_restitution.sweep``, not committed); a re-run
-skips the rows already done there. The St = 1 rows of the van der Waals cases are the long
-ones: the pair creeps in for about 1.5-2.4 s of simulated time, 1e8-3e8 steps at the
-automatic dt. ``run_s`` is a row's wall time in its worker (exact e, DEM run, pair.json).
+The rows are one sweep (cfddem.sweep) of the pair scene ``pair_restitution.toml`` (DEM on) over
+particle.material, particle.wall, collision.hmin and collision.st: ``--jobs N`` dask workers (a
+LocalCluster), or ``--scheduler ADDRESS`` for a running cluster. Each row runs in
+``--sweep-dir/<hash>/`` (default ``validation/dem/out/pair_restitution.sweep``, not committed); a
+re-run skips the rows already done there. The St = 1 rows of the van der Waals cases are the long
+ones: the pair creeps in for about 1.5-2.4 s of simulated time, 1e8-3e8 steps at the automatic dt.
+``run_s`` is a row's wall time in its worker (exact e, DEM run, pair.json).
 """
 
 from __future__ import annotations
@@ -105,7 +105,7 @@ def write_outputs(out: Path, rows: list, scheme: str, n_rows: int) -> None:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default=str(HERE / "out"))
+    ap.add_argument("--out", default=str(HERE))
     ap.add_argument("--st", type=float, nargs="+", default=[1, 3, 10, 30, 100, 300, 1000])
     ap.add_argument("--scheme", default="path")
     ap.add_argument("--cases", nargs="+", default=list(CASES), choices=list(CASES))
@@ -117,7 +117,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    sweep_dir = Path(args.sweep_dir) if args.sweep_dir else out / "pair_restitution.sweep"
+    sweep_dir = Path(args.sweep_dir) if args.sweep_dir else HERE / "out" / "pair_restitution.sweep"
     sweep_dir.mkdir(parents=True, exist_ok=True)
     (sweep_dir / ".gitignore").write_text("*\n")  # run folders are not committed
     # lowest St first: the long rows start at once and run side by side
