@@ -10,6 +10,7 @@ costs about 6 us to launch under OpenMP and about 400 us under TBB with two thre
 """
 
 import hashlib
+import importlib.metadata as _metadata
 import os
 from pathlib import Path
 
@@ -54,7 +55,10 @@ SOURCE_HASH = source_hash()
 _numba_root = os.environ.get("NUMBA_CACHE_DIR") or str(cache_dir("numba"))
 numba.config.CACHE_DIR = os.path.join(_numba_root, f"cfddem-{SOURCE_HASH}")
 
-__version__ = "0.1.0"
+try:  # the installed distribution's version (pyproject.toml), one number in one place
+    __version__ = _metadata.version("cfddem")
+except _metadata.PackageNotFoundError:  # a source tree on sys.path, not installed
+    __version__ = "unknown"
 
 
 def sweep(case, vary=None, **kwargs):

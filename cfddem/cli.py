@@ -20,6 +20,7 @@ import warnings
 # validation/cfd/README.md); numba's own threads do the parallel work. Set before numpy loads.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+from . import __version__
 from .config import ConfigError
 from .errors import Interrupted, NumericalFailure, OutputError, RunWarning, SimulationStopped
 
@@ -34,6 +35,7 @@ COMMANDS = {
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="cfddem", description="cfddem: two-way coupled CFD-DEM for gas-solid fluidized beds")
+    parser.add_argument("--version", action="version", version=f"cfddem {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, help_text in COMMANDS.items():
         module = importlib.import_module(f"cfddem.commands.{name}")

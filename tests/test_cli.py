@@ -1,4 +1,8 @@
+import importlib.metadata
+import subprocess
+import sys
 import warnings
+from pathlib import Path
 
 import cfddem.commands.run as run_command
 from cfddem.cli import main
@@ -37,3 +41,27 @@ def test_run_warning_is_one_line_naming_the_command(monkeypatch, capsys):
                 "time step 2e-06 s (limited by hertz); results may be inaccurate or unstable")
     assert err == [expected]
     assert warnings.showwarning is before
+
+
+def _cli(*args):
+    """``python -m cfddem ARGS`` in a child process, from the repository root."""
+    root = Path(__file__).resolve().parents[1]
+    return subprocess.run([sys.executable, "-m", "cfddem", *args], cwd=root,
+                          capture_output=True, text=True, timeout=120)
+
+
+def test_version_is_the_installed_distribution_s():
+    """``--version`` prints the version pip installed (pyproject.toml), exit 0."""
+    done = _cli("--version")
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == f"cfddem {importlib.metadata.version('cfddem')}"
+
+
+def test_python_dash_m_runs_the_cli():
+    """``python -m cfddem`` is the ``cfddem`` command: a sub-command runs, a bad case is exit 2
+    with the CLI's one-line error, no sub-command is argparse's usage error."""
+    done = _cli("check", "no/such/case")
+    assert done.returncode == 2
+    assert done.stderr.startswith("cfddem check: error:") and "no case.toml" in done.stderr
+    bare = _cli()
+    assert bare.returncode == 2 and "usage: cfddem" in bare.stderr
