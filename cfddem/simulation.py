@@ -24,9 +24,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import signals
-from .callbacks import Callback, Checkpointer, Progress, Writer
+from .callbacks import Callback, Checkpointer, Progress
 from .errors import Interrupted, NumericalFailure, SimulationStopped
-from .io.schedule import Schedule
 
 
 @dataclass
@@ -99,11 +98,6 @@ class Simulation:
         else:
             self.callbacks.append(cb)
         return cb
-
-    def add_writer(self, name: str, schedule: Schedule, fn: Callable, state=None) -> Writer:
-        """Add a :class:`~cfddem.callbacks.Writer`: ``fn(sim)`` whenever ``schedule`` is due,
-        and once more at the end."""
-        return self.add(Writer(name, schedule, fn, state))
 
     def _all(self) -> list:
         return self.callbacks + ([self.checkpointer] if self.checkpointer is not None else [])

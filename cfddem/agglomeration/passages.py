@@ -34,13 +34,11 @@ from ..dem.layout import (
     OUTCOME_NAMES,
 )
 
-COLUMNS = ["id_i", "id_j", "wall", "t_in", "t_out", "v_in", "v_t_in", "v_out", "h_low",
-           "touched", "outcome", "phi", "third", "r_eff", "m_eff", "st", "e", "impact_cos"]
-
 
 def events_frame(events: np.ndarray, radius_by_id: np.ndarray, mass_by_id: np.ndarray,
                  mu: float) -> pd.DataFrame:
-    """Table of passage events (``COLUMNS``).
+    """Table of passage events, one row each: ``id_i, id_j, wall, t_in, t_out, v_in, v_t_in,
+    v_out, h_low, touched, outcome, phi, third, r_eff, m_eff, st, e, impact_cos``.
 
     Parameters
     ----------

@@ -62,8 +62,3 @@ def restitution_curve(p: PairSetting, st: np.ndarray) -> np.ndarray:
     m = p.model
     return np.array([collide(m, s * m.stokes_scale / m.m_eff, p.h0, p.h_min, p.e_c).e
                      for s in np.asarray(st, dtype=float)])
-
-
-def contact_probability_step(p: PairSetting, st: np.ndarray) -> np.ndarray:
-    """1 where the isolated pair reaches h_min (St > St_c*), else 0."""
-    return (np.asarray(st) > critical_stokes(p)["st_c"]).astype(float)

@@ -33,7 +33,7 @@ from .options import CONVECTION_SCHEMES
 CONVECTION_IDS = {name: i for i, name in enumerate(CONVECTION_SCHEMES)}
 """Convection scheme name (``SolverOptions.convection``, one of ``CONVECTION_SCHEMES``) ->
 kernel id."""
-UPWIND, VANLEER = CONVECTION_IDS["upwind"], CONVECTION_IDS["vanleer"]
+VANLEER = CONVECTION_IDS["vanleer"]
 
 
 @njit(cache=True)

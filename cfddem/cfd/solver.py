@@ -572,13 +572,6 @@ class GasSolver:
         where = f"{kind} (i, j) = ({int(idx[0])}, {int(idx[1])})"
         self._diverged(eq, "normalised residual", res, where, it, dt)
 
-    def _check_field(self, eq, a, kind, it, dt):
-        if np.all(np.isfinite(a)):
-            return
-        idx = np.unravel_index(int(np.argmax(~np.isfinite(a))), a.shape)
-        self._diverged(eq, "solution", math.nan, f"{kind} (i, j) = ({idx[0]}, {idx[1]})", it,
-                       dt)
-
     def _diverged(self, eq, what, value, where, it, dt):
         o = self.options
         raise DivergenceError(

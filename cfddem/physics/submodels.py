@@ -148,10 +148,6 @@ class Registry(Mapping):
             raise ValueError(f"{self.kind} = {name!r}: unknown; allowed: " + ", ".join(self))
         return self._entries[name]
 
-    def id_of(self, name: str) -> int:
-        """Integer id of ``name`` (``ValueError`` as :meth:`entry`)."""
-        return self.entry(name).id
-
     def name_of(self, model_id: int) -> str:
         """Name of the model with id ``model_id``; ``ValueError`` listing the ids."""
         for e in self._entries.values():
@@ -210,7 +206,6 @@ DAMPING_IDS = Registry("damping", [
                            "0 < e <= 1"),),
              limits=("damping",)),
 ])
-DAMPING_RESTITUTION = DAMPING_IDS["restitution"]
 
 # ------------------------------------------------------------------------------ tangential
 TANGENTIAL_IDS = Registry("tangential", [
