@@ -10,7 +10,9 @@ SIGTERM.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
+import logging
 import os
 import sys
 import warnings
@@ -59,10 +61,29 @@ def _one_line_warnings(command: str):
     return show
 
 
+@contextlib.contextmanager
+def _reporting():
+    """What the program reports through :mod:`logging` (the ``cfddem`` loggers, INFO and
+    above: a run's set-up, its end, the pair's result) as plain lines on stderr, for the
+    command's duration; the logger's level and handlers are put back after it."""
+    logger = logging.getLogger("cfddem")
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter("%(message)s"))
+    level = logger.level
+    logger.addHandler(handler)
+    if logger.getEffectiveLevel() > logging.INFO:
+        logger.setLevel(logging.INFO)
+    try:
+        yield
+    finally:
+        logger.removeHandler(handler)
+        logger.setLevel(level)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    with warnings.catch_warnings():
+    with warnings.catch_warnings(), _reporting():
         warnings.showwarning = _one_line_warnings(args.command)
         return _dispatch(args)
 

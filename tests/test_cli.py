@@ -65,3 +65,19 @@ def test_python_dash_m_runs_the_cli():
     assert done.stderr.startswith("cfddem check: error:") and "no case.toml" in done.stderr
     bare = _cli()
     assert bare.returncode == 2 and "usage: cfddem" in bare.stderr
+
+
+def test_what_a_run_reports_is_logged_and_printed_by_the_cli(tmp_path, capsys):
+    """A scene reports through logging (the pair scene's one result line); the CLI prints it
+    as a plain line on stderr and leaves the ``cfddem`` logger as it found it."""
+    import logging
+
+    logger = logging.getLogger("cfddem")
+    before = (logger.level, list(logger.handlers))
+    assert main(["run", "cases/pair_fcc", "--out", str(tmp_path), "--set",
+                 "output.figure=false"]) == 0
+    err = capsys.readouterr().err.splitlines()
+    assert [x for x in err if x.startswith("pair: St = ")] == [
+        x for x in err if x.endswith(f"wrote {tmp_path / 'pair.json'}")]
+    assert len([x for x in err if x.startswith("pair: ")]) == 1
+    assert (logger.level, list(logger.handlers)) == before

@@ -11,6 +11,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
+from ..io.atomic import save_figure
 from .compare import binned_probability, binned_restitution, log_bins
 from .theory import PairSetting, critical_stokes, restitution_curve
 
@@ -52,6 +53,6 @@ def bed_vs_pair_figure(path: str | Path, clean_events: pd.DataFrame, setting: Pa
     ax_p.set_ylim(-0.05, 1.05)
     if title:
         fig.suptitle(title, fontsize=10)
-    fig.savefig(path, dpi=120)
+    save_figure(fig, path, dpi=120)
     plt.close(fig)
     return path

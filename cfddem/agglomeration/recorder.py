@@ -13,7 +13,6 @@ import math
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
 from ..io.atomic import write_text
 from ..io.records import MonitorLog
@@ -60,7 +59,7 @@ class BedRecorder:
         self.sizes_path = self.out / "agglomerate_sizes.csv"
         self.size_rows = r.get("sizes", 0)
         if resume is None:
-            pd.DataFrame(columns=["time", "size", "count"]).to_csv(self.sizes_path, index=False)
+            write_text(self.sizes_path, "time,size,count\n")
         else:
             lines = self.sizes_path.read_text().splitlines(keepends=True)
             write_text(self.sizes_path, "".join(lines[:1 + self.size_rows]))
@@ -105,8 +104,8 @@ class BedRecorder:
         dem = sim.dem
         self.write_passages(sim)
         self.parts.write(events_frame(dem.open_passages(), self.radius, self.mass, self.mu))
-        self.tracker.lifetimes(dem.time).to_csv(self.out / "agglomerate_lifetimes.csv",
-                                                index=False)
+        write_text(self.out / "agglomerate_lifetimes.csv",
+                   self.tracker.lifetimes(dem.time).to_csv(index=False))
         frame = read_parts(self.out / "passages")
         pairs = frame[frame["wall"] < 0] if len(frame) else frame
         good = clean(frame) if len(frame) else frame

@@ -9,8 +9,8 @@ and ``bed.png``.
 
 from __future__ import annotations
 
+import logging
 import math
-import sys
 import time
 from pathlib import Path
 
@@ -28,7 +28,8 @@ from ..coupling.substeps import dem_substeps
 from ..dem import ContactModel, DEMSystem, NearContact, ParticleState, SolidMaterial, Walls
 from ..errors import Interrupted, NumericalFailure
 from ..io import checkpoint
-from ..io.records import MonitorLog, write_json
+from ..io.atomic import write_json
+from ..io.records import MonitorLog
 from ..io.snapshot import bed_snapshot
 from ..io.vtk import VtkSeries, grid_mesh, particle_mesh
 from ..physics.constants import G
@@ -38,6 +39,8 @@ from .initial import initial_bed
 from .monitors import bed_height, overlap_max_over_r, pressure_drop, wall_support
 from .preflight import preflight
 from .schema import SCHEMA
+
+logger = logging.getLogger(__name__)
 
 __all__ = ["SCHEMA", "describe", "run"]
 
@@ -325,9 +328,7 @@ def run(case_dir, config: dict, out_dir, restart: str | None = None) -> dict:
     write_json(out / "config.resolved.json", config)
     t_start = time.perf_counter()
 
-    def log(msg):
-        print(msg, file=sys.stderr)
-
+    log = logger.info  # the set-up and the end of the run; the CLI prints it (cfddem.cli)
     for line in describe(config, case_dir):
         log("  " + line)
     make_dem = _dem_factory(cfg, ph)

@@ -23,8 +23,8 @@ from pathlib import Path
 from .. import signals
 from ..config import ConfigError
 from ..errors import Interrupted
+from ..io.atomic import write_json
 from ..io.outdir import OutputLock, clear_previous
-from ..io.records import write_json
 from ..scenes import load_case
 
 

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import csv
 import io
-import json
 from pathlib import Path
 
 import numpy as np
@@ -64,19 +63,3 @@ def read_monitors(path: str | Path) -> dict[str, np.ndarray]:
     return {c: np.array([float(r[c]) for r in rows]) for c in rows[0]}
 
 
-def _plain(obj):
-    if isinstance(obj, dict):
-        return {str(k): _plain(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_plain(v) for v in obj]
-    if isinstance(obj, np.generic):
-        return obj.item()
-    if isinstance(obj, np.ndarray):
-        return obj.tolist()
-    return obj
-
-
-def write_json(path: str | Path, data: dict) -> Path:
-    """Write ``data`` (numpy scalars and arrays converted) as indented JSON, atomically
-    (written aside and renamed: a reader never sees a half-written file)."""
-    return write_text(path, json.dumps(_plain(data), indent=2, sort_keys=False) + "\n")

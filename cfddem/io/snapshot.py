@@ -6,11 +6,14 @@ from pathlib import Path
 
 import numpy as np
 
+from .atomic import atomic_path
+
 
 def bed_snapshot(path: str | Path, pos, radius, grid_mesh=None, color_by=None,
                  scalar="eps", window_size=(800, 1000)) -> Path:
     """Render particles (spheres, coloured by ``color_by`` values if given) in front of the gas
     cells coloured by ``scalar``, viewed along the depth, and save a PNG."""
+    import PIL.Image
     import pyvista as pv
 
     pv.OFF_SCREEN = True
@@ -31,7 +34,8 @@ def bed_snapshot(path: str | Path, pos, radius, grid_mesh=None, color_by=None,
         pl.add_mesh(glyphs, color="tan")
     pl.view_xy()
     pl.camera.zoom(1.1)
-    path = Path(path)
-    pl.screenshot(str(path))
+    image = pl.screenshot(return_img=True)
     pl.close()
-    return path
+    with atomic_path(path) as tmp:
+        PIL.Image.fromarray(image).save(tmp, format="PNG")
+    return Path(path)

@@ -8,12 +8,13 @@ in a folder (written aside, then renamed: a part is either whole or absent), so 
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
+
+from .atomic import atomic_path
 
 
 class ParquetParts:
@@ -35,9 +36,8 @@ class ParquetParts:
         if frame.empty:
             return
         path = self.folder / f"part-{self.parts:06d}.parquet"
-        tmp = self.folder / f".{path.name}.tmp"  # a leading dot: readers skip it
-        pq.write_table(pa.Table.from_pandas(frame, preserve_index=False), tmp)
-        os.replace(tmp, path)
+        with atomic_path(path) as tmp:  # a leading dot: readers skip the temporary part
+            pq.write_table(pa.Table.from_pandas(frame, preserve_index=False), tmp)
         self.parts += 1
         self.rows += len(frame)
 

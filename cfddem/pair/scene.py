@@ -17,12 +17,13 @@ result under ``dem`` in the summary (``e_dem``, ``error`` = e_DEM - e_exact, ste
 
 from __future__ import annotations
 
-import json
+import logging
 import math
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..config.keys import ConfigError, Key
+from ..io.atomic import save_figure, write_json
 from ..physics import near_contact as nc
 from ..physics.constants import Z0
 from ..physics.materials import FLUIDS, MATERIALS, fluid, material
@@ -37,6 +38,8 @@ from ..physics.regime import select_regime
 from ..physics.single_sphere import CD_LAWS, min_fluidization_wen_yu, terminal_velocity
 from ..physics.submodels import LAW_IDS, SCHEME_IDS
 from .integrator import pair_path
+
+logger = logging.getLogger(__name__)
 
 LAW_CHOICES = ("auto",) + LAW_IDS.choices()
 
@@ -291,7 +294,7 @@ def write_figure(summary: dict, png: Path) -> None:
     fig.suptitle(f"{summary['inputs']['material']}, law {summary['law']}, St = "
                  f"{summary['st']:.3g}, e = {ex['e']:.4f} ({ex['stage']})")
     fig.tight_layout()
-    fig.savefig(png, dpi=120)
+    save_figure(fig, png, dpi=120)
     plt.close(fig)
 
 
@@ -305,8 +308,7 @@ def run(case_dir, config: dict, out_dir) -> dict:
 
         dem = simulate_pair(build(config), config["dem"]["scheme"])
         summary["dem"] = _finite_or_none(dem | {"error": dem["e_dem"] - summary["exact"]["e"]})
-    with open(out / "pair.json", "w") as fh:
-        json.dump({"config": config, "summary": summary}, fh, indent=1, allow_nan=False)
+    write_json(out / "pair.json", {"config": config, "summary": summary}, allow_nan=False)
     if config["output"]["figure"]:
         write_figure(summary, out / "pair_fig9.png")
     ex = summary["exact"]
@@ -314,9 +316,9 @@ def run(case_dir, config: dict, out_dir) -> dict:
     def num(v, spec):  # None marks a value that does not exist (summary "notes")
         return "none" if v is None else format(v, spec)
 
-    print(f"pair: St = {num(summary['st'], '.4g')}, Case {summary['regime']['case']}, law "
-          f"{summary['law']}: St_c* = {num(ex['st_c'], '.4g')}, St_e* = "
-          f"{num(ex['st_e'], '.4g')}, e = {num(ex['e'], '.5f')} ({ex['stage']})"
-          + (f", e_DEM = {summary['dem']['e_dem']}" if "dem" in summary else "")
-          + f"; wrote {out / 'pair.json'}")
+    logger.info(f"pair: St = {num(summary['st'], '.4g')}, Case {summary['regime']['case']}, "
+                f"law {summary['law']}: St_c* = {num(ex['st_c'], '.4g')}, St_e* = "
+                f"{num(ex['st_e'], '.4g')}, e = {num(ex['e'], '.5f')} ({ex['stage']})"
+                + (f", e_DEM = {summary['dem']['e_dem']}" if "dem" in summary else "")
+                + f"; wrote {out / 'pair.json'}")
     return summary

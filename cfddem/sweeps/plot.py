@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..config import ConfigError
+from ..io.atomic import save_figure
 
 
 def plot_sweep(table, y: str, x: str | None = None, hue: str | None = None, path=None,
@@ -54,6 +55,6 @@ def plot_sweep(table, y: str, x: str | None = None, hue: str | None = None, path
     if path is None and out_dir is not None:
         path = out_dir / f"{y}.png"
     if path is not None:
-        fig.savefig(path, dpi=120)
+        save_figure(fig, path, dpi=120)
     plt.close(fig)
     return fig

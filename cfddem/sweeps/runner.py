@@ -1,11 +1,16 @@
 """Run sweep points on dask.distributed: a LocalCluster by default, or any running scheduler.
 
-Each point runs ``scene.run(case_dir, config, DIR/<hash>/)`` in a worker process; the scene's
-prints go to ``DIR/<hash>/log.txt``. Threads: a LocalCluster gets ``threads_per_worker=1``
-(one point at a time per process) and each point sets numba to ``cores // workers`` threads
-(``NUMBA_NUM_THREADS`` and ``OPENBLAS_NUM_THREADS=1`` in the workers' environment), so workers
-x threads <= cores. On an existing cluster each point takes the cores of its host divided by
-the task slots dask runs on that host, unless ``threads`` is given.
+Each point runs ``scene.run(case_dir, config, DIR/<hash>/)`` in a worker process; what the
+scene reports (the ``cfddem`` loggers, INFO and above), its warnings and a failing point's
+traceback go to ``DIR/<hash>/log.txt`` (a handler per point that takes only the records of the
+point's thread, so points side by side in one worker keep their logs apart). A progress bar
+(``run.progress = true``) stays on the worker's stderr.
+
+Threads: a LocalCluster gets ``threads_per_worker=1`` (one point at a time per process) and each
+point sets numba to ``cores // workers`` threads (``NUMBA_NUM_THREADS`` and
+``OPENBLAS_NUM_THREADS=1`` in the workers' environment), so workers x threads <= cores. On an
+existing cluster each point takes the cores of its host divided by the task slots dask runs on that
+host, unless ``threads`` is given.
 
 Numba's on-disk cache (``__pycache__`` beside the kernels) is shared by the workers: numba
 writes each cache file to a temporary name and renames it into place, so two workers that
@@ -25,17 +30,16 @@ the futures and closes the cluster; the finished points are on disk and a re-run
 from __future__ import annotations
 
 import contextlib
-import io
 import logging
 import os
 import signal
 import sys
 import threading
 import time
-import traceback
 from pathlib import Path
 
 from ..config import ConfigError
+from ..io.atomic import plain, write_json
 from . import table as tb
 from .points import combine, resolve_points
 
@@ -48,47 +52,43 @@ def cores() -> int:
         return os.cpu_count() or 1
 
 
-class _ThreadRoutedStream(io.TextIOBase):
-    """Stand-in for sys.stdout / sys.stderr that writes to the current thread's log file when
-    one is set (a point running in this thread) and to the original stream otherwise: a dask
-    worker with several task slots runs points side by side in threads of one process, where
-    ``contextlib.redirect_stdout`` (one global swap) would mix and then break their logs."""
-
-    def __init__(self, fallback):
-        self.fallback = fallback
-        self.local = threading.local()
-
-    def _target(self):
-        return getattr(self.local, "stream", None) or self.fallback
-
-    def write(self, text):
-        return self._target().write(text)
-
-    def flush(self):
-        self._target().flush()
-
-    def isatty(self):
-        return False
-
-
+logger = logging.getLogger(__name__)
+_LOGGERS = ("cfddem", "py.warnings")  # what a point reports, and its warnings
 _ROUTE_LOCK = threading.Lock()
+_routing = {"points": 0, "levels": None}
 
 
 @contextlib.contextmanager
-def _log_to(stream):
-    """Send this thread's sys.stdout and sys.stderr writes to ``stream`` for the block."""
+def _log_to(path: Path):
+    """Append this thread's records of the ``cfddem`` loggers (INFO and above) and its warnings
+    to ``path`` for the block. While any point runs in the process the loggers pass INFO and
+    warnings are routed to logging; the first point in saves the settings, the last one out
+    puts them back."""
+    handler = logging.FileHandler(path, encoding="utf-8")
+    handler.setFormatter(logging.Formatter("%(message)s"))
+    thread = threading.get_ident()
+    handler.addFilter(lambda record: record.thread == thread)
     with _ROUTE_LOCK:
-        for name in ("stdout", "stderr"):
-            if not isinstance(getattr(sys, name), _ThreadRoutedStream):
-                setattr(sys, name, _ThreadRoutedStream(getattr(sys, name)))
-    routers = (sys.stdout, sys.stderr)
-    for r in routers:
-        r.local.stream = stream
+        if _routing["points"] == 0:
+            _routing["levels"] = [logging.getLogger(n).level for n in _LOGGERS]
+            for n in _LOGGERS:
+                logging.getLogger(n).setLevel(logging.INFO)
+            logging.captureWarnings(True)
+        _routing["points"] += 1
+        for n in _LOGGERS:
+            logging.getLogger(n).addHandler(handler)
     try:
         yield
     finally:
-        for r in routers:
-            r.local.stream = None
+        with _ROUTE_LOCK:
+            for n in _LOGGERS:
+                logging.getLogger(n).removeHandler(handler)
+            _routing["points"] -= 1
+            if _routing["points"] == 0:
+                logging.captureWarnings(False)
+                for n, level in zip(_LOGGERS, _routing["levels"]):
+                    logging.getLogger(n).setLevel(level)
+        handler.close()
 
 
 def numba_cache_cold() -> bool:
@@ -121,11 +121,11 @@ def run_point(case_dir: str, scene: str, config: dict, folder: str, threads) -> 
     numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
     out = Path(folder)
     out.mkdir(parents=True, exist_ok=True)
-    tb.write_json(out / "config.resolved.json", config)
+    write_json(out / "config.resolved.json", config)
     t0, started = time.perf_counter(), time.time()
     load_start = os.getloadavg()  # the machine's load beside the point's timing
     status, error, summary = "done", None, None
-    with open(out / "log.txt", "a") as log, _log_to(log):
+    with _log_to(out / "log.txt"):
         try:
             module = importlib.import_module(SCENES[scene])
             summary = module.run(Path(case_dir), config, out)
@@ -135,12 +135,15 @@ def run_point(case_dir: str, scene: str, config: dict, folder: str, threads) -> 
                                            "to run.end_time: drop run.max_steps / "
                                            "run.max_wall_time)")
         except Exception as exc:  # one failing point never stops the sweep
-            traceback.print_exc()
+            logger.exception("point %s failed", out.name)
             status, error = "failed", f"{type(exc).__name__}: {exc}"
     return {"status": status, "wall_s": time.perf_counter() - t0,
-            "summary": tb._jsonable(summary), "error": error,
+            "summary": plain(summary), "error": error,
             "threads": numba.get_num_threads(), "started": started, "ended": time.time(),
             "load_start": list(load_start), "load_end": list(os.getloadavg())}
+
+
+LOOPBACK = "127.0.0.1"  # the only interface a local sweep listens on
 
 
 def _local_cluster(n_workers: int, threads: int):
@@ -169,11 +172,15 @@ def _local_cluster(n_workers: int, threads: int):
     os.environ.update(spawn_env)
     try:
         with dask.config.set({"distributed.nanny.pre-spawn-environ": env}):
-            # no dashboard; the scheduler's own HTTP server (health, metrics) on a free port
-            # rather than 8787, which another cluster on the machine may hold
+            # everything on the loopback interface (the scheduler, the workers and their
+            # HTTP servers: health, metrics, cluster state), nothing another machine can
+            # reach; the scheduler's HTTP server on a free port rather than 8787, which
+            # another cluster on the machine may hold
             return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
-                                dashboard_address=None, silence_logs=logging.ERROR,
-                                scheduler_kwargs={"dashboard_address": ":0"})
+                                host=LOOPBACK, dashboard_address=None,
+                                worker_dashboard_address=f"{LOOPBACK}:0",
+                                scheduler_kwargs={"dashboard_address": f"{LOOPBACK}:0"},
+                                silence_logs=logging.ERROR)
     finally:
         for k, v in saved.items():
             if v is None:
@@ -244,7 +251,7 @@ def sweep(case, vary: dict | None = None, *, points: list[dict] | None = None,
     case_dir, resolved = resolve_points(case, pts, overrides)
     out = Path(out) if out is not None else case_dir / "sweep"
     out.mkdir(parents=True, exist_ok=True)
-    tb.write_json(out / tb.META, {"case": str(case_dir), "vary": keys, "zip": bool(zip),
+    write_json(out / tb.META, {"case": str(case_dir), "vary": keys, "zip": bool(zip),
                                   "overrides": list(overrides), "n_points": len(resolved)})
     results, todo = [], []
     for p in resolved:
@@ -256,8 +263,7 @@ def sweep(case, vary: dict | None = None, *, points: list[dict] | None = None,
     df = tb.write_table(out, results, keys)
     if not todo:
         if progress:
-            print(f"cfddem sweep: all {len(resolved)} points already done in {out}",
-                  file=sys.stderr)
+            logger.info(f"cfddem sweep: all {len(resolved)} points already done in {out}")
         return df
     own_cluster = None
     if client is None:
@@ -344,7 +350,7 @@ def _drive(client, case_dir, todo, out, keys, done_before, threads, retries, pro
             record = {"index": p.index, "values": p.values, "hash": p.hash, "point": p.name,
                       "attempts": attempts[p.hash], **res,
                       "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
-            tb.write_json(out / p.name / tb.RESULT, record)
+            write_json(out / p.name / tb.RESULT, record)
             new.append(record)
             tb.write_table(out, done_before + new, keys)
             n_failed += res["status"] == "failed"

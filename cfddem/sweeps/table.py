@@ -1,7 +1,7 @@
 """The sweep's records: one ``result.json`` per point folder and the table ``DIR/sweep.csv``.
 
-Both are written aside and moved into place with :func:`os.replace` (atomic on POSIX), so a
-crash or Ctrl-C leaves either the old file or the new one, never half of one. The table is
+Both are written atomically (:mod:`cfddem.io.atomic`), so a crash or Ctrl-C leaves either the
+old file or the new one, never half of one. The table is
 rewritten after every finished point: its columns are the varied keys, the run columns
 (:data:`RUN_COLUMNS`) and every scalar of the run's summary flattened to dotted names
 (``exact.e``, ``dem.e_dem``); lists and long texts stay in ``result.json``.
@@ -10,51 +10,14 @@ rewritten after every finished point: its columns are the varied keys, the run c
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from pathlib import Path
 
-import numpy as np
+from ..io.atomic import write_text
 
 RUN_COLUMNS = ("status", "wall_s", "attempts", "error", "point")
 RESULT = "result.json"
 TABLE = "sweep.csv"
 META = "sweep.json"
-
-
-def _jsonable(obj):
-    """numpy scalars and arrays to Python; non-finite floats kept (``allow_nan``)."""
-    if isinstance(obj, dict):
-        return {str(k): _jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _jsonable(obj.tolist())
-    if isinstance(obj, np.generic):
-        return obj.item()
-    if isinstance(obj, Path):
-        return str(obj)
-    return obj
-
-
-def write_atomic(path: Path, text: str) -> None:
-    """Write ``text`` to a temporary file beside ``path`` and move it into place."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def write_json(path: Path, obj) -> None:
-    write_atomic(path, json.dumps(_jsonable(obj), indent=1, allow_nan=True) + "\n")
 
 
 def read_result(folder: Path) -> dict | None:
@@ -97,7 +60,7 @@ def write_table(out_dir: Path, results: list[dict], keys: list[str]) -> "pandas.
     df = pd.DataFrame(rows)
     lead = [c for c in list(keys) + list(RUN_COLUMNS) if c in df.columns]
     df = df[lead + [c for c in df.columns if c not in lead]] if len(df) else df
-    write_atomic(Path(out_dir) / TABLE, df.to_csv(index=False))
+    write_text(Path(out_dir) / TABLE, df.to_csv(index=False))
     df.attrs["vary"] = list(keys)
     df.attrs["out"] = str(out_dir)
     return df

@@ -12,9 +12,9 @@ import pytest
 from cfddem.cli import main
 from cfddem.config import ConfigError
 from cfddem.errors import OutputError
-from cfddem.io.atomic import atomic_path, write_text
+from cfddem.io.atomic import atomic_path, write_json, write_text
 from cfddem.io.outdir import LOCK_NAME, OutputLock, clear_previous
-from cfddem.io.records import MonitorLog, read_monitors, write_json
+from cfddem.io.records import MonitorLog, read_monitors
 from cfddem.io.vtk import write_pvd
 
 ROOT = Path(__file__).parents[2]
@@ -111,3 +111,23 @@ def test_full_disk_is_one_line_exit_2(tmp_path, monkeypatch, capsys):
     assert main(["run", str(ROOT / "cases/pair_fcc"), "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err == [f"cfddem run: error: No space left on device: {tmp_path / 'summary.json'}"]
+
+
+def test_atomic_write_flushes_the_data_before_the_rename(tmp_path, monkeypatch):
+    """The file's data reaches the disk (fsync) before it is renamed over the target, so a
+    power cut after the rename cannot leave an empty file; the new file gets the process's
+    usual permissions (umask), not a private temporary file's."""
+    import cfddem.io.atomic as atomic
+
+    calls = []
+    real_fsync, real_replace = os.fsync, os.replace
+    monkeypatch.setattr(atomic.os, "fsync", lambda fd: (calls.append("fsync"), real_fsync(fd)))
+    monkeypatch.setattr(atomic.os, "replace",
+                        lambda a, b: (calls.append("replace"), real_replace(a, b)))
+    old = os.umask(0o022)
+    try:
+        p = write_text(tmp_path / "a.txt", "new")
+    finally:
+        os.umask(old)
+    assert calls == ["fsync", "replace"]
+    assert p.read_text() == "new" and (p.stat().st_mode & 0o777) == 0o644

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from cfddem.config import ConfigError
-from cfddem.io.records import MonitorLog, read_monitors, write_json
+from cfddem.io.atomic import write_json
+from cfddem.io.records import MonitorLog, read_monitors
 from cfddem.io.schedule import Schedule
 from cfddem.io.snapshot import bed_snapshot
 from cfddem.io.vtk import VtkSeries, grid_mesh, particle_mesh

@@ -32,6 +32,21 @@ def client():
     cluster.close()
 
 
+def test_local_cluster_listens_on_loopback_only(client):
+    """Every socket the local sweep's cluster listens on (scheduler, its HTTP server, the
+    workers, their nannies and HTTP servers) is bound to 127.0.0.1, as the OS reports them."""
+    import psutil
+
+    me = psutil.Process()
+    workers = [p for p in me.children(recursive=True) if p.is_running()]
+    listening = {(p.pid, c.laddr.ip, c.laddr.port) for p in [me, *workers]
+                 for c in p.net_connections(kind="inet") if c.status == psutil.CONN_LISTEN}
+    http_port = client.cluster.scheduler.http_server.port
+    assert http_port in {port for _, _, port in listening}  # the scheduler's HTTP server seen
+    assert len({pid for pid, _, _ in listening}) >= 3  # this process and two workers
+    assert {ip for _, ip, _ in listening} == {"127.0.0.1"}, listening
+
+
 def _expected_e(values: dict) -> float:
     _, (p,) = resolve_points(CASE, [values], FAST)
     return scene.evaluate(p.config)["exact"]["e"]
@@ -111,6 +126,11 @@ def test_failing_point_is_retried_once_and_recorded(client, tmp_path):
     assert (out / bad["point"] / "log.txt").read_text().count("Traceback") == 2
     for i in (0, 1, 3):
         assert df["exact.e"][i] == _expected_e(points[i])
+        # what the scene reports (logging) is in the point's own log, and only there
+        log = (out / df["point"][i] / "log.txt").read_text().splitlines()
+        assert [x for x in log if x.startswith("pair: St = ")] == [
+            x for x in log if "wrote" in x and x.endswith(f"{df['point'][i]}/pair.json")]
+        assert len(log) == 1 and "Traceback" not in log[0]
     rec = json.loads((out / bad["point"] / "result.json").read_text())
     assert rec["status"] == "failed" and rec["summary"] is None
     # a re-run tries the failed point again (once more, with its retry) and skips the others
