@@ -3,62 +3,27 @@
 Layers (dependencies point one way): ``physics`` <- ``dem``, ``cfd``, ``coupling``
 <- ``simulation`` <- ``cli``. All quantities are SI.
 
-Numba threading layer: OpenMP first. On the 2-core reference machine a parallel region
-costs about 6 us to launch under OpenMP and about 400 us under TBB with two threads
-(``validation/bench/threading_layers.py``); the DEM launches two or three per step. Set
-``NUMBA_THREADING_LAYER`` to choose another.
+Importing cfddem changes no setting of numba, numpy / BLAS or the environment: the numba
+kernels of this package are cached in a directory keyed on its source
+(:mod:`cfddem.kernel_cache`, a cache locator for this package's files), and the settings for a
+run (threading layer, BLAS threads) are applied by the ``cfddem`` command and by each sweep
+point (:mod:`cfddem.runtime`).
 """
 
-import hashlib
 import importlib.metadata as _metadata
-import os
-from pathlib import Path
 
-import numba
+from . import kernel_cache as _kernel_cache
+from .kernel_cache import SOURCE_HASH, source_hash
 
-from .cachedir import cache_dir
-
-if "NUMBA_THREADING_LAYER" not in os.environ:
-    numba.config.THREADING_LAYER_PRIORITY = ["omp", "tbb", "workqueue"]
-
-# OpenMP wait policy: libgomp's default is kept (a waiting thread spins about 20 ms before it
-# sleeps). A shorter bound made region launches cheap beside other CPU-bound processes (17 ms
-# with the default, 1.3 ms with GOMP_SPINCOUNT=10000, 0.2 ms with 1000, beside 5-7 processes:
-# validation/bench/threading_layers.py) but cost quiet speed (the README's main job: DEM 18.2 s
-# with the default, 26.9 s with 10000, 30.0 s on one thread; settle 8,000 x 5,000 on two
-# threads 2.15-2.73 s with 1000, 1.4-1.7 s with the default). What keeps a shared machine safe
-# is the thread choice (cfddem.dem.threads: one thread while another process holds a core):
-# beside one busy loop, default wait policy, settle 8,000 x 5,000 took 2.30-2.75 s on the
-# automatic choice against 3.06-3.69 s on one thread, and the main job to 0.1 s 11.7 s either
-# way. Fixed two threads beside a busy loop stay slow (2.6-3.1x one thread): set
-# GOMP_SPINCOUNT (e.g. 1000) or OMP_WAIT_POLICY=passive if you force a thread count there.
-
-
-def source_hash() -> str:
-    """Hash of every ``.py`` file of the package (relative path and content)."""
-    root = Path(__file__).resolve().parent
-    h = hashlib.sha256()
-    for p in sorted(root.rglob("*.py")):
-        h.update(str(p.relative_to(root)).encode() + b"\0" + p.read_bytes() + b"\0")
-    return h.hexdigest()[:16]
-
-
-# Numba cache keyed on the package source. Numba's own freshness check looks only at the file
-# of the cached function, but kernels inline point functions and module constants from other
-# files (a drag constant in physics/drag.py is baked into coupling/forces.py's kernels): a
-# kernel compiled from older source would be served. A cache directory per source hash can
-# only hold kernels compiled from exactly this source, in every subpackage. Numba reads
-# numba.config.CACHE_DIR when each @njit(cache=True) function is defined, so it is set here,
-# before any submodule defines one. The root: $NUMBA_CACHE_DIR if the user set it, else
-# cfddem's user cache (cfddem.cachedir). Old hash directories are not pruned.
-SOURCE_HASH = source_hash()
-_numba_root = os.environ.get("NUMBA_CACHE_DIR") or str(cache_dir("numba"))
-numba.config.CACHE_DIR = os.path.join(_numba_root, f"cfddem-{SOURCE_HASH}")
+# before any submodule defines an @njit(cache=True) function (numba picks the locator then)
+_kernel_cache.register()
 
 try:  # the installed distribution's version (pyproject.toml), one number in one place
     __version__ = _metadata.version("cfddem")
 except _metadata.PackageNotFoundError:  # a source tree on sys.path, not installed
     __version__ = "unknown"
+
+__all__ = ["SOURCE_HASH", "__version__", "plot_sweep", "source_hash", "sweep"]
 
 
 def sweep(case, vary=None, **kwargs):

@@ -13,18 +13,13 @@ import argparse
 import contextlib
 import importlib
 import logging
-import os
 import sys
 import warnings
-
-# One BLAS thread: the solvers' BLAS work is small vectors inside Krylov loops, where a
-# multi-threaded OpenBLAS on 2 shared cores made each dot product ~50x slower (measured,
-# validation/cfd/README.md); numba's own threads do the parallel work. Set before numpy loads.
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from . import __version__
 from .config import ConfigError
 from .errors import Interrupted, NumericalFailure, OutputError, RunWarning, SimulationStopped
+from .runtime import configure_for_run
 
 COMMANDS = {
     "run": "run a case directory (case.toml): writes its output folder",
@@ -83,6 +78,7 @@ def _reporting():
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    configure_for_run()  # threading layer, one BLAS thread (cfddem.runtime)
     with warnings.catch_warnings(), _reporting():
         warnings.showwarning = _one_line_warnings(args.command)
         return _dispatch(args)

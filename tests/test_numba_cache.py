@@ -1,5 +1,5 @@
 """The numba cache never serves a kernel compiled from older source (issue 12): the cache
-directory is keyed on a hash of the package's sources (cfddem/__init__.py). A module
+directory is keyed on a hash of the package's sources (cfddem/kernel_cache.py). A module
 constant of physics/drag.py is inlined into the coupling kernel of coupling/forces.py; after
 editing it in a copy of the package, the kernel returns the new value; an unchanged copy
 reuses the on-disk cache."""
@@ -26,7 +26,7 @@ args = (np.array([0.5]), np.array([1.0]), np.array([0.0]), np.zeros((1, 3)), 0, 
 drag_coefficients(DRAG_LAWS["gidaspow"], *args, out)
 print(json.dumps({"kernel": out[0], "switch": GIDASPOW_SWITCH_EPS,
                   "hits": sum(drag_coefficients.stats.cache_hits.values()),
-                  "dir": cfddem.numba.config.CACHE_DIR}))
+                  "dir": str(cfddem.kernel_cache.kernel_cache_dir())}))
 """
 
 

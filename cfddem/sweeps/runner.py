@@ -12,7 +12,7 @@ point sets numba to ``cores // workers`` threads (``NUMBA_NUM_THREADS`` and
 existing cluster each point takes the cores of its host divided by the task slots dask runs on that
 host, unless ``threads`` is given.
 
-Numba's on-disk cache (``__pycache__`` beside the kernels) is shared by the workers: numba
+Numba's on-disk cache (:mod:`cfddem.kernel_cache`) is shared by the workers: numba
 writes each cache file to a temporary name and renames it into place, so two workers that
 compile the same kernel cold both end with a valid file (checked with two workers on an empty
 cache: both compiled and saved, the next two loaded all kernels, results bitwise unchanged).
@@ -94,11 +94,10 @@ def _log_to(path: Path):
 def numba_cache_cold() -> bool:
     """True when no numba cache index of cfddem's kernels exists yet (a fresh checkout, or an
     empty ``NUMBA_CACHE_DIR``)."""
-    import numba
+    from ..kernel_cache import kernel_cache_dir
 
-    root = Path(numba.config.CACHE_DIR) if numba.config.CACHE_DIR \
-        else Path(__file__).resolve().parents[1]
-    return not any(True for _ in root.rglob("*.nbi"))
+    root = kernel_cache_dir()
+    return not (root.is_dir() and any(True for _ in root.rglob("*.nbi")))
 
 
 def run_point(case_dir: str, scene: str, config: dict, folder: str, threads) -> dict:
@@ -111,8 +110,10 @@ def run_point(case_dir: str, scene: str, config: dict, folder: str, threads) -> 
 
     import numba
 
+    from ..runtime import configure_for_run
     from ..scenes import SCENES
 
+    configure_for_run()  # this worker runs cfddem: its threading layer and BLAS threads
     if isinstance(threads, dict):
         from distributed import get_worker
         from distributed.comm import get_address_host
