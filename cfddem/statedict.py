@@ -1,11 +1,15 @@
-"""Generic state dictionaries for exact restarts (no heavy imports).
+"""Declared state for exact restarts (no heavy imports).
 
-The rule, used by ``DEMSystem`` and ``Coupler`` (so that state added later is checkpointed
-without further edits): every instance attribute (``vars(obj)``) whose value is a numpy
-array, a number (int, float, bool, numpy scalar), a string, or a list / tuple of numpy arrays
-is state; other values (models, walls, grids, dicts of views, None) are rebuilt from the
-configuration. ``children`` names attributes holding objects whose own attributes follow the
-same rule (e.g. the DEM's ``state`` and ``nlist``).
+A class whose objects are checkpointed lists its state explicitly (after Oceananigans'
+``Checkpointer``, which names the properties it saves): ``STATE`` holds the names of the
+attributes that evolve and are saved, ``REBUILT`` the names of the attributes of the same kinds
+(arrays, numbers, strings, lists of arrays) that a restart rebuilds from the configuration,
+and ``STATE_CHILDREN`` the attributes holding objects with their own declarations (the DEM's
+``state`` and ``nlist``). :func:`declared_state` saves exactly ``STATE`` and refuses an
+attribute declared in neither list, so that state added later cannot be left out of a
+checkpoint unnoticed; :func:`load_declared_state` refuses a saved state whose names are not
+this code's (:class:`StateFormatError`). The names are part of the checkpoint format
+(``cfddem.io.checkpoint.FORMAT``): changing them means raising the format version.
 
 :func:`encode` / :func:`decode` turn a nested state dict into ``{flat name: array}`` plus a
 JSON text of everything else, and back, for ``numpy.savez`` (no pickle: floats go through
@@ -18,6 +22,12 @@ import json
 import numbers
 
 import numpy as np
+
+from .errors import ConfigError
+
+
+class StateFormatError(ConfigError):
+    """A checkpoint's state names differ from the names this code declares."""
 
 
 def _is_state(v) -> bool:
@@ -36,21 +46,49 @@ def _copy(v):
     return v
 
 
-def generic_state(obj, children=()) -> dict:
-    """The state of ``obj`` by the module's rule (copies)."""
-    out = {k: _copy(v) for k, v in vars(obj).items() if k not in children and _is_state(v)}
-    for name in children:
-        out[name] = generic_state(getattr(obj, name))
+def undeclared(obj) -> list[str]:
+    """Attributes of ``obj`` that look like state (arrays, numbers, strings, lists of arrays)
+    but are in neither ``STATE`` nor ``REBUILT`` of its class."""
+    cls = type(obj)
+    known = set(cls.STATE) | set(getattr(cls, "REBUILT", ())) \
+        | set(getattr(cls, "STATE_CHILDREN", ()))
+    return sorted(k for k, v in vars(obj).items() if k not in known and _is_state(v))
+
+
+def declared_state(obj) -> dict:
+    """The state of ``obj``: the attributes its class lists in ``STATE`` (copies; None for
+    one not set yet) and the declared state of each of its ``STATE_CHILDREN``."""
+    cls = type(obj)
+    missing = undeclared(obj)
+    if missing:
+        raise TypeError(f"{cls.__name__}: {', '.join(missing)} in neither STATE nor REBUILT; "
+                        "declare each (and raise cfddem.io.checkpoint.FORMAT if it is state)")
+    out = {k: _copy(getattr(obj, k, None)) for k in cls.STATE}
+    for name in getattr(cls, "STATE_CHILDREN", ()):
+        out[name] = declared_state(getattr(obj, name))
     return out
 
 
-def load_generic_state(obj, d: dict, children=()) -> None:
-    """Set the attributes of ``obj`` (and of its ``children``) from :func:`generic_state`."""
-    for k, v in d.items():
-        if k in children:
-            load_generic_state(getattr(obj, k), v)
-        else:
-            setattr(obj, k, _copy(v))
+def load_declared_state(obj, d: dict, where: str = "") -> None:
+    """Restore :func:`declared_state` into ``obj`` (built from the same configuration); a
+    saved state with other names is refused (:class:`StateFormatError`)."""
+    cls = type(obj)
+    where = where or cls.__name__
+    children = tuple(getattr(cls, "STATE_CHILDREN", ()))
+    want = set(cls.STATE) | set(children)
+    if set(d) != want:
+        extra, lacking = sorted(set(d) - want), sorted(want - set(d))
+        raise StateFormatError(
+            f"--restart: the checkpoint's state of {where} is not this cfddem's (it holds "
+            f"{', '.join(extra) or 'nothing more'}; lacks {', '.join(lacking) or 'nothing'}) "
+            "although its format version is the same; finish the run with the cfddem that "
+            "wrote it, or start it anew without --restart", key="--restart")
+    for k in cls.STATE:
+        if d[k] is None and getattr(obj, k, None) is None:
+            continue  # not set yet when saved (and not here either)
+        setattr(obj, k, _copy(d[k]))
+    for name in children:
+        load_declared_state(getattr(obj, name), d[name], f"{where}.{name}")
 
 
 def encode(d, arrays: dict, key: str = ""):

@@ -11,6 +11,7 @@ import meshio
 import numpy as np
 import pytest
 
+import cfddem
 import cfddem.signals
 from cfddem.config import ConfigError
 from cfddem.errors import Interrupted
@@ -141,3 +142,75 @@ def test_restart_with_the_passage_record_equals_the_uninterrupted_run(tmp_path, 
     for f in ("agglomerates.csv", "agglomerate_sizes.csv", "agglomerate_lifetimes.csv",
               "monitors.csv"):
         assert (full / f).read_bytes() == (split / f).read_bytes(), f
+
+
+def _edited_source_hash(tmp_path):
+    """The source hash of a copy of the package whose only change is a docstring."""
+    import shutil
+
+    from cfddem.kernel_cache import PACKAGE, source_hash
+
+    copy = tmp_path / "edited" / "cfddem"
+    shutil.copytree(PACKAGE, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    f = copy / "cachedir.py"
+    text = f.read_text()
+    f.write_text(text.replace('"""The user cache directory of cfddem', '"""The cache of cfddem', 1))
+    edited = source_hash(copy)
+    assert edited != source_hash(PACKAGE)
+    return edited
+
+
+def test_checkpoint_written_before_a_docstring_edit_restarts_after_it(tmp_path, monkeypatch):
+    """A checkpoint of the same format written by other source (here: the package before a
+    docstring edit, the edited package's real source hash standing in for the running code)
+    restarts with one warning, and the continued run equals the uninterrupted one."""
+    from cfddem.errors import RunWarning
+
+    full, split = tmp_path / "full", tmp_path / "split"
+    _run(full)
+    with pytest.raises(Interrupted):
+        _run(split, monkeypatch, stop_after=7)
+    monkeypatch.undo()
+    monkeypatch.setattr(cfddem, "SOURCE_HASH", _edited_source_hash(tmp_path))
+    with pytest.warns(RunWarning) as caught:
+        _run(split, restart="latest")
+    msgs = [str(w.message) for w in caught if str(w.message).startswith("--restart")]
+    assert len(msgs) == 1 and "same checkpoint format" in msgs[0] and "\n" not in msgs[0]
+    _same_outputs(full, split)
+
+
+def test_checkpoint_of_another_format_is_refused_saying_what_to_do(tmp_path, monkeypatch):
+    import cfddem.io.checkpoint as checkpoint
+
+    out = tmp_path / "o"
+    _run(out)
+    monkeypatch.setattr(checkpoint, "FORMAT", checkpoint.FORMAT + 1)
+    case_dir, _, scene, cfg = load_case(CASE, SETS)
+    with pytest.raises(ConfigError, match=rf"checkpoint format {checkpoint.FORMAT - 1}, written "
+                       rf"by cfddem .* reads format {checkpoint.FORMAT} only .* finish the run "
+                       "with the cfddem that wrote it, or start it anew without --restart"):
+        scene.run(case_dir, cfg, out, restart="latest")
+
+
+def test_saved_state_with_other_names_is_refused_naming_them():
+    """The declared names are the format: a state saved with a name this code does not
+    declare (or without one it does) is refused, naming the names."""
+    from cfddem.statedict import StateFormatError, declared_state, load_declared_state
+
+    class Clock:
+        STATE = ("t", "step")
+
+        def __init__(self):
+            self.t, self.step = 0.5, 3
+
+    saved = declared_state(Clock())
+    fresh = Clock()
+    fresh.t = fresh.step = None
+    load_declared_state(fresh, saved)
+    assert (fresh.t, fresh.step) == (0.5, 3)
+    with pytest.raises(StateFormatError, match="holds dt; lacks step"):
+        load_declared_state(Clock(), {"t": 0.5, "dt": 1e-3})
+    leaky = Clock()
+    leaky.history = np.zeros(3)  # state added without a declaration
+    with pytest.raises(TypeError, match="history in neither STATE nor REBUILT"):
+        declared_state(leaky)

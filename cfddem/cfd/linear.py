@@ -19,6 +19,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numba import njit
 
+from ..statedict import declared_state, load_declared_state
 from .momentum import stencil_columns
 
 
@@ -209,6 +210,10 @@ class PressureSolver:
     exact for it (V-cycles to the tolerance, no Krylov wrapper needed).
     """
 
+    # checkpointed (cfddem.statedict; the AMG matrix besides, the LU factors never)
+    STATE = ("_diag", "_exact", "_uses", "n_builds", "last_iterations")
+    REBUILT = ("method", "rtol", "rebuild_every", "rebuild_tol")
+
     def __init__(self, method: str, rtol: float, rebuild_every: int, rebuild_tol: float):
         self.method = method
         self.rtol = rtol
@@ -305,8 +310,7 @@ class PressureSolver:
         from), for an exact restart: :meth:`load_state_dict` rebuilds the same hierarchy from
         the same matrix (smoothed aggregation is deterministic). The LU factors are not kept:
         a solve promised ``same_matrix`` refactors the same matrix when they are missing."""
-        d = {k: v for k, v in vars(self).items()
-             if isinstance(v, (bool, int, float, str)) or isinstance(v, np.ndarray)}
+        d = declared_state(self)
         if self._ml is not None:
             a = self._ml.levels[0].A.tocsr()
             d["amg_matrix"] = [a.data.copy(), a.indices.copy(), a.indptr.copy(),
@@ -316,8 +320,7 @@ class PressureSolver:
     def load_state_dict(self, d: dict) -> None:
         d = dict(d)
         amg = d.pop("amg_matrix", None)
-        for k, v in d.items():
-            setattr(self, k, v.copy() if isinstance(v, np.ndarray) else v)
+        load_declared_state(self, d)
         self._lu = None
         self._ml = None
         if amg is not None:

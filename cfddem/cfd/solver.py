@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import NumericalFailure
-from ..statedict import generic_state, load_generic_state
+from ..statedict import declared_state, load_declared_state
 from .blocks import Frame, MomentumBC, MomentumRows, MomentumTables, SchemeChoice, StepTerms
 from .boundary import INLET, OUTLET, Boundaries
 from .grid import Grid
@@ -100,6 +100,12 @@ class GasSolver:
     t : float
         Time reached, s.
     """
+
+    # checkpointed (cfddem.statedict), with the previous time level, the kept matrices and
+    # the pressure solver's reuse state (GasSolver.state_dict)
+    STATE = ("u", "v", "p", "eps", "t", "n_steps", "_exchange", "_du", "_dv", "_coef", "_div",
+             "_p_uses", "n_pressure_refresh", "_work_u", "_work_v", "_tables_u", "_tables_v")
+    REBUILT = ("_per", "_bc_u", "_bc_v", "momentum_solver", "_zu", "_zv")
 
     def __init__(self, grid: Grid, fluid: Fluid | None = None, bcs: Boundaries | None = None,
                  options: SolverOptions | None = None, eps: np.ndarray | None = None):
@@ -536,12 +542,11 @@ class GasSolver:
 
     # ------------------------------------------------------------------ checkpoint
     def state_dict(self) -> dict:
-        """Everything that evolves, for an exact restart (copies). GENERIC, like the DEM's
-        (:mod:`cfddem.statedict`): every array, number and tuple of arrays attribute (fields,
-        time, step count, the last step's exchange fields, the pressure-refresh counters and
-        coefficients), plus the previous time level (BDF2), the values of the sparse
-        matrices kept between steps and the pressure solver's reuse state."""
-        d = generic_state(self)
+        """Everything that evolves, for an exact restart (copies): the attributes ``STATE``
+        names (fields, time, step count, the last step's exchange fields, the
+        pressure-refresh counters and coefficients), plus the previous time level (BDF2), the
+        values of the sparse matrices kept between steps and the pressure solver's state."""
+        d = declared_state(self)
         d["older"] = None if self._older is None else [np.asarray(x) for x in self._older]
         d["matrices"] = {k: m.matrix.data.copy() for k, m in vars(self).items()
                          if isinstance(m, StencilMatrix)}
@@ -552,7 +557,7 @@ class GasSolver:
         """Restore :meth:`state_dict` into a solver built from the same configuration."""
         d = dict(d)
         old, mats, ps = d.pop("older"), d.pop("matrices"), d.pop("pressure_solver")
-        load_generic_state(self, d)
+        load_declared_state(self, d)
         self._older = None if old is None else (np.array(old[0]), np.array(old[1]),
                                                 np.array(old[2]), float(old[3]))
         for k, data in mats.items():

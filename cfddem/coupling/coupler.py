@@ -38,7 +38,7 @@ import numpy as np
 
 from ..errors import NumericalFailure, RunWarning
 from ..physics.submodels import DRAG_LAWS
-from ..statedict import generic_state, load_generic_state
+from ..statedict import declared_state, load_declared_state
 from .forces import drag_coefficients, fluid_forces
 from .kernel import (
     CELL,
@@ -84,6 +84,13 @@ class Coupler:
     periodic_x : bool
         The grid is periodic in x.
     """
+
+    # checkpointed (cfddem.statedict): the void fraction and the particle-side records of
+    # the last step (None before the first); the sub-point indices are recomputed by locate
+    STATE = ("eps", "n_clipped", "radius", "vel", "beta_p", "eps_p", "ug_old", "vg_old",
+             "ug_p", "vg_p")
+    REBUILT = ("rho_f", "mu", "law", "offsets", "kernel_width", "eps_min", "implicit", "ax",
+               "ay", "az", "periodic_x")
 
     def __init__(self, grid, rho_f, mu, drag_law="gidaspow", method="divided",
                  kernel_width=0.0, n_shells=2, n_directions=8, eps_min=0.3, implicit=True,
@@ -255,10 +262,8 @@ class Coupler:
 
     # ------------------------------------------------------------------ checkpoint
     def state_dict(self) -> dict:
-        """The coupler's arrays and numbers (:mod:`cfddem.statedict` rule): the void fraction,
-        the particle-side records of the last step (beta_p, gas velocity at the particles,
-        ...), n_clipped. The sub-point indices are recomputed by :meth:`locate`."""
-        return generic_state(self)
+        """The attributes ``STATE`` names (:mod:`cfddem.statedict`), copies."""
+        return declared_state(self)
 
     def load_state_dict(self, d: dict) -> None:
-        load_generic_state(self, d)
+        load_declared_state(self, d)

@@ -174,6 +174,10 @@ class NeighbourList:
 
     FIRST_ROW_WIDTH = 16  # partners per row the first build makes room for
 
+    # checkpointed (cfddem.statedict): the list, its contact history and how it grew
+    STATE = ("start", "nbr", "hist", "stripe_start", "builds", "row_width")
+    REBUILT = ("lo", "hi", "extra", "skin", "dims", "cell", "n_hist")  # from the set-up
+
     def __init__(self, lo, hi, reach, skin, r_max, n_hist):
         self.lo = np.asarray(lo, dtype=np.float64)
         self.hi = np.asarray(hi, dtype=np.float64)

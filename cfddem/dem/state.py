@@ -42,6 +42,9 @@ class ParticleState:
     f: np.ndarray = field(default=None)
     t: np.ndarray = field(default=None)
 
+    # checkpointed (cfddem.statedict): every array, since a re-sort permutes them all
+    STATE = ("x", "v", "w", "f", "t", "radius", "mass", "inertia", "mat", "pid")
+
     @classmethod
     def spheres(cls, x, radius, density, v=None, w=None, mat=None) -> ParticleState:
         """Solid spheres at positions ``x`` (N, 3) with radius and density (scalars or (N,))."""

@@ -8,7 +8,7 @@ from types import SimpleNamespace
 import numba
 import numpy as np
 
-from ..statedict import generic_state, load_generic_state
+from ..statedict import declared_state, load_declared_state
 from .blocks import (
     BodyForces,
     ContactParams,
@@ -407,18 +407,21 @@ class DEMSystem:
         self.rec_p[:, RP_PHI] = phi
 
     # ------------------------------------------------------------------ checkpoint
+    # what a checkpoint holds (cfddem.statedict): the clock, the wall history, the external
+    # force, the failure flags, the passage record and its event buffers, the reference
+    # positions of the skin test, and the declared state of the particles and the list
+    STATE = ("step", "time", "dt", "whist", "wall_near", "f_ext", "_has_ext", "flags",
+             "fvals", "rec_p", "events", "ebuf", "ecount", "_x_ref", "nct")
+    REBUILT = ("lo", "hi", "gravity", "mode", "tmask", "rmask", "skin", "sort_every",
+               "max_overlap", "dt_auto", "dt_reason", "threads")  # set-up and machine
     STATE_CHILDREN = ("state", "nlist")
 
     def state_dict(self) -> dict:
-        """Everything that evolves, for an exact restart (copies). GENERIC, so arrays added
-        later are checkpointed without edits here: every attribute of the system, of its
-        ``state`` (ParticleState) and of its ``nlist`` (NeighbourList) that is a numpy array,
-        a number, a string or a list of arrays (:mod:`cfddem.statedict`), e.g. positions,
-        velocities, contact and wall history, near-contact passage state, the neighbour
-        list, the reference positions of the skin test, step, time, builds, dt."""
-        return generic_state(self, self.STATE_CHILDREN)
+        """Everything that evolves, for an exact restart (copies): the attributes ``STATE``
+        names, and those of its ``state`` (ParticleState) and ``nlist`` (NeighbourList)."""
+        return declared_state(self)
 
     def load_state_dict(self, d: dict) -> None:
         """Restore :meth:`state_dict` into a system built from the same configuration."""
-        load_generic_state(self, d, self.STATE_CHILDREN)
+        load_declared_state(self, d)
         self._kb = None  # every array was replaced

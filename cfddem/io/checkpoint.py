@@ -1,11 +1,17 @@
 """Checkpoint files: ``checkpoint_<step>.npz`` in the output folder, written aside and renamed
 (:mod:`cfddem.io.atomic`), the last ``KEEP`` kept.
 
-A checkpoint holds the simulation's ``state_dict`` (:mod:`cfddem.statedict` encoding: arrays
-by name, the rest as JSON; each writer's state in it says how far its files reached), the
-resolved configuration, a hash of the configuration without the keys a restart may change
-(``RESTART_FREE_KEYS``), and the cfddem version and source hash. :func:`load_checkpoint`
-refuses a checkpoint of another case, configuration or version with one line naming it.
+A checkpoint holds the simulation's ``state_dict``: the state each component declares
+(:mod:`cfddem.statedict`: ``STATE`` of the DEM, the particles, the neighbour list, the gas, the
+pressure solver, the coupler; the clock and each writer's state, which says how far its files
+reached), encoded as arrays by name and the rest as JSON; the resolved configuration; a hash
+of the configuration without the keys a restart may change (``RESTART_FREE_KEYS``); the
+format version ``FORMAT``; and the cfddem version and source hash that wrote it.
+
+:func:`load_checkpoint` refuses a checkpoint of another case or configuration, and one of
+another format (its state is not what this code reads), each with one line saying what to do.
+A checkpoint of the same format written by other source (an update of cfddem in the middle of
+a run, a docstring edit) is accepted with a one-line :class:`~cfddem.errors.RunWarning`.
 """
 
 from __future__ import annotations
@@ -13,15 +19,21 @@ from __future__ import annotations
 import hashlib
 import json
 import re
+import warnings
 from pathlib import Path
 
 import numpy as np
 
 from ..config import ConfigError
+from ..errors import RunWarning
 from ..statedict import dumps, loads
 from .atomic import atomic_path
 
 KEEP = 2
+# Version of what a checkpoint holds: raise it whenever a STATE / REBUILT declaration
+# (cfddem.statedict), Simulation.state_dict or the encoding changes. 0: checkpoints written
+# before the format was versioned (state taken from whatever attributes existed).
+FORMAT = 1
 PATTERN = re.compile(r"checkpoint_(\d+)\.npz$")
 # keys a restart may change: how far to run (end time, step and wall-time limits of one
 # invocation) and whether to draw a progress bar
@@ -58,8 +70,8 @@ def save_checkpoint(out_dir, step: int, state: dict, cfg: dict) -> Path:
     """Write ``checkpoint_<step>.npz`` atomically and delete all but the newest ``KEEP``."""
     version, source = _version()
     meta = {"state": state, "config": json.loads(json.dumps(cfg, default=str)),
-            "case_key": case_key(cfg), "version": version, "source_hash": source,
-            "step": step}
+            "case_key": case_key(cfg), "format": FORMAT, "version": version,
+            "source_hash": source, "step": step}
     text, arrays = dumps(meta)
     path = checkpoint_path(out_dir, step)
     with atomic_path(path) as tmp:
@@ -85,7 +97,7 @@ def find_checkpoint(out_dir, which: str) -> Path:
 
 
 def load_checkpoint(path, cfg: dict) -> dict:
-    """The checkpoint's content, after checking it belongs to this case and version."""
+    """The checkpoint's content, after checking it belongs to this case and format."""
     try:
         with np.load(path, allow_pickle=False) as data:
             arrays = {k: data[k] for k in data.files}
@@ -94,10 +106,18 @@ def load_checkpoint(path, cfg: dict) -> dict:
         raise ConfigError(f"--restart {path}: not a readable checkpoint "
                           f"({type(exc).__name__})") from None
     version, source = _version()
-    if meta["version"] != version or meta["source_hash"] != source:
-        raise ConfigError(f"--restart {path}: written by cfddem {meta['version']} (source "
-                          f"{meta['source_hash']}), this is {version} (source {source}); a "
-                          "restart continues only with the code that wrote the checkpoint")
+    written = f"cfddem {meta['version']} (source {meta['source_hash']})"
+    if meta.get("format", 0) != FORMAT:
+        raise ConfigError(f"--restart {path}: checkpoint format {meta.get('format', 0)}, "
+                          f"written by {written}; this cfddem {version} reads format {FORMAT} "
+                          "only (what a checkpoint holds has changed): finish the run with "
+                          "the cfddem that wrote it, or start it anew without --restart",
+                          key="--restart")
+    if (meta["version"], meta["source_hash"]) != (version, source):
+        warnings.warn(RunWarning(f"--restart {path}: written by {written}, this is cfddem "
+                                 f"{version} (source {source}); same checkpoint format "
+                                 f"({FORMAT}), so the run continues, with this code"),
+                      stacklevel=2)
     if meta["case_key"] != case_key(cfg):
         old, new = meta["config"], json.loads(json.dumps(cfg, default=str))
         diff = sorted(f"{s}.{k}" for s in set(old) | set(new)
