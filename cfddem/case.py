@@ -29,9 +29,9 @@ from .config import ConfigError
 from .config.keys import apply_overrides, resolve, set_keys
 from .config.loader import read_case_toml
 from .errors import Interrupted, OutputError
+from .io.atomic import write_json
 from .io.checkpoint import RESTART_FREE_KEYS
 from .io.outdir import OutputLock, clear_previous
-from .io.records import write_json
 from .results import RunOutput
 from .scenes import scene_module
 

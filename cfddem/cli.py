@@ -10,18 +10,16 @@ SIGTERM.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
-import os
+import logging
 import sys
 import warnings
 
-# One BLAS thread: the solvers' BLAS work is small vectors inside Krylov loops, where a
-# multi-threaded OpenBLAS on 2 shared cores made each dot product ~50x slower (measured,
-# validation/cfd/README.md); numba's own threads do the parallel work. Set before numpy loads.
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-
+from . import __version__
 from .config import ConfigError
 from .errors import Interrupted, NumericalFailure, OutputError, RunWarning, SimulationStopped
+from .runtime import configure_for_run
 
 COMMANDS = {
     "run": "run a case directory (case.toml): writes its output folder",
@@ -34,6 +32,7 @@ COMMANDS = {
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="cfddem", description="cfddem: two-way coupled CFD-DEM for gas-solid fluidized beds")
+    parser.add_argument("--version", action="version", version=f"cfddem {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, help_text in COMMANDS.items():
         module = importlib.import_module(f"cfddem.commands.{name}")
@@ -57,10 +56,30 @@ def _one_line_warnings(command: str):
     return show
 
 
+@contextlib.contextmanager
+def _reporting():
+    """What the program reports through :mod:`logging` (the ``cfddem`` loggers, INFO and
+    above: a run's set-up, its end, the pair's result) as plain lines on stderr, for the
+    command's duration; the logger's level and handlers are put back after it."""
+    logger = logging.getLogger("cfddem")
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter("%(message)s"))
+    level = logger.level
+    logger.addHandler(handler)
+    if logger.getEffectiveLevel() > logging.INFO:
+        logger.setLevel(logging.INFO)
+    try:
+        yield
+    finally:
+        logger.removeHandler(handler)
+        logger.setLevel(level)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    with warnings.catch_warnings():
+    configure_for_run()  # threading layer, one BLAS thread (cfddem.runtime)
+    with warnings.catch_warnings(), _reporting():
         warnings.showwarning = _one_line_warnings(args.command)
         return _dispatch(args)
 

@@ -10,7 +10,8 @@ The layering (README, Layout), lowest first; a group may import its own modules 
 of a lower layer, never one of its own layer or above:
 
 0. ``errors``, ``statedict``, ``cachedir``, ``version``: no heavy imports, no cfddem imports;
-1. ``physics`` (pure physics), ``config`` (schema keys and loader);
+1. ``physics`` (pure physics), ``config`` (schema keys and loader), ``kernel_cache`` (where
+   numba caches the kernels), ``runtime`` (the settings a run applies);
 2. ``dem``, ``cfd``, ``coupling`` (peers: none imports another), ``io`` (never kernels);
 3. ``agglomeration`` (the bed's passages and clusters), ``signals``, ``callbacks``;
 4. ``simulation`` (the clock and the coupling loop);
@@ -19,7 +20,8 @@ of a lower layer, never one of its own layer or above:
 7. ``case`` (the Python API's case and run: one code path with the CLI);
 8. ``sweeps``;
 9. ``commands``;
-10. ``cli`` and the package ``cfddem`` itself (its ``sweep`` / ``plot_sweep`` façade).
+10. ``cli``, ``__main__`` and the package ``cfddem`` itself (its ``sweep`` / ``plot_sweep``
+    façade).
 
 This is the README's ``physics <- dem, cfd, coupling <- simulation <- cli`` with every
 subpackage placed.
@@ -35,7 +37,7 @@ PACKAGE = Path(__file__).parents[1] / "cfddem"
 
 LAYERS = [
     {"errors", "statedict", "cachedir", "version"},
-    {"physics", "config"},
+    {"physics", "config", "kernel_cache", "runtime"},
     {"dem", "cfd", "coupling", "io"},
     {"agglomeration", "signals", "callbacks"},
     {"simulation"},
@@ -44,7 +46,7 @@ LAYERS = [
     {"case"},
     {"sweeps"},
     {"commands"},
-    {"cli", "cfddem"},
+    {"cli", "__main__", "cfddem"},
 ]
 LAYER_OF = {group: k for k, layer in enumerate(LAYERS) for group in layer}
 

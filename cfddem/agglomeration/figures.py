@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure  # no pyplot: the caller's backend is left alone
 
+from ..io.atomic import save_figure
 from .compare import binned_probability, binned_restitution, log_bins
 from .theory import PairSetting, critical_stokes, restitution_curve
 
@@ -50,5 +51,5 @@ def bed_vs_pair_figure(path: str | Path, clean_events: pd.DataFrame, setting: Pa
     ax_p.set_ylim(-0.05, 1.05)
     if title:
         fig.suptitle(title, fontsize=10)
-    fig.savefig(path, dpi=120)
+    save_figure(fig, path, dpi=120)
     return path

@@ -32,7 +32,6 @@ from ..dem.layout import (
     OUTCOME_CAPTURED,
     OUTCOME_ESCAPED,
     OUTCOME_NAMES,
-
 )
 
 UNITS = {"id_i": "", "id_j": "", "wall": "", "t_in": "s", "t_out": "s", "v_in": "m/s",
@@ -49,7 +48,8 @@ COLUMNS = list(UNITS)
 
 def events_frame(events: np.ndarray, radius_by_id: np.ndarray, mass_by_id: np.ndarray,
                  mu: float) -> pd.DataFrame:
-    """Table of passage events (``COLUMNS``).
+    """Table of passage events, one row each: ``id_i, id_j, wall, t_in, t_out, v_in, v_t_in,
+    v_out, h_low, touched, outcome, phi, third, r_eff, m_eff, st, e, impact_cos``.
 
     Parameters
     ----------

@@ -14,8 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..physics.pair_geometry import PairGeometry
-from ..physics.pair_theory import PairModel, collide, critical_escape_velocity, \
-    critical_numbers
+from ..physics.pair_theory import PairModel, collide, critical_escape_velocity, critical_numbers
 
 
 @dataclass(frozen=True)
@@ -63,8 +62,3 @@ def restitution_curve(p: PairSetting, st: np.ndarray) -> np.ndarray:
     m = p.model
     return np.array([collide(m, s * m.stokes_scale / m.m_eff, p.h0, p.h_min, p.e_c).e
                      for s in np.asarray(st, dtype=float)])
-
-
-def contact_probability_step(p: PairSetting, st: np.ndarray) -> np.ndarray:
-    """1 where the isolated pair reaches h_min (St > St_c*), else 0."""
-    return (np.asarray(st) > critical_stokes(p)["st_c"]).astype(float)

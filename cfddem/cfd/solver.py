@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import DivergenceError
-from ..statedict import generic_state, load_generic_state
+from ..statedict import declared_state, load_declared_state
 from .blocks import Frame, MomentumBC, MomentumRows, MomentumTables, SchemeChoice, StepTerms
 from .boundary import INLET, OUTLET, Boundaries
 from .grid import Grid
@@ -96,6 +96,12 @@ class GasSolver:
     t : float
         Time reached, s.
     """
+
+    # checkpointed (cfddem.statedict), with the previous time level, the kept matrices and
+    # the pressure solver's reuse state (GasSolver.state_dict)
+    STATE = ("u", "v", "p", "eps", "t", "n_steps", "_exchange", "_du", "_dv", "_coef", "_div",
+             "_p_uses", "n_pressure_refresh", "_work_u", "_work_v", "_tables_u", "_tables_v")
+    REBUILT = ("_per", "_bc_u", "_bc_v", "momentum_solver", "_zu", "_zv")
 
     def __init__(self, grid: Grid, fluid: Fluid | None = None, bcs: Boundaries | None = None,
                  options: SolverOptions | None = None, eps: np.ndarray | None = None):
@@ -441,8 +447,8 @@ class GasSolver:
         The velocity correction takes its d from the kept face coefficients (d = c / (eps_f
         A_f) with the current eps_f), so the corrected velocities satisfy the discrete
         continuity of the matrix exactly; the converged SIMPLE solution does not depend on d
-        (d only scales the corrections, Patankar 1980 sec. 6.7). A new matrix (new LU factors or AMG hierarchy)
-        is built when a face coefficient eps_f A_f d_f moved by more than
+        (d only scales the corrections, Patankar 1980 sec. 6.7). A new matrix (new LU factors or
+        AMG hierarchy) is built when a face coefficient eps_f A_f d_f moved by more than
         ``pressure_refresh_tol`` from the kept one, or after ``pressure_refresh_every``
         solves. Returns ``(matrix, same_matrix)``.
         """
@@ -532,12 +538,11 @@ class GasSolver:
 
     # ------------------------------------------------------------------ checkpoint
     def state_dict(self) -> dict:
-        """Everything that evolves, for an exact restart (copies). GENERIC, like the DEM's
-        (:mod:`cfddem.statedict`): every array, number and tuple of arrays attribute (fields,
-        time, step count, the last step's exchange fields, the pressure-refresh counters and
-        coefficients), plus the previous time level (BDF2), the values of the sparse
-        matrices kept between steps and the pressure solver's reuse state."""
-        d = generic_state(self)
+        """Everything that evolves, for an exact restart (copies): the attributes ``STATE``
+        names (fields, time, step count, the last step's exchange fields, the
+        pressure-refresh counters and coefficients), plus the previous time level (BDF2), the
+        values of the sparse matrices kept between steps and the pressure solver's state."""
+        d = declared_state(self)
         d["older"] = None if self._older is None else [np.asarray(x) for x in self._older]
         d["matrices"] = {k: m.matrix.data.copy() for k, m in vars(self).items()
                          if isinstance(m, StencilMatrix)}
@@ -548,7 +553,7 @@ class GasSolver:
         """Restore :meth:`state_dict` into a solver built from the same configuration."""
         d = dict(d)
         old, mats, ps = d.pop("older"), d.pop("matrices"), d.pop("pressure_solver")
-        load_generic_state(self, d)
+        load_declared_state(self, d)
         self._older = None if old is None else (np.array(old[0]), np.array(old[1]),
                                                 np.array(old[2]), float(old[3]))
         for k, data in mats.items():
@@ -567,13 +572,6 @@ class GasSolver:
             idx = idx[::-1]
         where = f"{kind} (i, j) = ({int(idx[0])}, {int(idx[1])})"
         self._diverged(eq, "normalised residual", res, where, it, dt)
-
-    def _check_field(self, eq, a, kind, it, dt):
-        if np.all(np.isfinite(a)):
-            return
-        idx = np.unravel_index(int(np.argmax(~np.isfinite(a))), a.shape)
-        self._diverged(eq, "solution", math.nan, f"{kind} (i, j) = ({idx[0]}, {idx[1]})", it,
-                       dt)
 
     def _diverged(self, eq, what, value, where, it, dt):
         o = self.options

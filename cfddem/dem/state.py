@@ -42,6 +42,9 @@ class ParticleState:
     f: np.ndarray = field(default=None)
     t: np.ndarray = field(default=None)
 
+    # checkpointed (cfddem.statedict): every array, since a re-sort permutes them all
+    STATE = ("x", "v", "w", "f", "t", "radius", "mass", "inertia", "mat", "pid")
+
     @classmethod
     def spheres(cls, x, radius, density, v=None, w=None, mat=None) -> ParticleState:
         """Solid spheres at positions ``x`` (N, 3) with radius and density (scalars or (N,))."""
@@ -55,8 +58,9 @@ class ParticleState:
         inertia = 0.4 * mass * radius ** 2
 
         def vec(a):
-            return np.zeros((n, 3)) if a is None else \
-                np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=np.float64), (n, 3))).copy()
+            if a is None:
+                return np.zeros((n, 3))
+            return np.broadcast_to(np.asarray(a, dtype=np.float64), (n, 3)).copy()
 
         mat = np.zeros(n, dtype=np.int64) if mat is None else \
             np.broadcast_to(np.asarray(mat, dtype=np.int64), (n,)).copy()

@@ -115,7 +115,8 @@ def test_single_sphere_limit(slip, d):
     for eps in (1.0, 1 - 1e-9):
         ref_sn = stokes_single_sphere(slip, d, sn)
         assert drag.wen_yu_beta_p(eps, slip, d, RHO_F, MU) == pytest.approx(ref_sn, rel=1e-7, abs=0)
-        assert drag.gidaspow_beta_p(eps, slip, d, RHO_F, MU) == pytest.approx(ref_sn, rel=1e-7, abs=0)
+        assert drag.gidaspow_beta_p(eps, slip, d, RHO_F, MU) == pytest.approx(ref_sn, rel=1e-7,
+                                                                              abs=0)
         assert drag.di_felice_beta_p(eps, slip, d, RHO_F, MU) == pytest.approx(
             stokes_single_sphere(slip, d, dv), rel=1e-7, abs=0)
 

@@ -4,8 +4,9 @@
 
 Runs the case (and its control: near-contact forces off, same contact geometry and record,
 ``near_contact.law = 'none'``, ``van_der_waals = false``, ``passages.record = true``) unless
-their output folders already hold a completed run, then writes into ``--out`` (default
-validation/agglomeration/out/<case>/):
+their output folders already hold a completed run (default validation/agglomeration/out/<case>/
+run and control, not committed), then writes into ``--out`` (default
+validation/agglomeration/<case>/, the committed reference results):
 
 - ``e_vs_st.png``: e measured at h0 against St for clean events (no third body in range, impact
   cosine >= 0.9), binned median and interquartile range, over the theory's e(St) (exact
@@ -35,11 +36,11 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
 
-from cfddem.agglomeration.compare import (  # noqa: E402
+from cfddem.agglomeration.compare import (
     binned_probability,
     binned_restitution,
     fit_escape_stokes,
@@ -47,13 +48,13 @@ from cfddem.agglomeration.compare import (  # noqa: E402
     prediction_table,
     with_theory,
 )
-from cfddem.agglomeration.passages import clean  # noqa: E402
-from cfddem.agglomeration.theory import critical_stokes, restitution_curve  # noqa: E402
-from cfddem.bed import build  # noqa: E402
-from cfddem.bed.schema import SCHEMA  # noqa: E402
-from cfddem.config import resolve  # noqa: E402
-from cfddem.config.typed import typed  # noqa: E402
-from cfddem.io.tables import read_parts  # noqa: E402
+from cfddem.agglomeration.passages import clean
+from cfddem.agglomeration.theory import critical_stokes, restitution_curve
+from cfddem.bed import build
+from cfddem.bed.schema import SCHEMA
+from cfddem.config import resolve
+from cfddem.config.typed import typed
+from cfddem.io.tables import read_parts
 
 HERE = Path(__file__).resolve().parent
 MIN_BIN = 10
@@ -152,10 +153,12 @@ def main(argv=None) -> int:
                     help="skip the control run (and the agglomerate comparison)")
     ap.add_argument("--set", dest="overrides", action="append", default=[])
     args = ap.parse_args(argv)
-    out = args.out or HERE / "out" / args.case.name
+    out = args.out or HERE / args.case.name
+    runs = HERE / "out" / args.case.name
     out.mkdir(parents=True, exist_ok=True)
-    run_dir = args.run_dir or out / "run"
-    control_dir = args.control or out / "control"
+    runs.mkdir(parents=True, exist_ok=True)
+    run_dir = args.run_dir or runs / "run"
+    control_dir = args.control or runs / "control"
     ensure_run(args.case, run_dir, args.overrides)
     if not args.no_control:
         ensure_run(args.case, control_dir, args.overrides + CONTROL
