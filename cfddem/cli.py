@@ -16,7 +16,7 @@ import logging
 import sys
 import warnings
 
-from . import __version__
+from .version import __version__
 from .config import ConfigError
 from .errors import Interrupted, NumericalFailure, OutputError, RunWarning, SimulationStopped
 from .runtime import configure_for_run

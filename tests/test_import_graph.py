@@ -9,9 +9,10 @@ the submodule ``P.name`` where that is a module, else to ``P`` itself. Imports b
 The layering (README, Layout), lowest first; a group may import its own modules and any group
 of a lower layer, never one of its own layer or above:
 
-0. ``errors``, ``statedict``, ``cachedir``, ``version``: no heavy imports, no cfddem imports;
-1. ``physics`` (pure physics), ``config`` (schema keys and loader), ``kernel_cache`` (where
-   numba caches the kernels), ``runtime`` (the settings a run applies);
+0. ``errors``, ``cachedir``, ``version``: no heavy imports, no cfddem imports;
+1. ``physics`` (pure physics), ``config`` (schema keys and loader), ``statedict`` (declared
+   state of the checkpointed objects), ``kernel_cache`` (where numba caches the kernels),
+   ``runtime`` (the settings a run applies);
 2. ``dem``, ``cfd``, ``coupling`` (peers: none imports another), ``io`` (never kernels);
 3. ``agglomeration`` (the bed's passages and clusters), ``signals``, ``callbacks``;
 4. ``simulation`` (the clock and the coupling loop);
@@ -20,8 +21,8 @@ of a lower layer, never one of its own layer or above:
 7. ``case`` (the Python API's case and run: one code path with the CLI);
 8. ``sweeps``;
 9. ``commands``;
-10. ``cli``, ``__main__`` and the package ``cfddem`` itself (its ``sweep`` / ``plot_sweep``
-    façade).
+10. ``cli`` and the package ``cfddem`` itself (its ``sweep`` / ``plot_sweep`` façade);
+11. ``__main__`` (``python -m cfddem``: the CLI).
 
 This is the README's ``physics <- dem, cfd, coupling <- simulation <- cli`` with every
 subpackage placed.
@@ -36,8 +37,8 @@ import pytest
 PACKAGE = Path(__file__).parents[1] / "cfddem"
 
 LAYERS = [
-    {"errors", "statedict", "cachedir", "version"},
-    {"physics", "config", "kernel_cache", "runtime"},
+    {"errors", "cachedir", "version"},
+    {"physics", "config", "statedict", "kernel_cache", "runtime"},
     {"dem", "cfd", "coupling", "io"},
     {"agglomeration", "signals", "callbacks"},
     {"simulation"},
@@ -46,7 +47,8 @@ LAYERS = [
     {"case"},
     {"sweeps"},
     {"commands"},
-    {"cli", "__main__", "cfddem"},
+    {"cli", "cfddem"},
+    {"__main__"},
 ]
 LAYER_OF = {group: k for k, layer in enumerate(LAYERS) for group in layer}
 
