@@ -171,7 +171,7 @@ def test_checkpoint_written_before_a_docstring_edit_restarts_after_it(tmp_path, 
     with pytest.raises(Interrupted):
         _run(split, monkeypatch, stop_after=7)
     monkeypatch.undo()
-    monkeypatch.setattr(cfddem, "SOURCE_HASH", _edited_source_hash(tmp_path))
+    monkeypatch.setattr(cfddem.version, "SOURCE_HASH", _edited_source_hash(tmp_path))
     with pytest.warns(RunWarning) as caught:
         _run(split, restart="latest")
     msgs = [str(w.message) for w in caught if str(w.message).startswith("--restart")]

@@ -24,10 +24,10 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import version
 from ..config import ConfigError
 from ..errors import RunWarning
 from ..statedict import dumps, loads
-from ..version import SOURCE_HASH, __version__
 from .atomic import atomic_path
 
 KEEP = 2
@@ -51,7 +51,7 @@ def case_key(cfg: dict) -> str:
 
 
 def _version() -> tuple[str, str]:
-    return __version__, SOURCE_HASH
+    return version.__version__, version.SOURCE_HASH
 
 
 def checkpoint_path(out_dir, step: int) -> Path:
