@@ -273,7 +273,8 @@ def contact_model(cfg: CaseConfig, ph: Physics, settling: bool = False) -> Conta
                                scheme=nck.scheme, record=rec,
                                capture_time=cfg.passages.capture_time,
                                bond_gap=bond_gap(cfg, ph) if rec else 0.0,
-                               walls=nck.walls)
+                               walls=nck.walls, far_steps=nck.far_steps,
+                               far_tol=nck.far_tolerance)
     return ContactModel([SolidMaterial(ph.young, ph.poisson)], p.restitution, p.friction,
                         p.rolling_friction, normal=k.normal, tangential=k.tangential,
                         rolling=k.rolling, near_contact=near)

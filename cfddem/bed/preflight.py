@@ -33,6 +33,7 @@ import numpy as np
 
 from ..config import ConfigError
 from ..coupling.substeps import dem_substeps
+from ..dem.layout import M_LAW
 from ..dem.timestep import auto_time_step
 from .initial import insertion_lattice
 
@@ -163,4 +164,18 @@ def preflight(setup: BedSetup) -> list[str]:
                                            "automatic value)")) from None
     lines.append(f"DEM step: {dt_sub:.3g} s, {n_sub} per CFD step (limit {dt_auto:.3g} s by "
                  f"{reason}, for the smallest particle)")
+    nc = model.near
+    if nc is not None and nc.far_steps > 1:
+        from ..dem.far import far_gap
+
+        h_far = far_gap(int(model.ids[M_LAW]), model.ncp, model.law_tables(r)[0], r[0],
+                        mass[0], nc.far_steps * dt_sub, nc.far_tol)
+        lines.append(f"near contact: pairs farther apart than h_far = {h_far:.3g} m "
+                     f"({h_far / nc.h_min:.3g} h_min) are evaluated every {nc.far_steps} DEM "
+                     f"steps, their impulse accumulated exactly (lag <= {nc.far_tol:g} of the "
+                     "pair's momentum per evaluation; cfddem.dem.far)" if math.isfinite(h_far)
+                     else f"near contact: near_contact.far_steps = {nc.far_steps}: no gap "
+                     f"below h0 keeps the lag of {nc.far_steps} steps within "
+                     f"near_contact.far_tolerance = {nc.far_tol:g}; every pair is evaluated "
+                     "every step")
     return lines

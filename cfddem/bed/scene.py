@@ -105,7 +105,7 @@ def _dem_factory(setup: BedSetup):
         return DEMSystem(state, models[settling], walls, lo, hi, gravity=build.gravity_dem(),
                          dt=cfg.contact.dt_dem, v_char=cfg.contact.impact_velocity,
                          mode="2d" if planar else "slab", max_overlap=cfg.contact.max_overlap,
-                         skin=cfg.contact.skin)
+                         skin=cfg.contact.skin, near_skin=cfg.near_contact.skin)
 
     return make
 

@@ -155,6 +155,17 @@ SCHEMA = {
                             "h_min)", lo=0.0, lo_open=True, hi=0.5, nullable=True),
         "h0_over_r": Key(1.0, "-", "lubrication cut-off h0 over min(R1, R2) (the paper's h0 = "
                          "R)", lo=0.0, lo_open=True, hi=2.0),
+        "far_steps": Key(1, "-", "evaluate pairs far from contact once every this many DEM "
+                         "steps, their lubrication and van der Waals impulse accumulated "
+                         "exactly (cfddem.dem.far; 1: every pair every step)", type=int,
+                         lo=1, hi=1000),
+        "far_tolerance": Key(1e-4, "-", "with far_steps > 1: the largest lag of a far "
+                             "evaluation relative to the pair's momentum, which sets the gap "
+                             "above which a pair is far (cfddem.dem.far.far_gap)", lo=0.0,
+                             lo_open=True, hi=0.1),
+        "skin": Key(None, "m", "Verlet skin of the near-contact list, which holds the pairs "
+                    "within h0 apart from the contact list (default: contact.skin)", lo=0.0,
+                    lo_open=True, hi=1.0, nullable=True),
         "z0": Key(Z0, "m", "minimum molecular distance, the van der Waals floor", lo=1e-11,
                   hi=1e-8),
         "v_collision_min": Key(None, "m/s", "slowest collision velocity the bed is expected "

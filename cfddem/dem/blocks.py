@@ -44,8 +44,9 @@ class ParticleArrays(NamedTuple):
 
 
 class NeighbourArrays(NamedTuple):
-    """The half neighbour list (CSR) and its contact history
-    (:class:`cfddem.dem.neighbour.NeighbourList`)."""
+    """A half neighbour list (CSR) and its contact history
+    (:class:`cfddem.dem.neighbour.NeighbourList`): the contact list or the near-contact
+    list. Both carry the same stripes, cut for the wider reach of the two."""
 
     start: np.ndarray         # (N + 1,) int64: the pairs of i are slots start[i]:start[i+1]
     nbr: np.ndarray           # (n_slots,) int64 partner j > i of each slot

@@ -76,6 +76,18 @@ def solid_contact(normal, tangential, rolling, pp, row, delta, r_eff, m_eff, enx
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def solid_normal_force(normal, pp, row, delta, r_eff, m_eff, vn):
+    """Normal solid-contact force along en at overlap ``delta`` > 0 (elastic + damping) [N],
+    the ``f_c`` of :func:`solid_contact` from the same formulas, so the two agree to the bit:
+    the near-contact list's path scheme needs it as the contact's other normal force."""
+    k_n, g_n, _k_t, _g_t = normal_coeffs(normal, pp[row, P_YEFF], pp[row, P_GEFF],
+                                         pp[row, P_BETA], pp[row, P_KN_LIN],
+                                         pp[row, P_KT_RATIO], pp[row, P_DAMP_LIN],
+                                         pp[row, P_DAMP_T], delta, r_eff, m_eff)
+    return k_n * delta - g_n * vn
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def contact_interaction(dx, dy, dz, d2, rsum, r_eff, m_eff, vrx, vry, vrz, wrx, wry, wrz,
                         wlx, wly, wlz, normal, tangential, rolling, pp, row, h_min, hamaker, z0,
                         sx, sy, sz, dt):
@@ -122,6 +134,17 @@ def contact_interaction(dx, dy, dz, d2, rsum, r_eff, m_eff, vrx, vry, vrz, wrx, 
         normal, tangential, rolling, pp, row, delta, r_eff, m_eff, enx, eny, enz, vn, vrx,
         vry, vrz, wrx, wry, wrz, wlx, wly, wlz, sx, sy, sz, dt, f_adh)
     return enx, eny, enz, h, vn, delta, fn, ftx, fty, ftz, sx, sy, sz, mrx, mry, mrz
+
+
+@njit(cache=True, inline="always")
+def deposit_normal(f, i, j, fnx, fny, fnz):
+    """Add a central pair force (on i; j receives the opposite) to particles i and j."""
+    f[i, 0] += fnx
+    f[i, 1] += fny
+    f[i, 2] += fnz
+    f[j, 0] -= fnx
+    f[j, 1] -= fny
+    f[j, 2] -= fnz
 
 
 @njit(cache=True, inline="always")

@@ -1,23 +1,28 @@
 """Loop kernels of the DEM step: pair forces, then walls + kick + drift. Only these loop over
 particles; the per-contact maths is in :mod:`cfddem.dem.interaction` (point functions).
 
-One velocity-Verlet step is two kernels. ``pair_forces`` adds every half-list pair's force
+One velocity-Verlet step is two kernels. ``pair_forces`` adds every listed pair's force
 and torque straight into ``f`` and ``t`` of both particles (which already hold gravity and
-the external force). ``walls_kick_drift`` adds the walls, applies the closing half kick and,
+the external force): the solid contacts from the contact list, the near-contact forces
+(lubrication, van der Waals, passage record) from the near-contact list, each list with its
+own range and skin (:class:`cfddem.dem.system.DEMSystem`), so that the dense contact work
+does not scan the lubrication shell and the shell does not carry the contact's tangential
+history and torques. ``walls_kick_drift`` adds the walls, applies the closing half kick and,
 unless the step is the last of a call, the next step's opening half kick and drift, and
 resets ``f``, ``t`` to the body forces for the next ``pair_forces``. The kernels take their
 arrays in the named-tuple parameter blocks of :mod:`cfddem.dem.blocks` and unpack them at
 their top. A block's field is never read inside a ``prange`` body: numba (0.68, issue 7135)
 then loses the writes into that array. The parallel kernels therefore unpack their blocks
 before their loops and pass the arrays to the per-particle functions inlined into them
-(``owner_pairs``, ``wall_contacts``), which keep their argument lists: compiled apart
-(``inline="never"``) to take the blocks, they made the settle benchmark 3x slower.
+(``owner_contacts``, ``owner_near``, ``wall_contacts``), which keep their argument lists:
+compiled apart (``inline="never"``) to take the blocks, they made the settle benchmark 3x
+slower.
 
 Race freedom and reproducibility: particles are cut into stripes of consecutive rows (see
-:func:`cfddem.dem.neighbour.stripes`), each at least as wide as the largest row distance
-j - i of a listed pair, so a stripe's pairs only touch its own rows and the next stripe's.
+:func:`cfddem.dem.neighbour.cut_stripes`), each at least as wide as the largest row distance
+j - i of a pair of either list, so a stripe's pairs only touch its own rows and the next stripe's.
 ``pair_forces`` runs the even stripes in parallel, then the odd ones; within a stripe pairs
-are summed in list order. Every force sum is therefore taken in the same order whatever the
+are summed in list order (a row's contact pairs, then its near pairs). Every force sum is therefore taken in the same order whatever the
 number of threads, and results are bitwise identical for 1, 2 or more threads.
 
 Each step kernel has a serial twin (``*_serial``): the same Python function compiled without
@@ -34,19 +39,32 @@ import types
 import numpy as np
 from numba import njit, prange
 
+from ..physics.near_contact import vdw_force
+from .far import mark_far, mark_near, owed_force, skip_far
 from .flags import FLAG_LEFT_DOMAIN, FLAG_NAN, FLAG_OVERLAP, raise_flag
-from .interaction import close_contact, contact_interaction, deposit_pair, store_elongation
+from .interaction import (
+    close_contact,
+    contact_interaction,
+    deposit_normal,
+    deposit_pair,
+    solid_normal_force,
+    store_elongation,
+)
 from .layout import (
     H_STATE,
     H_SX,
     H_SY,
     H_SZ,
+    H_T_EVAL,
+    M_LAW,
     M_NEAR,
     M_NEAR_WALLS,
     M_NORMAL,
     M_RECORD,
     M_ROLLING,
     M_TANGENTIAL,
+    NC_FAR_DT,
+    NC_H_FAR,
     NC_HAMAKER,
     NC_HMIN,
     NC_Z0,
@@ -58,19 +76,68 @@ from .near import near_contact_normal, near_reach, passage_exit, passage_step
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def owner_pairs(i, x, v, w, f, t, radius, mass, mat, nl_start, nl_j, hist, pp, n_mat,
-                model_ids, ncp, table, dt, max_overlap, flags, fvals, time, rec_p, ebuf,
-                ecount):
-    """All half-list pairs (i, j > i) of particle i: forces into ``f``, ``t``; history; with
-    the passage record on, the passage events at ``time`` and the in-range counts."""
+def owner_contacts(i, x, v, w, f, t, radius, mass, mat, nl_start, nl_j, hist, pp, n_mat,
+                   model_ids, ncp, dt, max_overlap, flags, fvals):
+    """The solid contacts of particle i's contact-list pairs (i, j > i), h < h_min (h < 0 when
+    dry): forces into ``f``, ``t``; tangential history (``H_STATE`` 2 while in contact)."""
     normal, tangential, rolling = model_ids[M_NORMAL], model_ids[M_TANGENTIAL], \
         model_ids[M_ROLLING]
     near = model_ids[M_NEAR]
-    record = model_ids[M_RECORD]
     h_min = ncp[NC_HMIN] if near != 0 else 0.0
     hamaker = ncp[NC_HAMAKER] if near != 0 else 0.0
     ri = radius[i]
     for s in range(nl_start[i], nl_start[i + 1]):
+        j = nl_j[s]
+        rj = radius[j]
+        dx = x[i, 0] - x[j, 0]
+        dy = x[i, 1] - x[j, 1]
+        dz = x[i, 2] - x[j, 2]
+        d2 = dx * dx + dy * dy + dz * dz
+        lim = ri + rj + h_min
+        if d2 >= lim * lim:
+            if hist[s, H_STATE] != 0.0:
+                close_contact(hist, s)
+            continue
+        r_eff = ri * rj / (ri + rj)
+        m_eff = mass[i] * mass[j] / (mass[i] + mass[j])
+        enx, eny, enz, _h, _vn, delta, fn, ftx, fty, ftz, sx, sy, sz, mrx, mry, mrz = \
+            contact_interaction(
+                dx, dy, dz, d2, ri + rj, r_eff, m_eff, v[i, 0] - v[j, 0], v[i, 1] - v[j, 1],
+                v[i, 2] - v[j, 2], ri * w[i, 0] + rj * w[j, 0], ri * w[i, 1] + rj * w[j, 1],
+                ri * w[i, 2] + rj * w[j, 2], w[i, 0] - w[j, 0], w[i, 1] - w[j, 1],
+                w[i, 2] - w[j, 2], normal, tangential, rolling, pp, mat[i] * n_mat + mat[j],
+                h_min, hamaker, ncp[NC_Z0], hist[s, H_SX], hist[s, H_SY], hist[s, H_SZ], dt)
+        r_cut = min(ri, rj)
+        if delta > max_overlap * r_cut:
+            raise_flag(flags, fvals, FLAG_OVERLAP, i, j, delta / r_cut)
+        hist[s, H_STATE] = 2.0
+        store_elongation(hist, s, sx, sy, sz)
+        deposit_pair(f, t, i, j, ri, rj, enx, eny, enz, fn, ftx, fty, ftz, mrx, mry, mrz)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def owner_near(i, x, v, f, radius, mass, mat, nl_start, nl_j, hist, pp, n_mat, model_ids,
+               ncp, table, dt, time, rec_p, ebuf, ecount):
+    """The near-contact forces of particle i's near-list pairs (i, j > i), h < h0: the
+    lubrication and van der Waals normal force into ``f`` (central: no torque), the
+    near-contact state and, with the record on, the passage events at ``time`` and the
+    in-range counts. The path scheme's other normal force of the contact is its solid
+    contact force (:func:`solid_normal_force`, zero above h_min), as the contact list
+    computes it. With ``ncp[NC_FAR_DT]`` > 0, pairs far from contact are evaluated once per
+    that interval with their impulse accumulated exactly (:mod:`cfddem.dem.far`)."""
+    normal = model_ids[M_NORMAL]
+    record = model_ids[M_RECORD]
+    law = model_ids[M_LAW]
+    h_min = ncp[NC_HMIN]
+    far_dt = ncp[NC_FAR_DT]
+    h_far = ncp[NC_H_FAR]
+    ri = radius[i]
+    for s in range(nl_start[i], nl_start[i + 1]):
+        if far_dt > 0.0 and skip_far(hist, s, time, dt, ncp):
+            if record != 0 and hist[s, H_STATE] != 0.0:
+                rec_p[i, RP_NEAR] += 1.0
+                rec_p[nl_j[s], RP_NEAR] += 1.0
+            continue
         j = nl_j[s]
         rj = radius[j]
         r_cut = min(ri, rj)
@@ -78,70 +145,96 @@ def owner_pairs(i, x, v, w, f, t, radius, mass, mat, nl_start, nl_j, hist, pp, n
         dy = x[i, 1] - x[j, 1]
         dz = x[i, 2] - x[j, 2]
         d2 = dx * dx + dy * dy + dz * dz
-        lim = ri + rj + (near_reach(near, ncp, 0.0, r_cut) if near != 0 else 0.0)
+        lim = ri + rj + near_reach(1, ncp, 0.0, r_cut)
         if d2 >= lim * lim:
             if hist[s, H_STATE] != 0.0:
+                inv = 1.0 / math.sqrt(d2)
+                if far_dt > 0.0:  # a far pair leaving: the momentum it is owed, to h0
+                    r_eff = ri * rj / (ri + rj)
+                    fo = owed_force(law, ncp, table, hist, s, math.sqrt(d2) - (ri + rj),
+                                    r_eff, r_cut, time, dt, False) * inv
+                    deposit_normal(f, i, j, fo * dx, fo * dy, fo * dz)
                 if record != 0:
-                    inv = 1.0 / math.sqrt(d2)
                     vn = ((v[i, 0] - v[j, 0]) * dx + (v[i, 1] - v[j, 1]) * dy
                           + (v[i, 2] - v[j, 2]) * dz) * inv
                     passage_exit(hist, s, i, j, time, vn, ebuf, ecount)
                 close_contact(hist, s)
+            if far_dt > 0.0:  # look again in far_dt if it cannot enter the range before
+                speed = math.sqrt((v[i, 0] - v[j, 0]) ** 2 + (v[i, 1] - v[j, 1]) ** 2
+                                  + (v[i, 2] - v[j, 2]) ** 2)
+                hist[s, H_T_EVAL] = time if math.sqrt(d2) - lim > 2.0 * far_dt * speed \
+                    else 0.0
             continue
-        r_eff = ri * rj / (ri + rj)
-        m_eff = mass[i] * mass[j] / (mass[i] + mass[j])
         vrx = v[i, 0] - v[j, 0]
         vry = v[i, 1] - v[j, 1]
         vrz = v[i, 2] - v[j, 2]
-        enx, eny, enz, h, vn, delta, fn, ftx, fty, ftz, sx, sy, sz, mrx, mry, mrz = \
-            contact_interaction(
-                dx, dy, dz, d2, ri + rj, r_eff, m_eff, vrx, vry, vrz,
-                ri * w[i, 0] + rj * w[j, 0], ri * w[i, 1] + rj * w[j, 1],
-                ri * w[i, 2] + rj * w[j, 2], w[i, 0] - w[j, 0], w[i, 1] - w[j, 1],
-                w[i, 2] - w[j, 2], normal, tangential, rolling, pp, mat[i] * n_mat + mat[j],
-                h_min, hamaker, ncp[NC_Z0], hist[s, H_SX], hist[s, H_SY], hist[s, H_SZ], dt)
-        if delta > max_overlap * r_cut:
-            raise_flag(flags, fvals, FLAG_OVERLAP, i, j, delta / r_cut)
-        if near != 0:
-            if record != 0:
-                vt2 = max(vrx * vrx + vry * vry + vrz * vrz - vn * vn, 0.0)
-                # third bodies in range in the last evaluation (the pair itself counted in
-                # both members' counts unless it is entering now)
-                own = 2.0 if hist[s, H_STATE] != 0.0 else 0.0
-                third = rec_p[i, RP_NEAR_PREV] + rec_p[j, RP_NEAR_PREV] - own
-                passage_step(ncp, hist, s, h, vn, vt2, time,
-                             0.5 * (rec_p[i, RP_PHI] + rec_p[j, RP_PHI]), third, ebuf,
-                             ecount, i, j)
-                rec_p[i, RP_NEAR] += 1.0
-                rec_p[j, RP_NEAR] += 1.0
-            fn += near_contact_normal(model_ids, ncp, table, h, vn, r_eff, r_cut, m_eff, dt,
-                                      fn, hist, s)
+        d = math.sqrt(d2)
+        inv = 1.0 / d
+        enx = dx * inv
+        eny = dy * inv
+        enz = dz * inv
+        h = d - (ri + rj)
+        vn = vrx * enx + vry * eny + vrz * enz
+        r_eff = ri * rj / (ri + rj)
+        m_eff = mass[i] * mass[j] / (mass[i] + mass[j])
+        f_solid = solid_normal_force(normal, pp, mat[i] * n_mat + mat[j], h_min - h, r_eff,
+                                     m_eff, vn) if h < h_min else 0.0
+        if record != 0:
+            vt2 = max(vrx * vrx + vry * vry + vrz * vrz - vn * vn, 0.0)
+            # third bodies in range in the last evaluation (the pair itself counted in
+            # both members' counts unless it is entering now)
+            own = 2.0 if hist[s, H_STATE] != 0.0 else 0.0
+            third = rec_p[i, RP_NEAR_PREV] + rec_p[j, RP_NEAR_PREV] - own
+            passage_step(ncp, hist, s, h, vn, vt2, time,
+                         0.5 * (rec_p[i, RP_PHI] + rec_p[j, RP_PHI]), third, ebuf,
+                         ecount, i, j)
+            rec_p[i, RP_NEAR] += 1.0
+            rec_p[j, RP_NEAR] += 1.0
+        if far_dt > 0.0:
+            fn = owed_force(law, ncp, table, hist, s, h, r_eff, r_cut, time, dt,
+                            hist[s, H_STATE] == 0.0)
+            if h > h_far + 2.0 * far_dt * math.sqrt(vrx * vrx + vry * vry + vrz * vrz):
+                if hist[s, H_STATE] == 0.0:
+                    hist[s, H_STATE] = 1.0
+                if ncp[NC_HAMAKER] > 0.0:
+                    fn -= vdw_force(h, r_eff, ncp[NC_HAMAKER], ncp[NC_Z0])
+                mark_far(hist, s, h, time, ncp, r_eff, r_cut)
+            else:
+                fn += near_contact_normal(model_ids, ncp, table, h, vn, r_eff, r_cut, m_eff,
+                                          dt, f_solid, hist, s)
+                mark_near(hist, s)
         else:
-            hist[s, H_STATE] = 2.0
-        store_elongation(hist, s, sx, sy, sz)
-        deposit_pair(f, t, i, j, ri, rj, enx, eny, enz, fn, ftx, fty, ftz, mrx, mry, mrz)
+            fn = near_contact_normal(model_ids, ncp, table, h, vn, r_eff, r_cut, m_eff, dt,
+                                     f_solid, hist, s)
+        deposit_normal(f, i, j, fn * enx, fn * eny, fn * enz)
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def pair_forces(particles, nbrs, contact, dt, time, fail, passages):
-    """Add every half-list pair's force and torque to ``f``, ``t`` of both particles and
-    update the history: even stripes in parallel, then odd stripes (module docstring).
-    Blocks: :mod:`cfddem.dem.blocks`."""
+def pair_forces(particles, nbrs, near_nbrs, contact, dt, time, fail, passages):
+    """Add every pair's force and torque to ``f``, ``t`` of both particles and update the
+    histories: per row, its contact-list pairs (solid contact), then its near-list pairs
+    (near-contact forces); even stripes in parallel, then odd stripes (module docstring;
+    the stripes, ``nbrs.stripe_start``, span the reach of both lists). Blocks:
+    :mod:`cfddem.dem.blocks`."""
     x, v, w, f, t = particles.x, particles.v, particles.w, particles.f, particles.t
     radius, mass, mat = particles.radius, particles.mass, particles.mat
     nl_start, nl_j, stripe_start, hist = nbrs.start, nbrs.nbr, nbrs.stripe_start, nbrs.hist
+    nr_start, nr_j, nr_hist = near_nbrs.start, near_nbrs.nbr, near_nbrs.hist
     pp, n_mat, model_ids, ncp = contact.pp, contact.n_mat, contact.ids, contact.ncp
     flags, fvals, max_overlap = fail.flags, fail.fvals, fail.max_overlap
     rec_p, ebuf, ecount = passages.rec_p, passages.ebuf, passages.ecount
     n_stripes = stripe_start.shape[0] - 1
     table = contact.nct[0]
+    near = model_ids[M_NEAR]
     for parity in range(2):
         for q in prange((n_stripes - parity + 1) // 2):
             k = 2 * q + parity
             for i in range(stripe_start[k], stripe_start[k + 1]):
-                owner_pairs(i, x, v, w, f, t, radius, mass, mat, nl_start, nl_j, hist, pp,
-                            n_mat, model_ids, ncp, table, dt, max_overlap, flags, fvals, time,
-                            rec_p, ebuf, ecount)
+                owner_contacts(i, x, v, w, f, t, radius, mass, mat, nl_start, nl_j, hist, pp,
+                               n_mat, model_ids, ncp, dt, max_overlap, flags, fvals)
+                if near != 0:
+                    owner_near(i, x, v, f, radius, mass, mat, nr_start, nr_j, nr_hist, pp,
+                               n_mat, model_ids, ncp, table, dt, time, rec_p, ebuf, ecount)
 
 
 @njit(cache=True, inline="always")
@@ -251,7 +344,7 @@ def near_walls(x, radius, walls, model_ids, ncp, margin):
 
 @njit(cache=True, parallel=True, error_model="numpy")
 def walls_kick_drift(particles, walls, contact, body, box, dt, closing, kick, drift, x_ref,
-                     time, fail, passages):
+                     x_ref_near, time, fail, passages):
     """Per particle: with ``closing``, add the wall forces to ``f``, ``t`` (which then hold
     the step's total force) and apply the closing half kick ``kick`` x dt/2 (``kick`` = 0
     evaluates forces only, e.g. at set-up); with ``drift``, apply the next opening half kick
@@ -261,8 +354,9 @@ def walls_kick_drift(particles, walls, contact, body, box, dt, closing, kick, dr
     With the passage record on, the drift also moves this evaluation's in-range counts
     (``RP_NEAR``) to ``RP_NEAR_PREV`` for the next one.
 
-    Returns the largest squared displacement since the last neighbour build (``x_ref``; 0
-    without drift); flags NaN forces and centres that left the box [lo, hi]. Blocks:
+    Returns the largest squared displacements since the last build of the contact list
+    (``x_ref``) and of the near-contact list (``x_ref_near``) (0 without drift); flags NaN
+    forces and centres that left the box [lo, hi]. Blocks:
     :mod:`cfddem.dem.blocks`."""
     x, v, w, f, t = particles.x, particles.v, particles.w, particles.f, particles.t
     radius, mass, inertia, mat = particles.radius, particles.mass, particles.inertia, \
@@ -279,6 +373,7 @@ def walls_kick_drift(particles, walls, contact, body, box, dt, closing, kick, dr
     table = contact.nct[1]
     record = contact.ids[M_RECORD]
     d2max = 0.0
+    d2near = 0.0
     for i in prange(n):
         mi = mass[i]
         if closing:
@@ -333,6 +428,10 @@ def walls_kick_drift(particles, walls, contact, body, box, dt, closing, kick, dr
             ey = py - x_ref[i, 1]
             ez = pz - x_ref[i, 2]
             d2max = max(d2max, ex * ex + ey * ey + ez * ez)
+            ex = px - x_ref_near[i, 0]
+            ey = py - x_ref_near[i, 1]
+            ez = pz - x_ref_near[i, 2]
+            d2near = max(d2near, ex * ex + ey * ey + ez * ez)
             f[i, 0] = mi * gx
             f[i, 1] = mi * gy
             f[i, 2] = mi * gz
@@ -346,36 +445,43 @@ def walls_kick_drift(particles, walls, contact, body, box, dt, closing, kick, dr
             if record != 0:
                 rec_p[i, RP_NEAR_PREV] = rec_p[i, RP_NEAR]
                 rec_p[i, RP_NEAR] = 0.0
-    return d2max
+    return d2max, d2near
+
+
+REBUILD_CONTACT = 1  # run_steps' return code bits: the contact list is due for a rebuild
+REBUILD_NEAR = 2     # the near-contact list is (or the event buffers need collecting)
 
 
 @njit(cache=True)
-def run_steps(n_steps, particles, nbrs, walls, contact, body, box, dt, x_ref, half_skin2,
-              step0, fail, passages):
+def run_steps(n_steps, particles, nbrs, near_nbrs, walls, contact, body, box, dt, x_ref,
+              x_ref_near, half_skin2, half_skin2_near, step0, fail, passages):
     """Up to ``n_steps`` velocity-Verlet steps without returning to Python, from
     synchronised x, v and the total force ``f``, ``t`` at x, after ``step0`` steps (a float;
     the time of step k is k dt, whatever the chunks the run is cut into).
 
-    Returns (steps done, return needed). It stops early after a drift that moved a particle
-    more than half the skin or when a passage-event buffer has less than
-    ``passages.event_room`` rows left (the most one step can write; ``f``, ``t`` then hold
-    the body forces only: the caller collects the events, rebuilds the list and completes
-    that step with ``pair_forces`` and a closing ``walls_kick_drift``), or when a kernel set
-    a failure flag. Blocks: :mod:`cfddem.dem.blocks`."""
+    Returns (steps done, rebuild code). It stops early after a drift that moved a particle
+    more than half a list's skin since that list's last build (code bit ``REBUILD_CONTACT``,
+    ``REBUILD_NEAR``) or when a passage-event buffer has less than ``passages.event_room``
+    rows left (the most one step can write; ``REBUILD_NEAR``); ``f``, ``t`` then hold the
+    body forces only: the caller collects the events, rebuilds the lists and completes that
+    step with ``pair_forces`` and a closing ``walls_kick_drift``. It stops with code 0 when
+    a kernel set a failure flag. Blocks: :mod:`cfddem.dem.blocks`."""
     flags, ecount = fail.flags, passages.ecount
     full = passages.ebuf.shape[1] - passages.event_room
-    d2 = walls_kick_drift(particles, walls, contact, body, box, dt, False, 1.0, True, x_ref,
-                          step0 * dt, fail, passages)
+    d2, d2n = walls_kick_drift(particles, walls, contact, body, box, dt, False, 1.0, True,
+                               x_ref, x_ref_near, step0 * dt, fail, passages)
     for k in range(n_steps):
         if flags[0] != 0:
-            return k + 1, False
-        if d2 > half_skin2 or ecount.max() > full:
-            return k + 1, True
+            return k + 1, 0
+        code = (REBUILD_CONTACT if d2 > half_skin2 else 0) \
+            | (REBUILD_NEAR if d2n > half_skin2_near or ecount.max() > full else 0)
+        if code != 0:
+            return k + 1, code
         t_k = (step0 + k + 1) * dt
-        pair_forces(particles, nbrs, contact, dt, t_k, fail, passages)
-        d2 = walls_kick_drift(particles, walls, contact, body, box, dt, True, 1.0,
-                              k < n_steps - 1, x_ref, t_k, fail, passages)
-    return n_steps, False
+        pair_forces(particles, nbrs, near_nbrs, contact, dt, t_k, fail, passages)
+        d2, d2n = walls_kick_drift(particles, walls, contact, body, box, dt, True, 1.0,
+                                   k < n_steps - 1, x_ref, x_ref_near, t_k, fail, passages)
+    return n_steps, 0
 
 
 @njit(cache=True, error_model="numpy")

@@ -8,7 +8,8 @@ names below, so adding a column is one edit here.
 - contact history (float64, one row per neighbour-list slot or particle-wall pair,
   column-major): ``H_*``. Dry runs and near contact without a passage record use the first
   ``N_HIST`` columns; with the record on (``ids[M_RECORD]``) the passage columns follow,
-  ``N_HIST_RECORD`` in all.
+  ``N_HIST_RECORD`` in all; with the far-gap evaluation on (``ncp[NC_FAR_DT] > 0``) its two
+  columns follow those, ``N_HIST_FAR`` in all.
 - passage events (float64, ``N_EVENT`` columns, one row per closed passage): ``E_*``, with
   the outcome codes ``OUTCOME_*``.
 - per-particle record block ``rec_p`` (float64, (N, ``N_REC_P``)): ``RP_*``.
@@ -36,7 +37,9 @@ NC_HAMAKER = 4   # Hamaker constant A [J]
 NC_Z0 = 5        # minimum molecular distance z0 [m]
 NC_CAPTURE = 6   # a passage still inside h0 this long after entry is recorded captured [s]
 NC_BOND = 7      # bond gap of the agglomerate graph [m] (bond time kept for h < it)
-N_NC = 8
+NC_FAR_DT = 8    # far-gap pairs are evaluated once per this interval [s] (0: every step)
+NC_H_FAR = 9     # gap above which a pair counts as far (with NC_FAR_DT > 0) [m]
+N_NC = 10
 
 # ---- contact history: hist[slot, H_*]
 H_SX, H_SY, H_SZ = 0, 1, 2   # tangential spring elongation [m]
@@ -52,6 +55,10 @@ H_THIRD = 9      # most third bodies (particles and walls) within range of eithe
 H_CAPTURED = 10  # 1 once the passage has been recorded as captured
 H_BOND = 11      # time since when the gap has stayed below the bond gap (0: not bonded) [s]
 N_HIST_RECORD = 12
+# far-gap evaluation columns (near-contact list, NC_FAR_DT > 0): cfddem.dem.far
+H_T_EVAL = 12    # time of the pair's last lagged (far) evaluation [s] (0: evaluated every step)
+H_H_PAID = 13    # gap up to which its lubrication impulse has been applied [m] (0: none owed)
+N_HIST_FAR = 14
 
 # ---- passage events: event[row, E_*]
 E_I = 0          # particle i (storage row in the kernel buffer, permanent id once drained)

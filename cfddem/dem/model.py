@@ -32,6 +32,7 @@ from ..physics.submodels import (
     TANGENTIAL_IDS,
 )
 from . import layout
+from .far import FAR_TOL
 from .layout import (
     M_LAW,
     M_NEAR,
@@ -42,6 +43,7 @@ from .layout import (
     M_SCHEME,
     M_TANGENTIAL,
     N_HIST,
+    N_HIST_FAR,
     N_HIST_RECORD,
     N_MODEL_IDS,
 )
@@ -92,6 +94,12 @@ class NearContact:
         the near-contact reach.
     walls : bool
         The sub-model acts between spheres and walls too (False: walls are dry).
+    far_steps : int
+        Pairs far from contact are evaluated once every this many DEM steps, with their
+        impulse accumulated exactly (:mod:`cfddem.dem.far`); 1: every pair every step.
+    far_tol : float
+        With ``far_steps`` > 1: the largest lag of a far evaluation relative to the pair's
+        momentum, which sets the far gap (:func:`cfddem.dem.far.far_gap`).
     """
 
     law: str
@@ -106,6 +114,8 @@ class NearContact:
     capture_time: float = math.inf
     bond_gap: float = 0.0
     walls: bool = True
+    far_steps: int = 1
+    far_tol: float = FAR_TOL
 
 
 class ContactModel:
@@ -178,6 +188,12 @@ class ContactModel:
                 raise ValueError(f"near_contact.law = {nc.law!r} needs mu > 0")
             if nc.h_min < 0.0 or nc.h0_over_r <= 0.0:
                 raise ValueError("near_contact: h_min >= 0 and h0_over_r > 0 required")
+            if not 0.0 < nc.far_tol < 1.0:
+                raise ValueError(f"near_contact.far_tolerance = {nc.far_tol!r}: allowed 0 < "
+                                 "value < 1")
+            if int(nc.far_steps) != nc.far_steps or nc.far_steps < 1:
+                raise ValueError(f"near_contact.far_steps = {nc.far_steps!r}: an integer >= 1 "
+                                 "required")
             if not nc.capture_time > 0.0 or nc.bond_gap < 0.0:
                 raise ValueError("near_contact: capture_time > 0 and bond_gap >= 0 required")
             self.ids[M_NEAR] = 1
@@ -219,6 +235,8 @@ class ContactModel:
         or ``N_HIST_RECORD`` with the passage record; every column a chosen sub-model declares
         (:meth:`history_columns`) lies inside."""
         n = N_HIST_RECORD if self.record else N_HIST
+        if self.near is not None and self.near.far_steps > 1:
+            n = N_HIST_FAR
         need = self.history_columns()
         if need and max(need) >= n:
             raise ValueError(f"the sub-models need history column {max(need)}, beyond the "
@@ -247,7 +265,9 @@ class ContactModel:
             nc = self.near
             lines.append(f"near_contact: law {nc.law}, mu {nc.mu:g} Pa s, l0 {nc.l0:g} m, "
                          f"A {nc.hamaker:g} J, h_min {nc.h_min:g} m, h0 {nc.h0_over_r:g} "
-                         f"r_cut, scheme {nc.scheme}")
+                         f"r_cut, scheme {nc.scheme}"
+                         + (f", far pairs every {nc.far_steps} steps" if nc.far_steps > 1
+                            else ""))
         return lines
 
 

@@ -7,8 +7,10 @@ is one contiguous stream.
 History belongs to the contact: at a rebuild each new slot (i, j) copies the history of the
 old slot holding the same pair, found through the permutation that cell sorting applied
 (``perm[k]`` = old row of new row k), so it survives both rebuilds and re-sorting.
-Stripes of consecutive rows (:func:`stripes`) let the force kernel add each pair to both
-particles without races (:mod:`cfddem.dem.kernels`).
+Stripes of consecutive rows (:func:`cut_stripes`) let the force kernel add each pair to both
+particles without races (:mod:`cfddem.dem.kernels`); a DEM with two lists (contact and near
+contact, :class:`cfddem.dem.system.DEMSystem`) cuts its stripes for the wider reach of the
+two.
 """
 
 from __future__ import annotations
@@ -134,16 +136,22 @@ def compact_pairs(rows, start, nbr, hist, perm, old_start, old_nbr, old_hist):
 
 
 @njit(cache=True)
-def stripes(n, start, nbr):
-    """Cut rows 0..n-1 into stripes (CSR offsets) at least as wide as the largest j - i of a
-    listed pair (i, j), so that the pairs owned by a stripe touch only its own rows and the
-    next stripe's. The count is a multiple of STRIPE_MULTIPLE when there is room, so that each
-    parity shares out evenly over 1, 2 or 4 threads (the cut itself never depends on the
-    thread count)."""
+def row_reach(n, start, nbr):
+    """The largest j - i of a listed pair (i, j) (at least 1)."""
     reach = 1
     for i in range(n):
         for s in range(start[i], start[i + 1]):
             reach = max(reach, nbr[s] - i)
+    return reach
+
+
+@njit(cache=True)
+def cut_stripes(n, reach):
+    """Cut rows 0..n-1 into stripes (CSR offsets) at least ``reach`` rows wide, so that the
+    pairs owned by a stripe, none reaching further than ``reach`` rows, touch only its own
+    rows and the next stripe's. The count is a multiple of STRIPE_MULTIPLE when there is
+    room, so that each parity shares out evenly over 1, 2 or 4 threads (the cut itself never
+    depends on the thread count)."""
     n_stripes = max(1, n // reach)
     if n_stripes >= STRIPE_MULTIPLE:
         n_stripes -= n_stripes % STRIPE_MULTIPLE
@@ -153,6 +161,12 @@ def stripes(n, start, nbr):
         out[k] = min(k * width, n)
     out[n_stripes] = n
     return out
+
+
+def stripes(n, start, nbr):
+    """Stripes (:func:`cut_stripes`) at least as wide as the largest j - i of a listed pair
+    (i, j) of one list."""
+    return cut_stripes(n, row_reach(n, start, nbr))
 
 
 class NeighbourList:
@@ -175,7 +189,7 @@ class NeighbourList:
     FIRST_ROW_WIDTH = 16  # partners per row the first build makes room for
 
     # checkpointed (cfddem.statedict): the list, its contact history and how it grew
-    STATE = ("start", "nbr", "hist", "stripe_start", "builds", "row_width")
+    STATE = ("start", "nbr", "hist", "stripe_start", "row_reach", "builds", "row_width")
     REBUILT = ("lo", "hi", "extra", "skin", "dims", "cell", "n_hist")  # from the set-up
 
     def __init__(self, lo, hi, reach, skin, r_max, n_hist):
@@ -194,6 +208,7 @@ class NeighbourList:
         self.nbr = np.zeros(0, dtype=np.int64)
         self.hist = np.zeros((0, n_hist), order=HIST_ORDER)
         self.stripe_start = np.zeros(1, dtype=np.int64)
+        self.row_reach = 1
         self.builds = 0
         self.row_width = self.FIRST_ROW_WIDTH
 
@@ -229,8 +244,17 @@ class NeighbourList:
         hist = np.empty((m, self.n_hist), order=HIST_ORDER)
         compact_pairs(rows, start, nbr, hist, perm, self.start, self.nbr, self.hist)
         self.start, self.nbr, self.hist = start, nbr, hist
-        self.stripe_start = stripes(n, start, nbr)
+        self.row_reach = int(row_reach(n, start, nbr))
+        self.stripe_start = cut_stripes(n, self.row_reach)
         self.builds += 1
+
+    def clear(self, n: int) -> None:
+        """An empty list over ``n`` particles (no pairs; not counted as a build)."""
+        self.start = np.zeros(n + 1, dtype=np.int64)
+        self.nbr = np.zeros(0, dtype=np.int64)
+        self.hist = np.zeros((0, self.n_hist), order=HIST_ORDER)
+        self.row_reach = 1
+        self.stripe_start = cut_stripes(n, 1)
 
     @property
     def n_slots(self) -> int:

@@ -1,4 +1,12 @@
-"""DEMSystem: particles + contact model + walls + neighbour list, advanced by velocity Verlet."""
+"""DEMSystem: particles + contact model + walls + neighbour lists, advanced by velocity Verlet.
+
+Two half Verlet lists, each with its own range and skin: the contact list (pairs within h_min,
+where the solid contact engages, 0 when dry, plus ``skin``) and, with the near-contact
+sub-model on, the near-contact list (pairs within the cut-off h0 plus ``near_skin``). Each is
+rebuilt when a particle has moved more than half its own skin since its last build; a re-sort
+of the particles rebuilds both. The contact list carries the tangential history, the near
+list the near-contact state and the passage record.
+"""
 
 from __future__ import annotations
 
@@ -19,9 +27,12 @@ from .blocks import (
     PassageRecord,
     WallArrays,
 )
+from .far import far_gap
 from .flags import MAX_OVERLAP, DEMFailure, check_flags, new_flags
 from .kernels import (
     MAX_WALLS,
+    REBUILD_CONTACT,
+    REBUILD_NEAR,
     near_walls,
     pair_forces,
     pair_forces_serial,
@@ -51,12 +62,16 @@ from .layout import (
     H_THIRD,
     H_V_IN,
     H_VT_IN,
+    M_LAW,
     N_EVENT,
+    N_HIST,
     N_REC_P,
+    NC_FAR_DT,
+    NC_H_FAR,
     OUTCOME_OPEN,
     RP_PHI,
 )
-from .neighbour import HIST_ORDER, NeighbourList
+from .neighbour import HIST_ORDER, NeighbourList, cut_stripes
 from .state import MODES, ParticleState
 from .threads import ThreadChooser
 from .timestep import auto_time_step, check_user_time_step
@@ -94,7 +109,11 @@ class DEMSystem:
         ``3d``, ``slab`` (3D motion; give front/back walls) or ``2d`` (motion in x-z, rotation
         about y only).
     skin : float or None
-        Verlet skin [m]; default 0.4 x the largest radius (LIGGGHTS settle uses 0.2 d).
+        Verlet skin of the contact list [m]; default 0.4 x the largest radius (LIGGGHTS
+        settle uses 0.2 d).
+    near_skin : float or None
+        Verlet skin of the near-contact list [m] (near-contact sub-model on); default
+        ``skin``.
     sort_every : int
         Re-sort particles by cell every this many neighbour rebuilds (0 = never).
     max_overlap : float
@@ -119,7 +138,8 @@ class DEMSystem:
 
     def __init__(self, state: ParticleState, model, walls: Walls, lo, hi,
                  gravity=(0.0, 0.0, -9.81), dt=None, v_char=1.0, mode="3d", skin=None,
-                 sort_every=20, max_overlap=MAX_OVERLAP, threads=None, dt_exclude=()):
+                 sort_every=20, max_overlap=MAX_OVERLAP, threads=None, dt_exclude=(),
+                 near_skin=None):
         if mode not in MODES:
             raise ValueError(f"mode = {mode!r}: unknown; allowed: " + ", ".join(MODES))
         self.state = state
@@ -137,12 +157,14 @@ class DEMSystem:
             state.w[:, 2] = 0.0
         r_max = float(np.max(state.radius))
         self.skin = 0.4 * r_max if skin is None else float(skin)
+        self.near_skin = self.skin if near_skin is None else float(near_skin)
         self.sort_every = int(sort_every)
         self.max_overlap = float(max_overlap)
         self.threads = 1 if state.n < self.PARALLEL_MIN_PARTICLES else threads
         self.chooser = ThreadChooser(numba.get_num_threads()) \
             if self.threads is None else None
         self.nct = np.ascontiguousarray(model.law_tables(state.radius))
+        self.ncp = model.ncp.copy()  # with this system's far-gap interval (_far_setup)
         self.dt_auto, self.dt_reason = auto_time_step(model, state.radius, state.mass, v_char,
                                                       self.nct, dt_exclude)
         if dt is None:
@@ -151,8 +173,11 @@ class DEMSystem:
             self.dt = float(dt)
             check_user_time_step(self.dt, self.dt_auto, self.dt_reason)
         n_hist = model.n_hist
-        self.nlist = NeighbourList(self.lo, self.hi, model.reach(r_max), self.skin, r_max,
-                                   n_hist)
+        h_min = model.near.h_min if model.near is not None else 0.0
+        self.nlist = NeighbourList(self.lo, self.hi, h_min, self.skin, r_max, N_HIST)
+        self.near_list = NeighbourList(self.lo, self.hi, model.reach(r_max), self.near_skin,
+                                       r_max, n_hist)
+        self.stripe_start = np.zeros(1, dtype=np.int64)
         n, nw = state.n, walls.count
         if nw > MAX_WALLS:
             raise ValueError(f"{nw} walls: at most {MAX_WALLS} (one bit each in the near-wall "
@@ -176,16 +201,20 @@ class DEMSystem:
                               N_EVENT))
         self.ecount = np.zeros(self.ebuf.shape[0], dtype=np.int64)
         self._x_ref = state.x.copy()
+        self._x_ref_near = state.x.copy()
         self._kb = None  # the kernels' parameter blocks (_blocks)
         self.timers = {"rebuild_s": 0.0}  # wall time [s] of the rebuilds in advance (not state)
-        self._rebuild(sort=self.sort_every > 0)
+        self._rebuild(REBUILD_CONTACT | REBUILD_NEAR, sort=self.sort_every > 0)
         self._forces(self.dt, with_kick=False)
 
     # ------------------------------------------------------------------ internals
-    def _rebuild(self, sort: bool) -> None:
+    def _rebuild(self, which: int, sort: bool) -> None:
+        """Rebuild the lists of the code ``which`` (``REBUILD_CONTACT``, ``REBUILD_NEAR``
+        bits); ``sort`` re-sorts the particles by cell first and rebuilds both."""
         st = self.state
         perm = None
         if sort:
+            which = REBUILD_CONTACT | REBUILD_NEAR
             perm = self.nlist.sort_order(st.x)
             st.permute(perm)
             nw = self.walls.count
@@ -193,21 +222,33 @@ class DEMSystem:
             self.whist = np.asarray(self.whist[rows], order=HIST_ORDER)
             self.f_ext = np.ascontiguousarray(self.f_ext[perm])
             self.rec_p = np.ascontiguousarray(self.rec_p[perm])
-        self.nlist.build(st.x, st.radius, perm)
-        self._x_ref = st.x.copy()
+        if which & REBUILD_CONTACT:
+            self.nlist.build(st.x, st.radius, perm)
+            self._x_ref = st.x.copy()
+        if which & REBUILD_NEAR:
+            if self.model.near is not None:
+                self.near_list.build(st.x, st.radius, perm)
+            else:
+                self.near_list.clear(st.n)
+            self._x_ref_near = st.x.copy()
+        self.stripe_start = cut_stripes(st.n, max(self.nlist.row_reach,
+                                                  self.near_list.row_reach))
         if self.model.record and self.ebuf.shape[1] < self._event_room() + self.EVENT_BUFFER_MIN:
             # the buffers are empty here (collected before every rebuild)
             cap = 2 * (self._event_room() + self.EVENT_BUFFER_MIN)
             self.ebuf = np.zeros((self.ebuf.shape[0], cap, N_EVENT))
         self._kb = None  # arrays reallocated: the blocks are built again
         b = self._blocks()
-        near_walls(st.x, st.radius, b.walls, b.contact.ids, b.contact.ncp, self.skin)
+        # the masks hold until the next build of either list: no centre moves more than half
+        # the larger skin before then
+        near_walls(st.x, st.radius, b.walls, b.contact.ids, b.contact.ncp,
+                   max(self.skin, self.near_skin))
 
     def _event_room(self) -> int:
         """Most passage events one step can write into one thread's buffer: one per contact
-        (list slot or particle-wall pair). The kernels return to have the buffers collected
-        before less room than this is left."""
-        return self.nlist.n_slots + self.whist.shape[0] if self.model.record else 0
+        (near-list slot or particle-wall pair). The kernels return to have the buffers
+        collected before less room than this is left."""
+        return self.near_list.n_slots + self.whist.shape[0] if self.model.record else 0
 
     def _blocks(self) -> SimpleNamespace:
         """The parameter blocks of the step kernels (:mod:`cfddem.dem.blocks`), references
@@ -217,19 +258,22 @@ class DEMSystem:
         otherwise leave a kernel writing into a stale one. Kept in a namespace, not as
         tuples of arrays, so that the generic checkpoint (:mod:`cfddem.statedict`) skips
         them."""
-        st, nl, kb = self.state, self.nlist, self._kb
+        st, nl, nr, kb = self.state, self.nlist, self.near_list, self._kb
         if kb is None or kb.particles.x is not st.x or kb.particles.v is not st.v \
-                or kb.nbrs.hist is not nl.hist or kb.walls.hist is not self.whist \
+                or kb.nbrs.hist is not nl.hist or kb.near.hist is not nr.hist \
+                or kb.nbrs.stripe_start is not self.stripe_start \
+                or kb.walls.hist is not self.whist \
                 or kb.walls.near is not self.wall_near or kb.body.f_ext is not self.f_ext \
                 or kb.passages.rec_p is not self.rec_p:
             m = self.model
             kb = self._kb = SimpleNamespace(
                 particles=ParticleArrays(st.x, st.v, st.w, st.f, st.t, st.radius, st.mass,
                                          st.inertia, st.mat),
-                nbrs=NeighbourArrays(nl.start, nl.nbr, nl.stripe_start, nl.hist),
+                nbrs=NeighbourArrays(nl.start, nl.nbr, self.stripe_start, nl.hist),
+                near=NeighbourArrays(nr.start, nr.nbr, self.stripe_start, nr.hist),
                 walls=WallArrays(self.walls.normal, self.walls.offset, m.wall_material,
                                  self.whist, self.wall_near),
-                contact=ContactParams(m.pp, m.n_mat, m.ids, m.ncp, self.nct),
+                contact=ContactParams(m.pp, m.n_mat, m.ids, self.ncp, self.nct),
                 body=BodyForces(self.f_ext, self._has_ext, self.gravity, self.tmask,
                                 self.rmask),
                 box=DomainBox(self.lo, self.hi),
@@ -246,6 +290,27 @@ class DEMSystem:
         b = self._blocks()
         return wall_force_totals(b.particles, b.walls, b.contact, self.dt)
 
+    def _far_setup(self) -> None:
+        """The far-gap interval far_steps x dt and the gap h_far above which a pair is far
+        (:func:`cfddem.dem.far.far_gap`, for the lightest particle) into this system's
+        ``ncp``, again whenever ``dt`` has changed."""
+        nc = self.model.near
+        if nc is None or nc.far_steps <= 1 or self.ncp[NC_FAR_DT] == nc.far_steps * self.dt:
+            return
+        st = self.state
+        i = int(np.argmin(st.mass))
+        self.ncp[NC_FAR_DT] = nc.far_steps * self.dt
+        self.ncp[NC_H_FAR] = far_gap(int(self.model.ids[M_LAW]), self.ncp, self.nct[0],
+                                     float(st.radius[i]), float(st.mass[i]),
+                                     self.ncp[NC_FAR_DT], nc.far_tol)
+
+    @property
+    def h_far(self) -> float:
+        """Gap above which pairs are evaluated once every ``far_steps`` steps [m] (inf: the
+        far-gap evaluation is off or no gap qualifies)."""
+        self._far_setup()
+        return float(self.ncp[NC_H_FAR]) if self.ncp[NC_FAR_DT] > 0.0 else np.inf
+
     def _serial(self) -> bool:
         """Run the serial twins of the kernels (cfddem.dem.kernels) rather than the parallel
         ones: on one thread and below ``SERIAL_BELOW`` particles."""
@@ -254,6 +319,7 @@ class DEMSystem:
     def _forces(self, dt: float, with_kick: bool = True) -> None:
         """Total force at the current positions into ``state.f``, ``state.t``, then the
         closing half kick of the step (none with ``with_kick`` False, e.g. at set-up)."""
+        self._far_setup()
         st = self.state
         st.f[:] = st.mass[:, None] * self.gravity
         if self._has_ext:
@@ -263,9 +329,10 @@ class DEMSystem:
         forces = pair_forces_serial if serial else pair_forces
         kick = walls_kick_drift_serial if serial else walls_kick_drift
         b = self._blocks()
-        forces(b.particles, b.nbrs, b.contact, dt, self.time, b.fail, b.passages)
+        forces(b.particles, b.nbrs, b.near, b.contact, dt, self.time, b.fail, b.passages)
         kick(b.particles, b.walls, b.contact, b.body, b.box, dt, True,
-             1.0 if with_kick else 0.0, False, self._x_ref, self.time, b.fail, b.passages)
+             1.0 if with_kick else 0.0, False, self._x_ref, self._x_ref_near, self.time,
+             b.fail, b.passages)
 
     _has_ext = False
 
@@ -316,16 +383,19 @@ class DEMSystem:
         elif self._has_ext:
             self.f_ext[:] = 0.0
             self._has_ext = False
+        self._far_setup()
         st, dt = self.state, self.dt
         half_skin2 = (0.5 * self.skin) ** 2
+        half_skin2_near = (0.5 * self.near_skin) ** 2 if self.model.near is not None \
+            else np.inf
         record = self.model.record
         steps = run_steps_serial if self._serial() else run_steps
         done = 0
         while done < n_steps:
             b = self._blocks()
-            k, rebuild = steps(n_steps - done, b.particles, b.nbrs, b.walls, b.contact, b.body,
-                               b.box, dt, self._x_ref, half_skin2, float(self.step), b.fail,
-                               b.passages)
+            k, rebuild = steps(n_steps - done, b.particles, b.nbrs, b.near, b.walls, b.contact,
+                               b.body, b.box, dt, self._x_ref, self._x_ref_near, half_skin2,
+                               half_skin2_near, float(self.step), b.fail, b.passages)
             done += k
             self.step += k
             self.time = self.step * dt  # not a running sum: the same whatever the chunks
@@ -333,9 +403,10 @@ class DEMSystem:
             if rebuild:
                 if record:
                     self._collect_events()
-                sort = self.sort_every > 0 and self.nlist.builds % self.sort_every == 0
+                sort = bool(rebuild & REBUILD_CONTACT) and self.sort_every > 0 \
+                    and self.nlist.builds % self.sort_every == 0
                 t_rebuild = time.perf_counter()
-                self._rebuild(sort)
+                self._rebuild(rebuild, sort)
                 st = self.state
                 self._forces(dt)
                 self.timers["rebuild_s"] += time.perf_counter() - t_rebuild
@@ -376,7 +447,7 @@ class DEMSystem:
     def open_passages(self) -> np.ndarray:
         """Passages still inside the range, as event rows with outcome ``OUTCOME_OPEN`` (exit
         time and velocity NaN): particle pairs, then particle-wall pairs. Needs the record."""
-        nl, pid = self.nlist, self.state.pid
+        nl, pid = self.passage_list, self.state.pid
         slots = np.nonzero(nl.hist[:, H_STATE])[0]
         wrows = np.nonzero(self.whist[:, H_STATE])[0]
         p, k = np.divmod(wrows, max(self.walls.count, 1))
@@ -396,11 +467,18 @@ class DEMSystem:
     def bonds(self, min_age: float) -> np.ndarray:
         """Particle pairs whose gap has stayed below the bond gap for at least ``min_age``
         [s]: (n, 2) permanent ids (record on)."""
-        nl, pid = self.nlist, self.state.pid
+        nl, pid = self.passage_list, self.state.pid
         since = nl.hist[:, H_BOND]
         slots = np.nonzero((since > 0.0) & (self.time - since >= min_age))[0]
         owner = np.searchsorted(nl.start, slots, side="right") - 1
         return np.column_stack([pid[owner], pid[nl.nbr[slots]]])
+
+    @property
+    def passage_list(self) -> NeighbourList:
+        """The list whose history holds the pairs' near-contact state (``H_STATE``: in range,
+        touched) and passage record: the near-contact list with the sub-model on, else the
+        contact list (``H_STATE`` 2 while in contact)."""
+        return self.near_list if self.model.near is not None else self.nlist
 
     def set_solid_fraction(self, phi: np.ndarray) -> None:
         """Local solids fraction per particle (storage order) for the passage record."""
@@ -409,16 +487,20 @@ class DEMSystem:
     # ------------------------------------------------------------------ checkpoint
     # what a checkpoint holds (cfddem.statedict): the clock, the wall history, the external
     # force, the failure flags, the passage record and its event buffers, the reference
-    # positions of the skin test, and the declared state of the particles and the list
+    # positions of the two skin tests, the stripes of the two lists, and the declared state
+    # of the particles and the contact and near-contact lists
     STATE = ("step", "time", "dt", "whist", "wall_near", "f_ext", "_has_ext", "flags",
-             "fvals", "rec_p", "events", "ebuf", "ecount", "_x_ref", "nct")
-    REBUILT = ("lo", "hi", "gravity", "mode", "tmask", "rmask", "skin", "sort_every",
-               "max_overlap", "dt_auto", "dt_reason", "threads")  # set-up and machine
-    STATE_CHILDREN = ("state", "nlist")
+             "fvals", "rec_p", "events", "ebuf", "ecount", "_x_ref", "_x_ref_near",
+             "stripe_start", "nct")
+    REBUILT = ("lo", "hi", "gravity", "mode", "tmask", "rmask", "skin", "near_skin",
+               "sort_every", "max_overlap", "dt_auto", "dt_reason", "threads",
+               "ncp")  # set-up and machine (ncp: the model's, with the far-gap interval of dt)
+    STATE_CHILDREN = ("state", "nlist", "near_list")
 
     def state_dict(self) -> dict:
         """Everything that evolves, for an exact restart (copies): the attributes ``STATE``
-        names, and those of its ``state`` (ParticleState) and ``nlist`` (NeighbourList)."""
+        names, and those of its ``state`` (ParticleState), ``nlist`` and ``near_list``
+        (NeighbourList)."""
         return declared_state(self)
 
     def load_state_dict(self, d: dict) -> None:

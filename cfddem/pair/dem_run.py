@@ -34,6 +34,7 @@ import time
 
 import numpy as np
 
+from ..dem.far import FAR_TOL
 from ..dem.layout import E_TOUCHED, E_V_IN, E_V_OUT, H_STATE
 from ..dem.model import ContactModel, NearContact, SolidMaterial
 from ..dem.state import ParticleState
@@ -52,16 +53,17 @@ BOX_HEIGHT = 0.05  # m: room along z for a chunk of free flight after the exit a
 
 
 def pair_dem_system(built: PairSetup, scheme: str = "path", dt: float | None = None,
-                    capture_time: float = math.inf) -> DEMSystem:
+                    capture_time: float = math.inf, far_steps: int = 1,
+                    far_tol: float = FAR_TOL) -> DEMSystem:
     """A DEMSystem for the pair set-up ``built`` (``cfddem.pair.scene.build(config)``, a
     frozen :class:`cfddem.pair.setup.PairSetup`)
-    (``capture_time``: see :class:`cfddem.dem.NearContact`)."""
+    (``capture_time``, ``far_steps``, ``far_tol``: see :class:`cfddem.dem.NearContact`)."""
     geo, mat, mdl = built.geometry, built.material, built.model
     v0, h0, h_min, e_c = built.v0, built.h0, built.h_min, built.e_c
     r1 = geo.r1
     nc = NearContact(law=mdl.law, mu=mdl.mu, h_min=h_min, l0=mdl.l0, hamaker=mdl.hamaker,
                      z0=mdl.z0, h0_over_r=h0 / geo.r_cut, scheme=scheme, record=True,
-                     capture_time=capture_time)
+                     capture_time=capture_time, far_steps=far_steps, far_tol=far_tol)
     model = ContactModel([SolidMaterial(mat.young, mat.poisson)],
                          restitution=max(e_c, 1e-6), friction=0.0, tangential="none",
                          near_contact=nc)
@@ -100,12 +102,14 @@ def _normal_velocity(dem: DEMSystem) -> tuple[float, float]:
     k = np.argsort(st.pid)
     d = st.x[k[0]] - st.x[k[1]]
     return float(np.dot(st.v[k[1]] - st.v[k[0]], -d / np.linalg.norm(d))), \
-        float(dem.nlist.hist[0, H_STATE])
+        float(dem.passage_list.hist[0, H_STATE])
 
 
-def simulate_pair(built: PairSetup, scheme: str = "path", dt: float | None = None) -> dict:
-    """Run the DEM pair scene; returns e_DEM, outcome, time step (and why), scheme, steps."""
-    dem = pair_dem_system(built, scheme, dt)
+def simulate_pair(built: PairSetup, scheme: str = "path", dt: float | None = None,
+                  far_steps: int = 1, far_tol: float = FAR_TOL) -> dict:
+    """Run the DEM pair scene; returns e_DEM, outcome, time step (and why), scheme, steps,
+    and the far gap h_far of ``far_steps`` (:mod:`cfddem.dem.far`; inf when off)."""
+    dem = pair_dem_system(built, scheme, dt, far_steps=far_steps, far_tol=far_tol)
     v0, h0, h_min = built.v0, built.h0, built.h_min
     vdw = built.model.hamaker > 0.0
     t_max = MAX_CROSSINGS * h0 / v0
@@ -137,7 +141,8 @@ def simulate_pair(built: PairSetup, scheme: str = "path", dt: float | None = Non
             break
     return {"e_dem": e_dem, "outcome": outcome, "touched": touched, "dt": dem.dt,
             "dt_auto": dem.dt_auto, "dt_reason": dem.dt_reason, "scheme": scheme,
-            "steps": dem.step, "sim_time": dem.time, "wall_s": time.perf_counter() - t0}
+            "steps": dem.step, "sim_time": dem.time, "wall_s": time.perf_counter() - t0,
+            "h_far": dem.h_far}
 
 
 def _gap(dem: DEMSystem) -> float:

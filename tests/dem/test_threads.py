@@ -6,11 +6,19 @@ import numba
 import numpy as np
 import pytest
 
-from cfddem.dem import ContactModel, DEMSystem, ParticleState, SolidMaterial, Walls
+from cfddem.dem import (
+    ContactModel,
+    DEMSystem,
+    NearContact,
+    ParticleState,
+    SolidMaterial,
+    Walls,
+)
 
 
-def falling_lattice(threads):
-    """2,197 spheres (above DEMSystem.PARALLEL_MIN_PARTICLES) collapsing in a box."""
+def falling_lattice(threads, near=None):
+    """2,197 spheres (above DEMSystem.PARALLEL_MIN_PARTICLES) collapsing in a box (``near``:
+    a NearContact, whose list is striped together with the contact list)."""
     n, a, r = 13, 1.1e-3, 5e-4
     k, j, i = np.meshgrid(np.arange(n), np.arange(n), np.arange(n), indexing="ij")
     x = (np.column_stack([i.ravel(), j.ravel(), k.ravel()]) + 0.5) * a
@@ -18,21 +26,27 @@ def falling_lattice(threads):
     v = np.column_stack([rng.uniform(-0.1, 0.1, (x.shape[0], 2)), np.zeros(x.shape[0])])
     st = ParticleState.spheres(x, r, 2500.0, v=v)
     lo, hi = np.zeros(3), np.array([n * a, n * a, n * a + 0.01])
-    model = ContactModel([SolidMaterial(1e7, 0.3)], restitution=0.9, friction=0.3)
+    model = ContactModel([SolidMaterial(1e7, 0.3)], restitution=0.9, friction=0.3,
+                         near_contact=near)
     return DEMSystem(st, model, Walls.box(lo, hi), lo, hi, dt=3e-6, v_char=0.1,
                      skin=2e-4, threads=threads)
 
 
+NEAR = NearContact(law="k1", mu=1.8e-5, h_min=2.5e-5, record=True, bond_gap=5e-5,
+                   far_steps=5)
+
+
 @pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs two threads")
-def test_one_and_two_threads_give_bitwise_identical_runs():
+@pytest.mark.parametrize("near", [None, NEAR], ids=["dry", "near_record_far"])
+def test_one_and_two_threads_give_bitwise_identical_runs(near):
     runs = []
     for threads in (1, 2):
-        dem = falling_lattice(threads)
+        dem = falling_lattice(threads, near)
         assert dem.state.n >= DEMSystem.PARALLEL_MIN_PARTICLES
         dem.advance(600)
         order = np.argsort(dem.state.pid)
         runs.append((dem.state.x[order], dem.state.v[order], dem.state.w[order],
-                     dem.nlist.builds, len(dem.nlist.stripe_start) - 1))
+                     dem.nlist.builds, len(dem.stripe_start) - 1))
     (x1, v1, w1, b1, s1), (x2, v2, w2, b2, s2) = runs
     assert b1 == b2 > 1 and s1 == s2 >= 4  # rebuilt, and several stripes to share out
     assert np.array_equal(x1, x2) and np.array_equal(v1, v2) and np.array_equal(w1, w2)

@@ -7,7 +7,8 @@ beforehand on a 2x2x2 warm-up system and excluded), particle_steps_per_s, final_
 translational), mean_z (m), final_erot, final_vmax, neighbour rebuilds, list slots, and
 cpu_s (process CPU time of the loop: close to wall_s x threads unless the machine is shared).
 ``--near-contact`` switches on the near-contact model (k1 lubrication in air, h0 = R,
-h_min = R/10) to measure its cost; the benchmark itself is dry.
+h_min = R/10) to measure its cost; the benchmark itself is dry. ``--far-steps K`` evaluates
+the pairs far from contact once every K steps (``near_contact.far_steps``, cfddem.dem.far).
 """
 
 from __future__ import annotations
@@ -44,9 +45,10 @@ def settle_state(nx: int, ny: int, nz: int) -> tuple[ParticleState, np.ndarray]:
     return ParticleState.spheres(x, 0.5 * D, RHO, v=v), hi
 
 
-def settle_system(nx, ny, nz, near=False, threads=None) -> DEMSystem:
+def settle_system(nx, ny, nz, near=False, threads=None, far_steps=1) -> DEMSystem:
     state, hi = settle_state(nx, ny, nz)
-    nc = NearContact(law="k1", mu=1.8e-5, h_min=0.05 * D, l0=0.0) if near else None
+    nc = NearContact(law="k1", mu=1.8e-5, h_min=0.05 * D, l0=0.0,
+                     far_steps=far_steps) if near else None
     model = ContactModel([SolidMaterial(1.0e7, 0.3)], restitution=0.9, friction=0.3,
                          near_contact=nc)
     lo = np.zeros(3)
@@ -63,10 +65,13 @@ def main(argv=None) -> int:
     ap.add_argument("--threads", type=int, default=1,
                     help="numba threads; 0: the DEM's automatic choice between 1 and all")
     ap.add_argument("--near-contact", action="store_true")
+    ap.add_argument("--far-steps", type=int, default=1,
+                    help="with --near-contact: near_contact.far_steps (cfddem.dem.far)")
     args = ap.parse_args(argv)
     numba.set_num_threads(args.threads or numba.config.NUMBA_NUM_THREADS)
     settle_system(2, 2, 2, args.near_contact).advance(5)  # compile (or load cache): excluded
-    dem = settle_system(args.nx, args.ny, args.nz, args.near_contact, args.threads or None)
+    dem = settle_system(args.nx, args.ny, args.nz, args.near_contact, args.threads or None,
+                        args.far_steps)
     t0, c0 = time.perf_counter(), time.process_time()
     dem.advance(args.steps)
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
@@ -74,7 +79,7 @@ def main(argv=None) -> int:
     n = st.n
     print(json.dumps({
         "code": "cfddem", "n": n, "steps": args.steps, "threads": args.threads,
-        "near_contact": args.near_contact, "wall_s": wall, "cpu_s": cpu,
+        "near_contact": args.near_contact, "far_steps": args.far_steps, "wall_s": wall, "cpu_s": cpu,
         "particle_steps_per_s": n * args.steps / wall, "final_ke": st.kinetic_energy(),
         "mean_z": float(np.mean(st.x[:, 2])), "final_erot": st.rotational_energy(),
         "final_vmax": float(np.sqrt(np.max(np.sum(st.v ** 2, axis=1)))),

@@ -59,13 +59,12 @@ def measure(n: int, steps: int, repeats: int, variant: str) -> dict:
     c0 = time.process_time()
     dem.advance(steps)
     run_cpu = time.process_time() - c0
-    st, nl, m = dem.state, dem.nlist, dem.model
+    st, nl = dem.state, dem.passage_list
+    b = dem._blocks()
 
     def forces():
-        pair_forces(st.x, st.v, st.w, st.f, st.t, st.radius, st.mass, st.mat, nl.start,
-                    nl.nbr, nl.stripe_start, nl.hist, m.pp, m.n_mat, m.ids, m.ncp, dem.nct,
-                    dem.dt, dem.max_overlap, dem.flags, dem.fvals, dem.time, dem.rec_p,
-                    dem.ebuf, dem.ecount)
+        pair_forces(b.particles, b.nbrs, b.near, b.contact, dem.dt, dem.time, b.fail,
+                    b.passages)
 
     forces()
     best = np.inf
@@ -80,7 +79,8 @@ def measure(n: int, steps: int, repeats: int, variant: str) -> dict:
     h_touch = 0.0 if variant == "dry" else H_MIN
     return {"variant": variant, "n": st.n, "steps": steps,
             "run_ns_per_particle_step_cpu": 1e9 * run_cpu / (st.n * steps),
-            "force_kernel_ns_per_particle": 1e9 * best / st.n, "list_slots": int(nl.n_slots),
+            "force_kernel_ns_per_particle": 1e9 * best / st.n,
+            "contact_list_slots": int(dem.nlist.n_slots), "list_slots": int(nl.n_slots),
             "pairs_in_near_range": int((h < 0.5 * dem_settle.D).sum()) if variant != "dry"
             else None, "pairs_in_contact": int((h < h_touch).sum()),
             "final_ke": st.kinetic_energy()}
