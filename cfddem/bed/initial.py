@@ -33,12 +33,15 @@ GAS_ONLY = {"domain": ("nx", "ny")}
 # the bed.method = 'file' keys do not shape a settled bed (kept out: shipped hashes stay valid)
 FILE_ONLY = ("positions_file", "positions_format", "positions_axes", "positions_origin",
              "positions_max_overlap")
+# nor do the near-contact keys of the run's time stepping and lists: settling runs without
+# lubrication, with every pair every step (cfddem.bed.scene._contact_model)
+NEAR_RUN_ONLY = ("far_steps", "far_tolerance", "skin")
 
 
 def bed_hash(cfg) -> str:
     """Hash of every configuration value the settled bed depends on (``cfg``: the typed
     configuration; the same hash as of the resolved dict's sections)."""
-    skip = {**GAS_ONLY, "bed": FILE_ONLY}
+    skip = {**GAS_ONLY, "bed": FILE_ONLY, "near_contact": NEAR_RUN_ONLY}
     sub = {k: {kk: v for kk, v in dataclasses.asdict(getattr(cfg, k)).items()
                if kk not in skip.get(k, ())}
            for k in BED_KEYS}

@@ -35,12 +35,14 @@ from cfddem.bed.scene import _contact_model
 from cfddem.bed.schema import SCHEMA
 from cfddem.config.typed import typed
 from cfddem.dem import ContactModel, DEMSystem, ParticleState, Walls
+from cfddem.dem.far import FAR_TOL
 from cfddem.scenes import load_case
 
 VARIANTS = ("dry", "control", "near", "near_record")
 
 
-def model_for(cfg, ph, variant: str, far_steps: int = 1) -> ContactModel:
+def model_for(cfg, ph, variant: str, far_steps: int = 1,
+              far_tol: float = FAR_TOL) -> ContactModel:
     """The case's contact chain in one of the ``VARIANTS``."""
     model = _contact_model(cfg, ph)
     p = cfg.particles
@@ -53,24 +55,26 @@ def model_for(cfg, ph, variant: str, far_steps: int = 1) -> ContactModel:
     else:
         near = model.near
     if near is not None:
-        near = dataclasses.replace(near, far_steps=far_steps)
+        near = dataclasses.replace(near, far_steps=far_steps, far_tol=far_tol)
     return ContactModel(model.materials, p.restitution, p.friction, p.rolling_friction,
                         normal=cfg.contact.normal, tangential=cfg.contact.tangential,
                         rolling=cfg.contact.rolling, near_contact=near)
 
 
-def system(cfg, ph, bed, variant: str, far_steps: int = 1) -> DEMSystem:
+def system(cfg, ph, bed, variant: str, far_steps: int = 1,
+           far_tol: float = FAR_TOL) -> DEMSystem:
     dom = cfg.domain
     lo, hi = np.zeros(3), np.array([dom.width, build.depth(cfg), dom.height])
     st = ParticleState.spheres(bed["x"], bed["radius"], ph.rho_p)
-    return DEMSystem(st, model_for(cfg, ph, variant, far_steps), Walls.box(lo, hi), lo, hi,
+    return DEMSystem(st, model_for(cfg, ph, variant, far_steps, far_tol), Walls.box(lo, hi), lo, hi,
                      gravity=build.gravity_dem(), dt=cfg.contact.dt_dem,
                      v_char=cfg.contact.impact_velocity, mode="slab",
                      max_overlap=cfg.contact.max_overlap, skin=cfg.contact.skin, threads=1)
 
 
-def run(cfg, ph, bed, variant: str, steps: int, lift: float, far_steps: int) -> dict:
-    dem = system(cfg, ph, bed, variant, far_steps)
+def run(cfg, ph, bed, variant: str, steps: int, lift: float, far_steps: int,
+        far_tol: float) -> dict:
+    dem = system(cfg, ph, bed, variant, far_steps, far_tol)
     f_ext = np.zeros((dem.state.n, 3))
     f_ext[:, 2] = -lift * dem.state.mass * build.gravity_dem()[2]
     dem.advance(10, f_ext)
@@ -93,21 +97,29 @@ def main(argv=None) -> int:
     ap.add_argument("--lift", type=float, default=1.0,
                     help="upward force on each particle, in units of its weight")
     ap.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=VARIANTS)
-    ap.add_argument("--far-steps", type=int, default=1,
-                    help="near_contact.far_steps of the near-contact variants")
+    ap.add_argument("--far-steps", type=int, nargs="+", default=[1],
+                    help="near_contact.far_steps of the near-contact variants (each value a "
+                         "variant of its own, named <variant>_far<K> for K > 1)")
+    ap.add_argument("--far-tol", type=float, default=FAR_TOL,
+                    help="near_contact.far_tolerance of the near-contact variants")
     args = ap.parse_args(argv)
     case_dir, _, _, raw = load_case(args.case, [])
     cfg = typed(raw, SCHEMA)
     ph = build.check(cfg)
     bed = np.load(case_dir / cfg.bed.file)
-    rows = {v: [] for v in args.variants}
+    runs = {}
+    for v in args.variants:
+        for k in ([1] if v == "dry" else args.far_steps):
+            runs[v if k == 1 else f"{v}_far{k}"] = (v, k)
+    rows = {name: [] for name in runs}
     for rep in range(args.repeats + 1):
-        for v in args.variants:
-            r = run(cfg, ph, bed, v, args.steps if rep else 20, args.lift, args.far_steps)
+        for name, (v, k) in runs.items():
+            r = run(cfg, ph, bed, v, args.steps if rep else 20, args.lift, k, args.far_tol)
             if rep:  # the first round compiles (or loads the cache) and warms up
-                rows[v].append(r)
+                rows[name].append(r)
     out = {"case": str(args.case), "particles": int(bed["x"].shape[0]), "steps": args.steps,
            "repeats": args.repeats, "lift": args.lift, "far_steps": args.far_steps,
+           "far_tol": args.far_tol,
            "threads": 1, "variants": {}}
     for v, rs in rows.items():
         out["variants"][v] = {
