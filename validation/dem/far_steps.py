@@ -1,7 +1,7 @@
 """Error of the far-gap evaluation (near_contact.far_steps, cfddem.dem.far) on the isolated pair.
 
 usage: python validation/dem/far_steps.py [--far-steps 10 30] [--st 3 10 30 100 300 1000]
-       [--cases ...] [--out validation/dem/out]
+       [--cases ...] [--out validation/dem]
 
 For each case of the pair table (the four of tests/dem/test_pair_dem.py: Case 1 FCC, Case 2
 glass beads, Case 3 glass beads with van der Waals, FCC against a wall) and each St, the DEM
@@ -61,7 +61,7 @@ def main(argv=None) -> int:
     ap.add_argument("--st", type=float, nargs="+", default=[3.0, 10.0, 30.0, 100.0, 300.0,
                                                             1000.0])
     ap.add_argument("--cases", nargs="+", default=list(CASES), choices=list(CASES))
-    ap.add_argument("--out", type=Path, default=Path(__file__).parent / "out")
+    ap.add_argument("--out", type=Path, default=Path(__file__).parent)
     args = ap.parse_args(argv)
     rows = []
     for case in args.cases:
