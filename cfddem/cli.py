@@ -16,10 +16,10 @@ import logging
 import sys
 import warnings
 
-from .version import __version__
 from .config import ConfigError
 from .errors import Interrupted, NumericalFailure, OutputError, RunWarning, SimulationStopped
 from .runtime import configure_for_run
+from .version import __version__
 
 COMMANDS = {
     "run": "run a case directory (case.toml): writes its output folder",

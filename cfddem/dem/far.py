@@ -7,16 +7,16 @@ F_L = -g(h) dh/dt, so int F_L dt = -(G(h_b) - G(h_a)) with G' = g
 (:func:`cfddem.physics.near_contact.lub_impulse`). A pair whose gap is above ``h_far`` is
 therefore evaluated once every K steps (``NC_FAR_DT`` = K dt) and given, at that evaluation,
 the lubrication momentum of the whole gap change since the last one (gaps clamped to the
-lubrication area [h_min, h0]) and the van der Waals impulse F_vdW(h) x the elapsed time, as a
-force over that one step. Nothing is lost; the momentum arrives up to K steps late. Relative to
-the pair's momentum that lag is at most K dt g / m_eff (the damping over K steps) and
-(K dt)^2 k_vdW / m_eff (k_vdW = dF_vdW/dh), both held below a tolerance (``NearContact.far_tol``, default ``FAR_TOL``) by the choice of
-``h_far`` (:func:`far_gap`): the smallest gap above which both hold for the scene's lightest
-pair. A pair is far when h > h_far + 2 K dt |v_rel|, so it cannot reach h_far before its next
-evaluation unless its relative speed doubles meanwhile (if it does, the momentum is still
-exact, only later); a listed pair out of range is looked at again after K steps when its gap
-exceeds h0 by the same guard, and on entry it is given the impulse from h0 on. Pairs below are evaluated every step by the scheme of
-:mod:`cfddem.dem.near`. Walls are always evaluated every step.
+lubrication area [h_min, h0]) and the van der Waals impulse F_vdW(h) x the elapsed time, as a force
+over that one step. Nothing is lost; the momentum arrives up to K steps late. Relative to the pair's
+momentum that lag is at most K dt g / m_eff (the damping over K steps) and (K dt)^2 k_vdW / m_eff
+(k_vdW = dF_vdW/dh), both held below a tolerance (``NearContact.far_tol``, default ``FAR_TOL``) by
+the choice of ``h_far`` (:func:`far_gap`): the smallest gap above which both hold for the scene's
+lightest pair. A pair is far when h > h_far + 2 K dt |v_rel|, so it cannot reach h_far before its
+next evaluation unless its relative speed doubles meanwhile (if it does, the momentum is still
+exact, only later); a listed pair out of range is looked at again after K steps when its gap exceeds
+h0 by the same guard, and on entry it is given the impulse from h0 on. Pairs below are evaluated
+every step by the scheme of :mod:`cfddem.dem.near`. Walls are always evaluated every step.
 
 History columns (near-contact list): ``H_T_EVAL`` the time of the last far evaluation (0: the
 pair is evaluated every step), ``H_H_PAID`` the gap up to which its lubrication impulse has

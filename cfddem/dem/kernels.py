@@ -19,11 +19,12 @@ compiled apart (``inline="never"``) to take the blocks, they made the settle ben
 slower.
 
 Race freedom and reproducibility: particles are cut into stripes of consecutive rows (see
-:func:`cfddem.dem.neighbour.cut_stripes`), each at least as wide as the largest row distance
-j - i of a pair of either list, so a stripe's pairs only touch its own rows and the next stripe's.
-``pair_forces`` runs the even stripes in parallel, then the odd ones; within a stripe pairs
-are summed in list order (a row's contact pairs, then its near pairs). Every force sum is therefore taken in the same order whatever the
-number of threads, and results are bitwise identical for 1, 2 or more threads.
+:func:`cfddem.dem.neighbour.cut_stripes`), each at least as wide as the largest row distance j - i
+of a pair of either list, so a stripe's pairs only touch its own rows and the next stripe's.
+``pair_forces`` runs the even stripes in parallel, then the odd ones; within a stripe pairs are
+summed in list order (a row's contact pairs, then its near pairs). Every force sum is therefore
+taken in the same order whatever the number of threads, and results are bitwise identical for 1, 2
+or more threads.
 
 Each step kernel has a serial twin (``*_serial``): the same Python function compiled without
 ``parallel=True`` (:func:`_serial`), which the DEM calls for a few particles on one thread

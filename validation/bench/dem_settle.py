@@ -79,7 +79,8 @@ def main(argv=None) -> int:
     n = st.n
     print(json.dumps({
         "code": "cfddem", "n": n, "steps": args.steps, "threads": args.threads,
-        "near_contact": args.near_contact, "far_steps": args.far_steps, "wall_s": wall, "cpu_s": cpu,
+        "near_contact": args.near_contact, "far_steps": args.far_steps, "wall_s": wall,
+        "cpu_s": cpu,
         "particle_steps_per_s": n * args.steps / wall, "final_ke": st.kinetic_energy(),
         "mean_z": float(np.mean(st.x[:, 2])), "final_erot": st.rotational_energy(),
         "final_vmax": float(np.sqrt(np.max(np.sum(st.v ** 2, axis=1)))),
