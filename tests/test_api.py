@@ -23,8 +23,8 @@ PAIR, FCC = CASES / "pair_fcc", CASES / "fcc_bed"
 # two CFD steps of the shipped FCC bed (its settled bed is shipped), every output each step
 FCC_SETS = {"run.end_time": 2e-4, "run.progress": False, "output.snapshot": False,
             "output.monitors_every": {"steps": 1}, "output.vtk_every": {"steps": 1},
-            "output.checkpoint_every": {"steps": 1}, "passages.write_every": {"steps": 1},
-            "passages.capture_time": 1e-4, "agglomerates.every": {"steps": 1},
+            "output.checkpoint_every": {"steps": 1}, "output.passages_every": {"steps": 1},
+            "passages.capture_time": 1e-4, "output.agglomerates_every": {"steps": 1},
             "agglomerates.persistence": 1e-4}
 
 

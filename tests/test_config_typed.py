@@ -35,9 +35,10 @@ def test_sections_mirror_the_schema_and_are_frozen(schema):
 
 def test_bed_hash_is_the_hash_of_the_resolved_sections():
     resolved = resolve({"case": {"scene": "bed"}, "particles": {"count": 10}}, BED)
-    # the grid and bed.method = 'file' keys shape no settled bed
-    skip = {**GAS_ONLY, "bed": FILE_ONLY}
-    sub = {k: {kk: v for kk, v in resolved[k].items() if kk not in skip.get(k, ())}
+    skip = {**GAS_ONLY, "bed": FILE_ONLY}  # the grid and bed.method = 'positions' keys
+    sections = {k: dict(resolved[k]) for k in BED_KEYS}
+    sections["bed"]["file"] = sections["bed"].pop("settled_file")  # hashed by its old name
+    sub = {k: {kk: v for kk, v in sections[k].items() if kk not in skip.get(k, ())}
            for k in BED_KEYS}
     want = hashlib.sha256(json.dumps(sub, sort_keys=True, default=str).encode()).hexdigest()
     assert bed_hash(typed(resolved, BED)) == want[:16]

@@ -20,6 +20,7 @@ SECTIONS = set(BED) | set(PAIR) | {"dem"}
 KEYS = {f"{s}.{k}" for schema in (BED, PAIR) for s, table in schema.items() for k in table}
 DOTTED = re.compile(r"(?<![\w.])([a-z_]+)\.([a-z_][a-z0-9_]*)")
 FILE_SUFFIXES = {"toml", "png", "py", "json", "csv", "npz", "vtu", "pvd"}  # file names
+OLD_SPELLINGS = PKG / "config" / "renamed.py"  # names the old keys to refuse them
 
 
 def _message_strings(tree):
@@ -37,6 +38,8 @@ def _message_strings(tree):
 def named_keys():
     found = []
     for path in sorted(PKG.rglob("*.py")):
+        if path == OLD_SPELLINGS:
+            continue
         tree = ast.parse(path.read_text())
         for const in _message_strings(tree):
             if not isinstance(const.value, str):

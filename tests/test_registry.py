@@ -44,8 +44,8 @@ def test_every_entry_is_a_schema_and_cli_choice():
     assert BED["near_contact"]["law"].choices == ("auto",) + tuple(LAW_IDS)
     assert BED["near_contact"]["scheme"].choices == tuple(SCHEME_IDS)
     assert BED["coupling"]["drag"].choices == tuple(DRAG_LAWS)
-    assert PAIR["model"]["law"].choices == ("auto",) + tuple(LAW_IDS)
-    assert PAIR["dem"]["scheme"].choices == tuple(SCHEME_IDS)
+    assert PAIR["near_contact"]["law"].choices == ("auto",) + tuple(LAW_IDS)
+    assert PAIR["near_contact"]["scheme"].choices == tuple(SCHEME_IDS)
     assert tuple(_choices("--dem-scheme")) == tuple(SCHEME_IDS)
     assert _choices("--law") is None or tuple(_choices("--law")) == ("auto",) + tuple(LAW_IDS)
 

@@ -116,8 +116,8 @@ def test_checkpoint_of_another_case_is_refused(tmp_path):
 FCC = Path(__file__).parents[1] / "cases" / "fcc_bed"
 FCC_SETS = ["run.end_time=6e-4", "run.progress=false", "output.snapshot=false",
             "output.vtk=false", "output.monitors_every={steps = 1}",
-            "output.checkpoint_every={steps = 2}", "passages.write_every={steps = 1}",
-            "passages.capture_time=2e-4", "agglomerates.every={steps = 1}",
+            "output.checkpoint_every={steps = 2}", "output.passages_every={steps = 1}",
+            "passages.capture_time=2e-4", "output.agglomerates_every={steps = 1}",
             "agglomerates.persistence=1e-4"]
 
 

@@ -89,13 +89,12 @@ def physics(cfg: CaseConfig) -> Physics:
     gas = fluid(gas_cfg.fluid, rho_f=gas_cfg.rho, mu=gas_cfg.mu, l0=gas_cfg.l0)
     mat = material(p.material, rho_p=p.rho_p, young=p.young, poisson=p.poisson)
     d = p.diameter
-    r = 0.5 * d
     n = particle_count(cfg, mat.rho_p)
     u_t = terminal_velocity(d, mat.rho_p, gas.rho_f, gas.mu)
     u_mf_wy = min_fluidization_wen_yu(d, mat.rho_p, gas.rho_f, gas.mu)
     u_mf_er = min_fluidization_ergun(d, mat.rho_p, gas.rho_f, gas.mu, EPS_MF_NOMINAL)
     nc_cfg = cfg.near_contact
-    h_min = near_gap(cfg, mat.roughness_over_r * r)
+    h_min = near_gap(cfg, mat.roughness_over_r)
     hamaker = mat.hamaker if nc_cfg.hamaker is None else nc_cfg.hamaker
     reasons = [
         f"particles: {n} x {p.material} d = {d:g} m (sd {p.diameter_sd:g} m), "
@@ -139,18 +138,22 @@ def bond_number(d: float, rho_p: float, hamaker: float, h_min: float, z0: float)
     return vdw_force(h_min, 0.25 * d, hamaker, z0) / (rho_p * math.pi * d ** 3 / 6.0 * G)
 
 
-def near_gap(cfg: CaseConfig, preset: float) -> float:
-    """The roughness-limited minimum gap h_min [m]: near_contact.h_min, or h_min_over_r x R,
-    or the material preset ``preset``."""
+def near_gap(cfg: CaseConfig, roughness_over_r: float) -> float:
+    """The roughness-limited minimum gap h_min [m]: near_contact.h_min, or (h_min_over_r, else
+    the material's ``roughness_over_r``) x r_cut of the bed's smallest pair.
+
+    Every ``*_over_r`` gap key divides by r_cut = min(R1, R2), as in the pair scene: h0 is
+    taken per pair; h_min, one gap for the whole bed, at its smallest pair (r_cut = d_min / 2,
+    :func:`d_min`), so that h_min < h0 holds for every pair when h_min_over_r < h0_over_r.
+    In a monodisperse bed r_cut = particles.diameter / 2 for every pair."""
     nc_cfg = cfg.near_contact
     if nc_cfg.h_min is not None and nc_cfg.h_min_over_r is not None:
         raise ConfigError("near_contact: give near_contact.h_min or near_contact.h_min_over_r, "
                           "not both")
     if nc_cfg.h_min is not None:
         return nc_cfg.h_min
-    if nc_cfg.h_min_over_r is not None:
-        return nc_cfg.h_min_over_r * 0.5 * cfg.particles.diameter
-    return preset
+    over_r = roughness_over_r if nc_cfg.h_min_over_r is None else nc_cfg.h_min_over_r
+    return over_r * 0.5 * d_min(cfg)
 
 
 def near_on(ph: Physics) -> bool:
@@ -356,10 +359,9 @@ def schedules(cfg: CaseConfig) -> dict[str, Schedule]:
             "monitors": Schedule.from_table("output.monitors_every", o.monitors_every),
             "checkpoint": Schedule.from_table("output.checkpoint_every",
                                               o.checkpoint_every),
-            "passages": Schedule.from_table("passages.write_every",
-                                            cfg.passages.write_every),
-            "agglomerates": Schedule.from_table("agglomerates.every",
-                                                cfg.agglomerates.every)}
+            "passages": Schedule.from_table("output.passages_every", o.passages_every),
+            "agglomerates": Schedule.from_table("output.agglomerates_every",
+                                                o.agglomerates_every)}
 
 
 def pair_setting(cfg: CaseConfig, ph: Physics) -> PairSetting:

@@ -2,7 +2,7 @@
 the DEM (no gas), and reused while the keys that shape it are unchanged (their hash is stored
 in the file).
 
-Where a settled bed comes from, in order: the case's ``bed.file`` (shipped beside case.toml;
+Where a settled bed comes from, in order: the case's ``bed.settled_file`` (shipped beside case.toml;
 only *read*, never written: the case folders stay as shipped) if its hash matches; else the
 user cache ``<cache>/beds/<hash>.npz`` (:func:`cfddem.cachedir.cache_dir`; set
 ``CFDDEM_CACHE_DIR`` to move it); else the bed is settled and (with ``bed.cache``) saved to
@@ -30,16 +30,21 @@ from ..io.atomic import atomic_path
 # keys whose values shape the settled bed (the gas grid does not: settling has no gas)
 BED_KEYS = ("domain", "particles", "bed", "contact", "near_contact")
 GAS_ONLY = {"domain": ("nx", "ny")}
-# the bed.method = 'file' keys do not shape a settled bed (kept out: shipped hashes stay valid)
+# the bed.method = 'positions' keys do not shape a settled bed (kept out: shipped hashes stay valid)
 FILE_ONLY = ("positions_file", "positions_format", "positions_axes", "positions_origin",
              "positions_max_overlap")
+
+
+# renamed keys enter the hash under the names the shipped beds were hashed with
+HASH_NAMES = {"bed": {"settled_file": "file"}}
 
 
 def bed_hash(cfg) -> str:
     """Hash of every configuration value the settled bed depends on (``cfg``: the typed
     configuration; the same hash as of the resolved dict's sections)."""
     skip = {**GAS_ONLY, "bed": FILE_ONLY}
-    sub = {k: {kk: v for kk, v in dataclasses.asdict(getattr(cfg, k)).items()
+    sub = {k: {HASH_NAMES.get(k, {}).get(kk, kk): v
+               for kk, v in dataclasses.asdict(getattr(cfg, k)).items()
                if kk not in skip.get(k, ())}
            for k in BED_KEYS}
     return hashlib.sha256(json.dumps(sub, sort_keys=True, default=str).encode()).hexdigest()[:16]
@@ -125,7 +130,7 @@ def file_positions(case_dir, cfg, n: int, depth: float) -> tuple[np.ndarray, np.
     b, dom, p = cfg.bed, cfg.domain, cfg.particles
     name = b.positions_file
     if not name:
-        raise ConfigError("bed.positions_file: required with bed.method = 'file'; allowed: a "
+        raise ConfigError("bed.positions_file: required with bed.method = 'positions'; allowed: a "
                           "file name relative to the case directory (OpenFOAM list, .csv or "
                           ".npz)")
     axes, origin = b.positions_axes, b.positions_origin
@@ -209,17 +214,17 @@ def settle(make_dem, state: ParticleState, settle_time: float) -> DEMSystem:
 def initial_bed(case_dir: Path, cfg, n: int, rho_p: float, make_dem,
                 log=print, gap: float = 0.0, *, depth: float,
                 positions: tuple[np.ndarray, np.ndarray] | None = None) -> ParticleState:
-    """The initial bed: with ``bed.method = 'file'`` the particles of ``positions`` (``(x,
+    """The initial bed: with ``bed.method = 'positions'`` the particles of ``positions`` (``(x,
     radius)`` of :func:`file_positions`, read once: ``BedSetup.positions``); else loaded from
-    ``bed.file`` if its hash matches, else inserted (every gap above ``gap`` [m]) in a box
+    ``bed.settled_file`` if its hash matches, else inserted (every gap above ``gap`` [m]) in a box
     ``depth`` [m] thick (``cfddem.bed.build.depth``), settled, and (with ``bed.cache``) saved.
     ``cfg``: the typed configuration; ``make_dem(state, settling=True)`` builds the DEMSystem
     for settling."""
     dom, bc = cfg.domain, cfg.bed
-    if bc.method == "file":
+    if bc.method == "positions":
         x, radius = positions
         log(f"initial bed: {n} particle(s) at rest from {bc.positions_file} "
-            "(bed.method = 'file')")
+            "(bed.method = 'positions')")
         return ParticleState.spheres(x, radius, rho_p)
     planar = dom.mode == "2d"
     dia = diameters(cfg.particles, n)
@@ -237,7 +242,7 @@ def initial_bed(case_dir: Path, cfg, n: int, rho_p: float, make_dem,
                               f"particles above domain.height = {dom.height:g} m")
         log(f"initial bed: {n} particle(s) placed at rest (bed.method = 'place')")
         return ParticleState.spheres(pos, 0.5 * dia, rho_p)
-    path = Path(case_dir) / bc.file
+    path = Path(case_dir) / bc.settled_file
     key = bed_hash(cfg)
     cached = bed_cache_path(key)
     if bc.cache:
@@ -282,7 +287,7 @@ def save_bed(path: Path, x: np.ndarray, radius: np.ndarray, key: str) -> Path:
 def load_bed(path: Path, n: int, key: str, shipped: bool):
     """``(x, radius)`` of a bed file whose hash is ``key``, or None (another hash, or a
     damaged cache file). A damaged shipped file or one with non-finite or wrong-shaped data
-    is a ConfigError naming ``bed.file``."""
+    is a ConfigError naming ``bed.settled_file``."""
     try:
         with np.load(path, allow_pickle=False) as data:
             if str(data["hash"]) != key:
@@ -292,15 +297,15 @@ def load_bed(path: Path, n: int, key: str, shipped: bool):
     except Exception as exc:  # zipfile, pickle, key or format errors: all mean "unreadable"
         if not shipped:
             return None
-        raise ConfigError(f"bed.file = {str(path)!r}: not a readable settled-bed file "
-                          f"({type(exc).__name__}); restore it, or point bed.file at another "
-                          "file name to settle a new bed") from None
+        raise ConfigError(f"bed.settled_file = {str(path)!r}: not a readable settled-bed file "
+                          f"({type(exc).__name__}); restore it, or point bed.settled_file at "
+                          "another file name to settle a new bed") from None
     ok = (x.shape == (n, 3) and radius.shape == (n,) and np.all(np.isfinite(x))
           and np.all(np.isfinite(radius)) and np.all(radius > 0.0))
     if not ok:
         if not shipped:
             return None
-        raise ConfigError(f"bed.file = {str(path)!r}: positions or radii are not finite, not "
-                          f"positive or not {n} particles; restore it, or point bed.file at "
-                          "another file name to settle a new bed")
+        raise ConfigError(f"bed.settled_file = {str(path)!r}: positions or radii are not "
+                          f"finite, not positive or not {n} particles; restore it, or point "
+                          "bed.settled_file at another file name to settle a new bed")
     return x, radius

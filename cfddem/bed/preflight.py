@@ -128,7 +128,7 @@ def preflight(setup: BedSetup) -> list[str]:
                           f"volume / domain.width x domain.height x depth), above the packing "
                           f"limit {limit:g}; lower particles.count / particles.bed_mass or "
                           "raise domain.height")
-    if cfg.bed.method == "file":
+    if cfg.bed.method == "positions":
         if setup.positions is None:
             lines.append("bed: bed.positions_file not checked here (no case directory)")
         else:

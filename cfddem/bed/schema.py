@@ -78,9 +78,9 @@ SCHEMA = {
     "bed": {
         "method": Key("settle", "", "settle: insert on a loose lattice and settle under gravity "
                       "(DEM, no gas); place: the lattice itself, at rest, its top layer at "
-                      "bed.place_height (e.g. one sphere to drop); file: the positions (and "
-                      "radii) of bed.positions_file, at rest", type=str,
-                      choices=("settle", "place", "file")),
+                      "bed.place_height (e.g. one sphere to drop); positions: the positions "
+                      "(and radii) of bed.positions_file, at rest", type=str,
+                      choices=("settle", "place", "positions")),
         "place_height": Key(None, "m", "centre height of the top lattice layer for "
                             "method = 'place' (default: the lattice from the floor)", lo=0.0,
                             lo_open=True, nullable=True),
@@ -88,13 +88,14 @@ SCHEMA = {
                            lo=0.0, lo_open=True, hi=100.0),
         "insert_fill": Key(0.35, "-", "solid fraction of the loose insertion lattice", lo=0.01,
                            hi=0.5),
-        "cache": Key(True, "", "reuse a settled bed (bed.file, else the user cache) while "
-                     "the particle, domain and contact keys are unchanged, and save a newly "
+        "cache": Key(True, "", "reuse a settled bed (bed.settled_file, else the user cache) "
+                     "while the particle, domain and contact keys are unchanged, and save a newly "
                      "settled one to the user cache ($CFDDEM_CACHE_DIR)", type=bool),
-        "file": Key("initial_bed.npz", "", "shipped settled-bed file, relative to the case "
-                    "directory (read if its hash matches, never written)", type=str),
-        "positions_file": Key("", "", "initial positions for method = 'file', relative to the "
-                              "case directory (or absolute): an OpenFOAM vector list "
+        "settled_file": Key("initial_bed.npz", "", "shipped settled-bed file, relative to the "
+                            "case directory (read if its hash matches, never written)",
+                            type=str),
+        "positions_file": Key("", "", "initial positions for method = 'positions', relative "
+                              "to the case directory (or absolute): an OpenFOAM vector list "
                               "(kinematicCloudPositions, may be gzipped), a CSV with a header "
                               "x, y, z [, r or d] or an npz "
                               "(positions, radii); in metres; without radii the diameters are "
@@ -149,12 +150,14 @@ SCHEMA = {
         "hamaker": Key(None, "J", "Hamaker constant (default: the material preset)", lo=0.0,
                        hi=1e-17, nullable=True),
         "h_min": Key(None, "m", "roughness-limited minimum gap, where the solid contact "
-                     "engages (default: the material's roughness x R; give h_min or "
-                     "h_min_over_r)", lo=0.0, lo_open=True, nullable=True),
-        "h_min_over_r": Key(None, "-", "minimum gap over the mean radius (alternative to "
-                            "h_min)", lo=0.0, lo_open=True, hi=0.5, nullable=True),
-        "h0_over_r": Key(1.0, "-", "lubrication cut-off h0 over min(R1, R2) (the paper's h0 = "
-                         "R)", lo=0.0, lo_open=True, hi=2.0),
+                     "engages, one for the bed (default: the material's roughness x r_cut of "
+                     "the smallest pair; give h_min or h_min_over_r)", lo=0.0, lo_open=True,
+                     nullable=True),
+        "h_min_over_r": Key(None, "-", "minimum gap over r_cut = min(R1, R2) of the bed's "
+                            "smallest pair, d_min / 2 (alternative to h_min)", lo=0.0,
+                            lo_open=True, hi=0.5, nullable=True),
+        "h0_over_r": Key(1.0, "-", "lubrication cut-off h0 over r_cut = min(R1, R2), per pair "
+                         "(the paper's h0 = R)", lo=0.0, lo_open=True, hi=2.0),
         "z0": Key(Z0, "m", "minimum molecular distance, the van der Waals floor", lo=1e-11,
                   hi=1e-8),
         "v_collision_min": Key(None, "m/s", "slowest collision velocity the bed is expected "
@@ -177,8 +180,6 @@ SCHEMA = {
         "capture_time": Key(0.02, "s", "a passage still inside the range this long after "
                             "entry is recorded as captured", lo=0.0, lo_open=True,
                             hi=1e4),
-        "write_every": Key({"time": 0.01}, "", "schedule of the passage writes: {time = s} "
-                           "or {steps = n}", type=dict),
     },
     "agglomerates": {
         "bond_gap_over_hmin": Key(1.0, "-", "bond gap over h_min: a bond is a particle pair "
@@ -186,8 +187,6 @@ SCHEMA = {
                                   lo=0.0, lo_open=True, hi=1e4),
         "persistence": Key(0.01, "s", "time a pair must stay within the bond gap to count "
                            "as bonded", lo=0.0, hi=1e4),
-        "every": Key({"time": 0.005}, "", "schedule of the agglomerate samples "
-                     "(agglomerates.csv, agglomerate_sizes.csv)", type=dict),
     },
     "coupling": {
         "drag": Key("gidaspow", "", "drag closure", type=str, choices=DRAG_LAWS.choices()),
@@ -242,6 +241,11 @@ SCHEMA = {
         "checkpoint_every": Key({"time": 0.05}, "", "checkpoint schedule (checkpoint_<step>.npz, "
                                 "the last two kept; also at a clean stop and at the end; "
                                 "cfddem run --restart continues from one)", type=dict),
+        "passages_every": Key({"time": 0.01}, "", "schedule of the passage writes "
+                              "(output/passages/, with passages.record)", type=dict),
+        "agglomerates_every": Key({"time": 0.005}, "", "schedule of the agglomerate samples "
+                                  "(agglomerates.csv, agglomerate_sizes.csv, with "
+                                  "passages.record)", type=dict),
         "snapshot": Key(True, "", "PNG snapshot of the final bed (pyvista, off-screen)",
                         type=bool),
     },

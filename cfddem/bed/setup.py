@@ -52,7 +52,7 @@ class BedSetup:
         None otherwise).
     positions : (ndarray (N, 3), ndarray (N,)) or None
         ``(x, radius)`` [m] of ``bed.positions_file`` in the DEM frame, read and checked once
-        (``bed.method = 'file'`` with a case directory; None otherwise).
+        (``bed.method = 'positions'`` with a case directory; None otherwise).
     """
 
     cfg: build.CaseConfig
@@ -95,7 +95,7 @@ def bed_setup(config: dict, case_dir=None) -> BedSetup:
     settling = _contact_model(cfg, ph, settling=True) if cfg.bed.method == "settle" else None
     depth = build.depth(cfg)
     positions = None
-    if cfg.bed.method == "file" and case_dir is not None:
+    if cfg.bed.method == "positions" and case_dir is not None:
         positions = file_positions(case_dir, cfg, ph.n, depth)
     return BedSetup(cfg=cfg, physics=ph, depth=depth, near_on=build.near_on(ph),
                     recording=build.recording(cfg, ph), schedules=schedules,

@@ -1,12 +1,13 @@
 """``cfddem pair``: one isolated-pair collision through the lubrication area.
 
-Example: ``cfddem pair --material fcc --diameter 50e-6 --v0 0.0098 --hmin-over-r 0.1 --json``.
+Example: ``cfddem pair --material fcc --diameter 50e-6 --v0 0.0098 --h-min-over-r 0.1 --json``.
 Every option maps to a key of the pair scene's schema (:mod:`cfddem.pair.scene`), so the
 command and ``cases/*/case.toml`` share one validator; errors name the option.
 """
 
 from __future__ import annotations
 
+import argparse
 import json
 
 from ..config.keys import ConfigError, resolve
@@ -15,27 +16,37 @@ from ..physics.submodels import SCHEME_IDS
 
 # option -> (section, key, type); the value None (option absent) keeps the schema default
 OPTIONS = {
-    "--material": ("particle", "material", str),
-    "--diameter": ("particle", "diameter", float),
-    "--diameter2": ("particle", "diameter2", float),
-    "--rho-p": ("particle", "rho_p", float),
-    "--hamaker": ("particle", "hamaker", float),
-    "--roughness-over-r": ("particle", "roughness_over_r", float),
-    "--fluid": ("fluid", "name", str),
-    "--mu": ("fluid", "mu", float),
-    "--rho-f": ("fluid", "rho_f", float),
-    "--l0": ("fluid", "l0", float),
+    "--material": ("particles", "material", str),
+    "--diameter": ("particles", "diameter", float),
+    "--diameter2": ("particles", "diameter2", float),
+    "--rho-p": ("particles", "rho_p", float),
+    "--roughness-over-r": ("particles", "roughness_over_r", float),
+    "--fluid": ("gas", "fluid", str),
+    "--mu": ("gas", "mu", float),
+    "--rho": ("gas", "rho", float),
+    "--l0": ("gas", "l0", float),
     "--v0": ("collision", "v0", float),
     "--v0-over-ut": ("collision", "v0_over_ut", float),
     "--ut-law": ("collision", "ut_law", str),
-    "--h0": ("collision", "h0", float),
-    "--h0-over-r": ("collision", "h0_over_r", float),
-    "--hmin": ("collision", "hmin", float),
-    "--hmin-over-r": ("collision", "hmin_over_r", float),
     "--e-c": ("collision", "e_c", float),
-    "--law": ("model", "law", str),
-    "--vdw": ("model", "vdw", str),
+    "--law": ("near_contact", "law", str),
+    "--van-der-waals": ("near_contact", "van_der_waals", str),
+    "--hamaker": ("near_contact", "hamaker", float),
+    "--h0": ("near_contact", "h0", float),
+    "--h0-over-r": ("near_contact", "h0_over_r", float),
+    "--h-min": ("near_contact", "h_min", float),
+    "--h-min-over-r": ("near_contact", "h_min_over_r", float),
 }
+RENAMED_OPTIONS = {"--rho-f": "--rho", "--vdw": "--van-der-waals", "--hmin": "--h-min",
+                   "--hmin-over-r": "--h-min-over-r"}
+"""Old option -> new option (the keys they set were renamed; cfddem.config.renamed)."""
+
+
+class _Renamed(argparse.Action):
+    """An old option: refused, naming the new one."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        parser.error(f"{option_string}: renamed; write {RENAMED_OPTIONS[option_string]}")
 
 
 def add_arguments(p):
@@ -45,12 +56,14 @@ def add_arguments(p):
         allowed = f"; {spec.allowed()}" if spec.choices else ""
         p.add_argument(opt, type=typ, default=None,
                        help=f"{spec.doc}{unit} (default: {spec.default}){allowed}")
+    for old in RENAMED_OPTIONS:
+        p.add_argument(old, action=_Renamed, help=argparse.SUPPRESS)
     p.add_argument("--wall", action="store_true", help="particle 2 is a plane wall")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.add_argument("--dem", action="store_true",
                    help="also simulate the same scene with the DEM and report e_DEM beside the "
                         "exact e (with the time step and near-contact scheme used)")
-    p.add_argument("--dem-scheme", default=scene.SCHEMA["dem"]["scheme"].default,
+    p.add_argument("--dem-scheme", default=scene.SCHEMA["near_contact"]["scheme"].default,
                    choices=SCHEME_IDS.choices(),
                    help="near-contact time integration of the --dem run (default: path)")
     p.add_argument("--dem-dt", type=float, default=None,
@@ -59,7 +72,7 @@ def add_arguments(p):
 
 def config_from_args(args) -> dict:
     """The validated scene configuration; ConfigError messages name the option."""
-    table = {"case": {"scene": "pair"}, "particle": {"wall": bool(args.wall)}}
+    table = {"case": {"scene": "pair"}, "particles": {"wall": bool(args.wall)}}
     for opt, (section, key, _) in OPTIONS.items():
         value = getattr(args, opt[2:].replace("-", "_"))
         if value is not None:
@@ -73,7 +86,7 @@ def config_from_args(args) -> dict:
 def _option_names(text: str) -> str:
     for opt, (section, key, _) in sorted(OPTIONS.items(), key=lambda kv: -len(kv[1][1])):
         text = text.replace(f"{section}.{key}", opt)
-    return text.replace("particle.wall", "--wall")
+    return text.replace("particles.wall", "--wall")
 
 
 def _fmt(x) -> str:
@@ -89,12 +102,8 @@ def main(args) -> int:
     except ConfigError as exc:
         raise ConfigError(_option_names(str(exc))) from None
     if args.dem:
-        from ..pair.dem_run import simulate_pair
-
-        dem = simulate_pair(scene.build(config), args.dem_scheme, args.dem_dt)
-        dem["e_exact"] = summary["exact"]["e"]
-        dem["e_error"] = dem["e_dem"] - dem["e_exact"]
-        summary["dem"] = dem
+        summary["dem"] = scene.dem_result(scene.build(config), args.dem_scheme,
+                                          summary["exact"]["e"], args.dem_dt)
     if args.json:
         print(json.dumps(summary, indent=1, allow_nan=False))
         return 0
@@ -124,7 +133,7 @@ def main(args) -> int:
         print(f"F_L(h_min) / F_L(h0) on approach = {_fmt(summary['fig9_force_ratio'])}")
     if "dem" in summary:
         d = summary["dem"]
-        print(f"DEM:    e_DEM = {_fmt(d['e_dem'])} (exact {_fmt(d['e_exact'])}, error "
+        print(f"DEM:    e_DEM = {_fmt(d['e_dem'])} (exact {_fmt(ex['e'])}, error "
               f"{d['e_error']:+.3g}), {d['outcome']}, scheme {d['scheme']}, dt = "
               f"{_fmt(d['dt'])} s (auto {_fmt(d['dt_auto'])} s, limited by {d['dt_reason']}), "
               f"{d['steps']} steps")

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..errors import ConfigError  # the configuration family of cfddem.errors
+from .renamed import renamed_key_message, renamed_value_message
 
 MAX_MAGNITUDE = 1e20  # a number beyond this in SI units is a slip, whatever the key
 
@@ -107,6 +108,9 @@ class Key:
         elif not isinstance(value, t):
             raise ConfigError(f"{name} = {value!r}: wrong type; allowed: {self.allowed()}")
         if self.choices is not None and value not in self.choices:
+            renamed = renamed_value_message(name, value)
+            if renamed is not None:
+                raise ConfigError(renamed)
             raise ConfigError(f"{name} = {value!r}: unknown value; allowed: {self.allowed()}")
         if self.lo is not None and (value <= self.lo if self.lo_open else value < self.lo):
             raise ConfigError(f"{name} = {value!r}: out of range; allowed: {self.allowed()}")
@@ -121,24 +125,30 @@ def _unknown(name: str, known: list[str]) -> str:
     return f"{name}: unknown key{hint}; allowed keys here: {', '.join(sorted(known))}"
 
 
-def resolve(user: dict, schema: dict, prefix: str = "") -> dict:
+def resolve(user: dict, schema: dict, prefix: str = "", root: dict | None = None) -> dict:
     """Validate ``user`` against ``schema`` and return a new table with defaults filled in.
+    (``root``: the whole schema, when ``schema`` is one of its sections.)
 
     Raises
     ------
     ConfigError
-        For an unknown key, a wrong type or an out-of-range value, naming the dotted key.
+        For an unknown key, a wrong type or an out-of-range value, naming the dotted key; for
+        an old spelling of a renamed key (:mod:`cfddem.config.renamed`), naming the new key.
     """
+    root = schema if root is None else root
     if not isinstance(user, dict):
-        raise ConfigError(f"{prefix.rstrip('.') or 'case'}: expected a table, got {user!r}")
+        raise ConfigError(f"{prefix.rstrip('.') or 'case'}: expected a table, got {user!r}",
+                          key=prefix.rstrip(".") or None)
     for name in user:
         if name not in schema:
-            raise ConfigError(_unknown(prefix + name, list(schema)), key=prefix + name)
+            renamed = renamed_key_message(prefix + name, user[name], root)
+            raise ConfigError(renamed or _unknown(prefix + name, list(schema)),
+                              key=prefix + name)
     out = {}
     for name, spec in schema.items():
         dotted = prefix + name
         if isinstance(spec, dict):
-            out[name] = resolve(user.get(name, {}), spec, dotted + ".")
+            out[name] = resolve(user.get(name, {}), spec, dotted + ".", root)
         else:
             if name in user:
                 out[name] = spec.check(dotted, user[name])

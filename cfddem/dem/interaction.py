@@ -24,11 +24,11 @@ from ..physics.contact import (
     P_BETA,
     P_DAMP_LIN,
     P_DAMP_T,
+    P_FRICTION,
     P_GEFF,
     P_KN_LIN,
     P_KT_RATIO,
-    P_MU,
-    P_MU_ROLL,
+    P_ROLLING_FRICTION,
     P_YEFF,
     coulomb_tangential,
     normal_coeffs,
@@ -45,8 +45,8 @@ def solid_contact(normal, tangential, rolling, pp, row, delta, r_eff, m_eff, enx
 
     ``pp[row]`` holds the material-pair constants (columns P_* of
     :mod:`cfddem.physics.contact`). ``f_adh`` >= 0 is the adhesive (van der Waals) force
-    pulling the contact together [N]; it raises the Coulomb limit to mu |f_c + f_adh|: the
-    critical normal force of an adhesive contact is the net normal force plus twice the
+    pulling the contact together [N]; it raises the Coulomb limit to friction |f_c + f_adh|:
+    the critical normal force of an adhesive contact is the net normal force plus twice the
     pull-off force (Thornton & Yin 1991; Marshall 2009, J. Comput. Phys. 228, 1541, eq. 31;
     LAMMPS ``pair granular`` ``Fncrit = |F_ne + 2 F_pulloff|``), and the net normal force here
     is f_c - f_adh. Returns (f_c, f_el, ftx, fty, ftz, sx, sy, sz, mrx, mry,
@@ -69,9 +69,10 @@ def solid_contact(normal, tangential, rolling, pp, row, delta, r_eff, m_eff, enx
     sx -= sn * enx
     sy -= sn * eny
     sz -= sn * enz
-    ftx, fty, ftz, sx, sy, sz = coulomb_tangential(tangential, pp[row, P_MU], k_t, g_t,
+    ftx, fty, ftz, sx, sy, sz = coulomb_tangential(tangential, pp[row, P_FRICTION], k_t, g_t,
                                                    f_c + f_adh, sx, sy, sz, vtx, vty, vtz)
-    mrx, mry, mrz = rolling_torque(rolling, pp[row, P_MU_ROLL], f_el, r_eff, wlx, wly, wlz)
+    mrx, mry, mrz = rolling_torque(rolling, pp[row, P_ROLLING_FRICTION], f_el, r_eff,
+                                   wlx, wly, wlz)
     return f_c, f_el, ftx, fty, ftz, sx, sy, sz, mrx, mry, mrz
 
 

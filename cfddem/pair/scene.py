@@ -7,12 +7,13 @@ regime and why, St_c*, St_e*, v_c*, v_e*, e by exact integration of the chosen l
 the paper's closed form); ``run`` also writes ``pair.json`` (summary, resolved configuration,
 path) and ``pair_fig9.png`` (v(h) and F(h), as the paper's Fig. 9) into the output folder.
 
-Gaps given ``*_over_r`` are relative to r_cut = min(R1, R2) (R for identical spheres, as in the
-paper). ``collision.v0`` unset means ``v0_over_ut`` x u_t of particle 1 (u_t by
-``collision.ut_law``; ``stokes`` is the paper's definition, u_t = 0.098 m/s for FCC 50 um);
-``collision.st`` sets v0 from the Stokes number instead. ``dem.run = true`` also simulates the
-collision with the DEM (``cfddem.pair.dem_run.simulate_pair``, automatic time step) and adds its
-result under ``dem`` in the summary (``e_dem``, ``error`` = e_DEM - e_exact, steps, wall time).
+Gaps given ``*_over_r`` (``near_contact.h0_over_r``, ``h_min_over_r``) are relative to
+r_cut = min(R1, R2) (R for identical spheres, as in the paper), as in the bed scene.
+``collision.v0`` unset means ``v0_over_ut`` x u_t of particle 1 (u_t by ``collision.ut_law``;
+``stokes`` is the paper's definition, u_t = 0.098 m/s for FCC 50 um); ``collision.st`` sets v0
+from the Stokes number instead. ``dem.run = true`` also simulates the collision with the DEM
+(``cfddem.pair.dem_run.simulate_pair``, automatic time step) and adds its result under
+``dem`` in the summary (``e_dem``, ``e_error`` = e_DEM - e_exact, steps, wall time).
 """
 
 from __future__ import annotations
@@ -48,7 +49,7 @@ SCHEMA = {
         "scene": Key("pair", "", "scene kind", type=str, choices=("pair",)),
         "description": Key("", "", "free text", type=str),
     },
-    "particle": {
+    "particles": {
         "material": Key("fcc", "", "Table 1 preset", type=str, choices=tuple(MATERIALS)),
         "diameter": Key(50e-6, "m", "diameter of particle 1", lo=1e-8, hi=0.1),
         "diameter2": Key(None, "m", "diameter of particle 2 (default: same as particle 1)",
@@ -56,18 +57,16 @@ SCHEMA = {
         "wall": Key(False, "", "particle 2 is a plane wall (sphere-plane collision)", type=bool),
         "rho_p": Key(None, "kg/m^3", "particle density (default: preset)", lo=10.0,
                      hi=1e5, nullable=True),
-        "hamaker": Key(None, "J", "Hamaker constant (default: preset; 0 = no vdW; solids "
-                       "in air are 1e-20 to 1e-18)", lo=0.0, hi=1e-17, nullable=True),
-        "roughness_over_r": Key(None, "-", "roughness h_r / R (default: preset)", lo=0.0,
+        "roughness_over_r": Key(None, "-", "roughness h_r / r_cut (default: preset)", lo=0.0,
                                 lo_open=True, hi=1.0, hi_open=True, nullable=True),
     },
-    "fluid": {
-        "name": Key("air_300K", "", "Table 1 fluid preset", type=str, choices=tuple(FLUIDS)),
+    "gas": {
+        "fluid": Key("air_300K", "", "Table 1 fluid preset", type=str, choices=tuple(FLUIDS)),
         "mu": Key(None, "Pa s", "viscosity (default: preset; gases to viscous liquids: 1e-6 "
                   "to 10)", lo=1e-6, hi=10.0, nullable=True),
-        "rho_f": Key(None, "kg/m^3", "density (default: preset)", lo=0.0, lo_open=True,
-                     hi=2e4,
-                     nullable=True),
+        "rho": Key(None, "kg/m^3", "density (default: preset)", lo=0.0, lo_open=True,
+                   hi=2e4,
+                   nullable=True),
         "l0": Key(None, "m", "mean free path (default: preset; 0 = continuum)", lo=0.0, hi=1e-3,
                   nullable=True),
     },
@@ -80,27 +79,29 @@ SCHEMA = {
                   "instead of v0 / v0_over_ut)", lo=0.0, lo_open=True, nullable=True),
         "ut_law": Key("stokes", "", "drag law for u_t (stokes = the paper's u_t)", type=str,
                       choices=tuple(CD_LAWS)),
+        "e_c": Key(1.0, "-", "restitution of the elastic contact at h_min", lo=0.0, hi=1.0),
+    },
+    "near_contact": {
+        "law": Key("auto", "", "lubrication law (auto = the paper's law for the regime)",
+                   type=str, choices=LAW_CHOICES),
+        "van_der_waals": Key("auto", "", "van der Waals: auto (regime decides), on, off",
+                             type=str, choices=("auto", "on", "off")),
+        "hamaker": Key(None, "J", "Hamaker constant (default: preset; 0 = no vdW; solids "
+                       "in air are 1e-20 to 1e-18)", lo=0.0, hi=1e-17, nullable=True),
         "h0": Key(None, "m", "entry gap of the lubrication area (default: h0_over_r x r_cut)",
                   lo=0.0, lo_open=True, nullable=True),
         "h0_over_r": Key(1.0, "-", "h0 / r_cut when h0 is not set", lo=0.0, lo_open=True,
                          hi=1.0),
-        "hmin": Key(None, "m", "minimum gap (default: hmin_over_r x r_cut)", lo=Z0,
-                    nullable=True),
-        "hmin_over_r": Key(None, "-", "h_min / r_cut (default: the material's roughness)",
-                           lo=0.0, lo_open=True, hi=1.0, hi_open=True, nullable=True),
-        "e_c": Key(1.0, "-", "restitution of the elastic contact at h_min", lo=0.0, hi=1.0),
-    },
-    "model": {
-        "law": Key("auto", "", "lubrication law (auto = the paper's law for the regime)",
-                   type=str, choices=LAW_CHOICES),
-        "vdw": Key("auto", "", "van der Waals: auto (regime decides), on, off", type=str,
-                   choices=("auto", "on", "off")),
+        "h_min": Key(None, "m", "minimum gap (default: h_min_over_r x r_cut)", lo=Z0,
+                     nullable=True),
+        "h_min_over_r": Key(None, "-", "h_min / r_cut (default: the material's roughness)",
+                            lo=0.0, lo_open=True, hi=1.0, hi_open=True, nullable=True),
+        "scheme": Key("path", "", "DEM near-contact time integration (with dem.run)",
+                      type=str, choices=SCHEME_IDS.choices()),
     },
     "dem": {
         "run": Key(False, "", "also simulate the collision with the DEM (e_DEM beside e_exact; "
                    "cfddem.pair.dem_run)", type=bool),
-        "scheme": Key("path", "", "DEM near-contact time integration", type=str,
-                      choices=SCHEME_IDS.choices()),
     },
     "output": {
         "n_points": Key(200, "-", "gaps per stage in the v(h), F(h) path", type=int, lo=10,
@@ -115,28 +116,29 @@ def build(config: dict) -> PairSetup:
     :class:`~cfddem.pair.setup.PairSetup`. Raises ConfigError naming the key for inconsistent
     inputs.
     """
-    p, f, c, mdl = config["particle"], config["fluid"], config["collision"], config["model"]
-    mat = material(p["material"], rho_p=p["rho_p"], hamaker=p["hamaker"],
+    p, f, c = config["particles"], config["gas"], config["collision"]
+    mdl = config["near_contact"]
+    mat = material(p["material"], rho_p=p["rho_p"], hamaker=mdl["hamaker"],
                    roughness_over_r=p["roughness_over_r"])
-    gas = fluid(f["name"], mu=f["mu"], rho_f=f["rho_f"], l0=f["l0"])
+    gas = fluid(f["fluid"], mu=f["mu"], rho_f=f["rho"], l0=f["l0"])
     if mat.rho_p <= gas.rho_f:
-        raise ConfigError(f"particle.rho_p = {mat.rho_p:g}: must exceed fluid.rho_f = "
+        raise ConfigError(f"particles.rho_p = {mat.rho_p:g}: must exceed gas.rho = "
                           f"{gas.rho_f:g} kg/m^3 (u_t, u_mf need a settling particle)")
     r1 = 0.5 * p["diameter"]
     if p["wall"] and p["diameter2"] is not None:
-        raise ConfigError("particle.diameter2: not allowed with particle.wall (allowed: one of "
+        raise ConfigError("particles.diameter2: not allowed with particles.wall (allowed: one of "
                           "the two)")
     r2 = math.inf if p["wall"] else 0.5 * (p["diameter2"] or p["diameter"])
     geo = PairGeometry(r1, r2, mat.rho_p, mat.rho_p)
     rc = geo.r_cut
-    h0 = c["h0"] if c["h0"] is not None else c["h0_over_r"] * rc
-    if c["hmin"] is not None:
-        h_min, hmin_key = c["hmin"], "collision.hmin"
+    h0 = mdl["h0"] if mdl["h0"] is not None else mdl["h0_over_r"] * rc
+    if mdl["h_min"] is not None:
+        h_min, hmin_key = mdl["h_min"], "near_contact.h_min"
     else:
-        h_min = (c["hmin_over_r"] or mat.roughness_over_r) * rc
-        hmin_key = "collision.hmin_over_r"
+        h_min = (mdl["h_min_over_r"] or mat.roughness_over_r) * rc
+        hmin_key = "near_contact.h_min_over_r"
     if h0 > rc:
-        raise ConfigError(f"collision.h0 = {h0:.4g} m: out of range; allowed: 0 < h0 <= r_cut "
+        raise ConfigError(f"near_contact.h0 = {h0:.4g} m: out of range; allowed: 0 < h0 <= r_cut "
                           f"= {rc:.4g} m (the lubrication area)")
     if not h_min < h0:
         raise ConfigError(f"{hmin_key}: h_min = {h_min:.4g} m out of range; allowed: h_min < h0 "
@@ -153,9 +155,9 @@ def build(config: dict) -> PairSetup:
         v0 = c["st"] * (12.0 * math.pi * gas.mu * geo.r_eff ** 2) / geo.m_eff  # eq. 20
     regime = select_regime(geo, gas.mu, gas.l0, mat.hamaker, h_min, h0, v0, c["e_c"])
     law = regime.law if mdl["law"] == "auto" else mdl["law"]
-    vdw = regime.vdw if mdl["vdw"] == "auto" else mdl["vdw"] == "on"
+    vdw = regime.vdw if mdl["van_der_waals"] == "auto" else mdl["van_der_waals"] == "on"
     if vdw and mat.hamaker <= 0.0:
-        raise ConfigError("model.vdw = 'on': needs particle.hamaker > 0")
+        raise ConfigError("near_contact.van_der_waals = 'on': needs near_contact.hamaker > 0")
     model = PairModel(geo, gas.mu, gas.l0, law, mat.hamaker if vdw else 0.0)
     return PairSetup(material=mat, fluid=gas, geometry=geo, v0=v0, u_t=u_t,
                      u_mf=min_fluidization_wen_yu(2 * r1, mat.rho_p, gas.rho_f, gas.mu),
@@ -224,10 +226,13 @@ def describe(config: dict) -> list[str]:
              + f", h0 = {b.h0:.4g} m, h_min = {b.h_min:.4g} m, v0 = {b.v0:.4g} m/s "
              f"(u_t = {b.u_t:.4g} m/s, St = {m.stokes_number(b.v0):.4g})"]
     lines += b.regime.reasons
-    if config["model"]["law"] != "auto":
-        lines.append(f"law overridden by model.law = {m.law!r}: {nc.LAW_EQUATIONS[m.law]}")
-    if config["model"]["vdw"] != "auto":
-        lines.append(f"van der Waals forced {config['model']['vdw']} by model.vdw")
+    ncc = config["near_contact"]
+    if ncc["law"] != "auto":
+        lines.append(f"law overridden by near_contact.law = {m.law!r}: "
+                     f"{nc.LAW_EQUATIONS[m.law]}")
+    if ncc["van_der_waals"] != "auto":
+        lines.append(f"van der Waals forced {ncc['van_der_waals']} by "
+                     "near_contact.van_der_waals")
     return lines
 
 
@@ -261,16 +266,23 @@ def write_figure(summary: dict, png: Path) -> None:
     save_figure(fig, png, dpi=120)
 
 
+def dem_result(setup: PairSetup, scheme: str, e_exact: float, dt: float | None = None) -> dict:
+    """The DEM run of the pair (:func:`cfddem.pair.dem_run.simulate_pair`) with ``e_error`` =
+    e_DEM - e_exact: the ``dem`` block of ``pair.json`` and of ``cfddem pair --dem``."""
+    from .dem_run import simulate_pair
+
+    dem = simulate_pair(setup, scheme, dt)
+    return _finite_or_none(dem | {"e_error": dem["e_dem"] - e_exact})
+
+
 def run(case_dir, config: dict, out_dir) -> dict:
     """Evaluate the pair and write ``pair.json`` and ``pair_fig9.png`` into ``out_dir``."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     summary = evaluate(config, path=True)
     if config["dem"]["run"]:
-        from .dem_run import simulate_pair
-
-        dem = simulate_pair(build(config), config["dem"]["scheme"])
-        summary["dem"] = _finite_or_none(dem | {"error": dem["e_dem"] - summary["exact"]["e"]})
+        summary["dem"] = dem_result(build(config), config["near_contact"]["scheme"],
+                                    summary["exact"]["e"])
     write_json(out / "pair.json", {"config": config, "summary": summary}, allow_nan=False)
     if config["output"]["figure"]:
         write_figure(summary, out / "pair_fig9.png")

@@ -19,13 +19,15 @@ The linear spring-dashpot uses constant k_n and the damping that gives restituti
 linear oscillator (e.g. Schwager & Poeschel 2007, Granular Matter 9, 465):
 gamma_n = 2 sqrt(m* k_n) (-ln e) / sqrt(pi^2 + ln(e)^2), k_t = ratio x k_n.
 
-Coulomb limit: the tangential force (spring + dashpot) is capped at ``mu |F_n|`` and the
-spring elongation is reset to the capped force (LAMMPS ``pair granular`` ``mindlin``
-convention). LIGGGHTS caps the spring part only and adds the dashpot when not sliding, which
-can exceed ``mu |F_n|`` by the dashpot force; cfddem enforces ``|f_t| <= mu |f_n|`` exactly.
+Coulomb limit: the tangential force (spring + dashpot) is capped at ``friction |F_n|``
+(``friction``: the Coulomb coefficient, ``particles.friction``) and the spring elongation is
+reset to the capped force (LAMMPS ``pair granular`` ``mindlin`` convention). LIGGGHTS caps the
+spring part only and adds the dashpot when not sliding, which can exceed ``friction |F_n|`` by
+the dashpot force; cfddem enforces ``|f_t| <= friction |f_n|`` exactly.
 
 Rolling resistance: constant directional torque (LIGGGHTS ``rolling_friction cdt``,
-Ai et al. 2011, Powder Technol. 206, 269): ``M_r = -mu_r k_n delta R* w_rel/|w_rel|``.
+Ai et al. 2011, Powder Technol. 206, 269):
+``M_r = -rolling_friction k_n delta R* w_rel/|w_rel|``.
 """
 
 from __future__ import annotations
@@ -53,8 +55,8 @@ SQRT_5_6 = math.sqrt(5.0 / 6.0)
 P_YEFF = 0      # Y* [Pa]
 P_GEFF = 1      # G* [Pa]
 P_BETA = 2      # -beta (>= 0) for Hertz damping [-]
-P_MU = 3        # Coulomb friction coefficient [-]
-P_MU_ROLL = 4   # rolling friction coefficient [-]
+P_FRICTION = 3  # Coulomb friction coefficient [-]
+P_ROLLING_FRICTION = 4  # rolling friction coefficient [-]
 P_KN_LIN = 5    # linear normal stiffness [N/m]
 P_KT_RATIO = 6  # linear tangential / normal stiffness [-]
 P_DAMP_LIN = 7  # linear damping factor (-ln e)/sqrt(pi^2 + ln^2 e) [-]
@@ -78,7 +80,8 @@ def effective_moduli(y1: float, nu1: float, y2: float, nu2: float) -> tuple[floa
     return y_eff, g_eff
 
 
-def pair_params(y1, nu1, y2, nu2, e, mu, mu_roll=0.0, kn_linear=0.0, kt_ratio=2.0 / 7.0):
+def pair_params(y1, nu1, y2, nu2, e, friction, rolling_friction=0.0, kn_linear=0.0,
+                kt_ratio=2.0 / 7.0):
     """Parameter row (length N_PARAMS) for one material pair; see the P_* column names."""
     if not 0.0 < e <= 1.0:
         raise ValueError(f"restitution e = {e!r}: allowed 0 < e <= 1")
@@ -87,8 +90,8 @@ def pair_params(y1, nu1, y2, nu2, e, mu, mu_roll=0.0, kn_linear=0.0, kt_ratio=2.
     row[P_YEFF] = y_eff
     row[P_GEFF] = g_eff
     row[P_BETA] = -beta_from_restitution(e)
-    row[P_MU] = mu
-    row[P_MU_ROLL] = mu_roll
+    row[P_FRICTION] = friction
+    row[P_ROLLING_FRICTION] = rolling_friction
     row[P_KN_LIN] = kn_linear
     row[P_KT_RATIO] = kt_ratio
     row[P_DAMP_LIN] = -beta_from_restitution(e)
@@ -126,8 +129,8 @@ def normal_coeffs(normal, y_eff, g_eff, beta, kn_lin, kt_ratio, damp_lin, damp_t
 
 
 @njit(cache=True, error_model="numpy")
-def coulomb_tangential(tangential, mu, k_t, g_t, f_n, sx, sy, sz, vtx, vty, vtz):
-    """Tangential force with spring history and the Coulomb limit |f_t| <= mu |f_n|.
+def coulomb_tangential(tangential, friction, k_t, g_t, f_n, sx, sy, sz, vtx, vty, vtz):
+    """Tangential force with spring history and the Coulomb limit |f_t| <= friction |f_n|.
 
     ``(sx, sy, sz)`` is the tangential spring elongation already updated for this step and
     projected on the tangent plane, ``(vtx, vty, vtz)`` the tangential relative velocity at the
@@ -140,7 +143,7 @@ def coulomb_tangential(tangential, mu, k_t, g_t, f_n, sx, sy, sz, vtx, vty, vtz)
     fty = -k_t * sy - g_t * vty
     ftz = -k_t * sz - g_t * vtz
     ft2 = ftx * ftx + fty * fty + ftz * ftz
-    f_max = mu * abs(f_n)
+    f_max = friction * abs(f_n)
     if ft2 > f_max * f_max:
         ratio = f_max / math.sqrt(ft2)
         ftx *= ratio
@@ -156,7 +159,7 @@ def coulomb_tangential(tangential, mu, k_t, g_t, f_n, sx, sy, sz, vtx, vty, vtz)
 
 
 @njit(cache=True, error_model="numpy")
-def rolling_torque(rolling, mu_roll, f_n_elastic, r_eff, wx, wy, wz):
+def rolling_torque(rolling, rolling_friction, f_n_elastic, r_eff, wx, wy, wz):
     """Rolling-resistance torque on i (CDT model, Ai et al. 2011) for relative spin w_i - w_j.
 
     Returns (mx, my, mz) [N m]; j receives the opposite torque. ``ROLLING_NONE`` -> zeros.
@@ -166,7 +169,7 @@ def rolling_torque(rolling, mu_roll, f_n_elastic, r_eff, wx, wy, wz):
     wm = math.sqrt(wx * wx + wy * wy + wz * wz)
     if wm == 0.0:
         return 0.0, 0.0, 0.0
-    s = -mu_roll * abs(f_n_elastic) * r_eff / wm
+    s = -rolling_friction * abs(f_n_elastic) * r_eff / wm
     return s * wx, s * wy, s * wz
 
 

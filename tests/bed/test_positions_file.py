@@ -1,4 +1,4 @@
-"""bed.method = 'file': the three position formats read back what an independent writer put in
+"""bed.method = 'positions': the three position formats read back what an independent writer put in
 them, the axis mapping puts a known point where the docs say, and every bad file is a one-line
 ConfigError naming the key before any work starts."""
 
@@ -103,7 +103,7 @@ def _cfg(tmp_path, name, n, **bed):
     cfg = resolve({"case": {"scene": "bed"},
                    "domain": {"width": 0.015, "height": 0.02, "depth": 0.008},
                    "particles": {"diameter": D, "count": n},
-                   "bed": {"method": "file", "positions_file": name, **bed}}, SCHEMA)
+                   "bed": {"method": "positions", "positions_file": name, **bed}}, SCHEMA)
     return cfg
 
 

@@ -45,12 +45,12 @@ def calls(monkeypatch):
 
 
 def _file_case(tmp_path) -> Path:
-    """bed_2d with ``N`` particles read from a positions file (bed.method = 'file')."""
+    """bed_2d with ``N`` particles read from a positions file (bed.method = 'positions')."""
     case = tmp_path / "case"
     case.mkdir()
     text = (CASE / "case.toml").read_text()
     text = text.replace("count = 300", f"count = {N}").replace(
-        "[bed]\n", '[bed]\nmethod = "file"\npositions_file = "bed.npz"\n')
+        "[bed]\n", '[bed]\nmethod = "positions"\npositions_file = "bed.npz"\n')
     (case / "case.toml").write_text(text)
     # lattice in the DEM frame (x, depth, up) -> the file frame (width, up, depth)
     x = insertion_lattice(N, 0.02, 1e-3, 0.05, 1e-3, True, fill=0.3, seed=1)

@@ -86,5 +86,5 @@ def test_damaged_shipped_bed_is_one_config_error(tmp_path, monkeypatch, damage):
     if d is not None:
         d["hash"] = np.array(bed_hash(typed(_cfg(), SCHEMA)))
         np.savez(f, **d)
-    with pytest.raises(ConfigError, match="bed.file"):
+    with pytest.raises(ConfigError, match="bed.settled_file"):
         _bed(case, _cfg(), [])

@@ -54,12 +54,12 @@ def test_case_runs_and_checks(tmp_path, capsys):
     assert s["regime"]["case"] == 1 and s["law"] == "k1" and s["exact"]["escape"]
     assert s["fig9_force_ratio"] == pytest.approx(20, rel=0.05)
     assert (tmp_path / "pair_fig9.png").stat().st_size > 10000
-    assert data["config"]["collision"]["hmin_over_r"] == 0.1
+    assert data["config"]["near_contact"]["h_min_over_r"] == 0.1
 
 
 def test_pair_command_json(capsys):
     assert cli(["pair", "--material", "fcc", "--diameter", "50e-6", "--v0", "0.0049",
-                "--hmin-over-r", "0.1", "--json"]) == 0
+                "--h-min-over-r", "0.1", "--json"]) == 0
     s = json.loads(capsys.readouterr().out)
     assert s["exact"]["stage"] == "captured" and s["paper_closed_form"]["e"] == 0.0
     assert cli(["pair", "--material", "gb", "--wall", "--law", "numerical", "--v0", "0.05"]) == 0
@@ -68,8 +68,8 @@ def test_pair_command_json(capsys):
 
 @pytest.mark.parametrize("argv,named", [
     (["--diameter=-1e-6"], "--diameter"),
-    (["--hmin-over-r", "0.5", "--h0-over-r", "0.2"], "--hmin-over-r"),
-    (["--hmin", "1e-3"], "--hmin"),
+    (["--h-min-over-r", "0.5", "--h0-over-r", "0.2"], "--h-min-over-r"),
+    (["--h-min", "1e-3"], "--h-min"),
     (["--material", "steel"], "--material"),
     (["--law", "stokes"], "--law"),
     (["--e-c", "1.5"], "--e-c"),

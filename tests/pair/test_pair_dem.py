@@ -15,10 +15,10 @@ from cfddem.physics.constants import Z0
 from cfddem.physics.pair_theory import PairModel
 
 CASES = {
-    "case1_fcc": {"particle": {"material": "fcc"}},
-    "case2_gb": {"particle": {"material": "gb"}},
-    "case3_gb_vdw": {"particle": {"material": "gb"}, "collision": {"hmin": Z0}},
-    "wall_fcc": {"particle": {"material": "fcc", "wall": True}},
+    "case1_fcc": {"particles": {"material": "fcc"}},
+    "case2_gb": {"particles": {"material": "gb"}},
+    "case3_gb_vdw": {"particles": {"material": "gb"}, "near_contact": {"h_min": Z0}},
+    "wall_fcc": {"particles": {"material": "fcc", "wall": True}},
 }
 
 
@@ -71,8 +71,8 @@ def test_verlet_energy_error_of_a_vdw_collision_is_inside_the_capture_margin():
 def soft_beads_in_water(st):
     """Smooth soft glass beads in water (E = 1e7 Pa, h_min = 1 nm, no slip): at the automatic
     time step the lubrication damping rate times dt is far above the explicit limit of 2."""
-    table = {"particle": {"material": "gb"}, "fluid": {"mu": 1e-3, "l0": 0.0, "rho_f": 1000.0},
-             "collision": {"hmin": 1e-9}, "model": {"law": "paraboloid_r", "vdw": "off"}}
+    table = {"particles": {"material": "gb"}, "gas": {"mu": 1e-3, "l0": 0.0, "rho": 1000.0},
+             "near_contact": {"h_min": 1e-9, "law": "paraboloid_r", "van_der_waals": "off"}}
     cfg = config_for(table, st)
     built = scene.build(cfg)
     built = dataclasses.replace(built, material=dataclasses.replace(built.material, young=1e7))

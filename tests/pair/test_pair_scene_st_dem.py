@@ -12,7 +12,7 @@ from cfddem.pair.dem_run import simulate_pair
 
 
 def _cfg(**collision):
-    return resolve({"case": {"scene": "pair"}, "particle": {"material": "gb"},
+    return resolve({"case": {"scene": "pair"}, "particles": {"material": "gb"},
                     "collision": collision, "dem": {"run": True}, "output": {"figure": False,
                                                                              "n_points": 20}},
                    scene.SCHEMA)
@@ -34,5 +34,5 @@ def test_dem_run_adds_e_dem_of_pair_run(tmp_path):
     summary = scene.run(tmp_path, cfg, tmp_path)
     direct = simulate_pair(scene.build(cfg), "path")
     assert summary["dem"]["e_dem"] == direct["e_dem"] and summary["dem"]["steps"] == direct["steps"]
-    assert summary["dem"]["error"] == direct["e_dem"] - summary["exact"]["e"]
-    assert abs(summary["dem"]["error"]) < 0.005
+    assert summary["dem"]["e_error"] == direct["e_dem"] - summary["exact"]["e"]
+    assert abs(summary["dem"]["e_error"]) < 0.005

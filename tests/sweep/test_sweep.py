@@ -116,7 +116,7 @@ def test_four_points_then_resume_runs_nothing(client, tmp_path):
 def test_failing_point_is_retried_once_and_recorded(client, tmp_path):
     # h0 = 0.05 R below h_min = 0.1 R: valid keys, refused when the scene builds the pair
     points = [{"collision.e_c": 0.5}, {"collision.e_c": 0.9},
-              {"collision.e_c": 0.7, "collision.h0_over_r": 0.05}, {"collision.e_c": 0.3}]
+              {"collision.e_c": 0.7, "near_contact.h0_over_r": 0.05}, {"collision.e_c": 0.3}]
     out = tmp_path / "sw"
     df = cfddem.sweep(CASE, points=points, out=out, overrides=FAST, client=client,
                       progress=False)
@@ -143,7 +143,7 @@ def test_failing_point_is_retried_once_and_recorded(client, tmp_path):
 
 def test_vary_parsing_and_refusals(tmp_path):
     assert parse_vary("collision.e_c=0.5, 0.9,1") == ("collision.e_c", [0.5, 0.9, 1])
-    assert parse_vary("model.law=k1,'slip'")[1] == ["k1", "slip"]
+    assert parse_vary("near_contact.law=k1,'slip'")[1] == ["k1", "slip"]
     assert parse_vary("inlet.profile=[[0, 1], [1, 2]],[[0, 3]]")[1] == [[[0, 1], [1, 2]],
                                                                         [[0, 3]]]
     assert combine({"a.b": [1, 2], "c.d": [3, 4]}, zipped=True) == [{"a.b": 1, "c.d": 3},

@@ -162,7 +162,7 @@ def main(argv=None) -> int:
     ensure_run(args.case, run_dir, args.overrides)
     if not args.no_control:
         ensure_run(args.case, control_dir, args.overrides + CONTROL
-                   + [f"bed.file={(out / 'control_bed.npz').resolve()}"])
+                   + [f"bed.settled_file={(out / 'control_bed.npz').resolve()}"])
     cfg, ph, frame, aggl = load(run_dir)
     aggl_control = None if args.no_control else load(control_dir)[3]
     setting = build.pair_setting(typed(resolve(cfg, SCHEMA), SCHEMA), ph)

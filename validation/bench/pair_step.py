@@ -27,10 +27,10 @@ from cfddem.pair.dem_run import simulate_pair
 from cfddem.physics.constants import Z0
 
 CASES = {
-    "case1_fcc": {"particle": {"material": "fcc"}},
-    "case2_gb": {"particle": {"material": "gb"}},
-    "case3_gb_vdw": {"particle": {"material": "gb"}, "collision": {"hmin": Z0}},
-    "wall_fcc": {"particle": {"material": "fcc", "wall": True}},
+    "case1_fcc": {"particles": {"material": "fcc"}},
+    "case2_gb": {"particles": {"material": "gb"}},
+    "case3_gb_vdw": {"particles": {"material": "gb"}, "near_contact": {"h_min": Z0}},
+    "wall_fcc": {"particles": {"material": "fcc", "wall": True}},
 }
 
 

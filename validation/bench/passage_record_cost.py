@@ -52,7 +52,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     case_dir, _, _, cfg = load_case(args.case, [])
     ph = build.physics(typed(cfg, SCHEMA))
-    bed = np.load(case_dir / cfg["bed"]["file"])
+    bed = np.load(case_dir / cfg["bed"]["settled_file"])
     times = {False: [], True: []}
     for rep in range(4):
         for record in (False, True):

@@ -38,12 +38,12 @@ SCHEMES = ("explicit", "exponential", "path")
 
 
 def scenes():
-    out = {"air_fcc_case1": ({"particle": {"material": "fcc"}}, 10.0, None),
-           "air_gb_case2": ({"particle": {"material": "gb"}}, 10.0, None)}
+    out = {"air_fcc_case1": ({"particles": {"material": "fcc"}}, 10.0, None),
+           "air_gb_case2": ({"particles": {"material": "gb"}}, 10.0, None)}
     for h in (1e-9, 1e-8, 1e-7):
         out[f"water_soft_gb_hmin{h:g}"] = (
-            {"particle": {"material": "gb"}, "fluid": {"mu": 1e-3, "l0": 0.0, "rho_f": 1000.0},
-             "collision": {"hmin": h}, "model": {"law": "paraboloid_r", "vdw": "off"}},
+            {"particles": {"material": "gb"}, "gas": {"mu": 1e-3, "l0": 0.0, "rho": 1000.0},
+             "near_contact": {"h_min": h, "law": "paraboloid_r", "van_der_waals": "off"}},
             100.0, 1e7)
     return out
 

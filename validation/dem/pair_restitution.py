@@ -11,13 +11,13 @@ scene (cfddem.pair.dem_run) at the automatic time step. Pass: |e_DEM - e_exact| 
 every point. Writes pair_restitution.json and pair_restitution.png into --out
 (default validation/dem/, the committed reference results).
 
-The rows are one sweep (cfddem.sweep) of the pair scene ``pair_restitution.toml`` (DEM on) over
-particle.material, particle.wall, collision.hmin and collision.st: ``--jobs N`` dask workers (a
-LocalCluster), or ``--scheduler ADDRESS`` for a running cluster. Each row runs in
-``--sweep-dir/<hash>/`` (default ``validation/dem/out/pair_restitution.sweep``, not committed); a
-re-run skips the rows already done there. The St = 1 rows of the van der Waals cases are the long
-ones: the pair creeps in for about 1.5-2.4 s of simulated time, 1e8-3e8 steps at the automatic dt.
-``run_s`` is a row's wall time in its worker (exact e, DEM run, pair.json).
+The rows are one sweep (cfddem.sweep) of the pair scene ``pair_restitution.toml`` (DEM on)
+over particles.material, particles.wall, near_contact.h_min and collision.st: ``--jobs N`` dask
+workers (a LocalCluster), or ``--scheduler ADDRESS`` for a running cluster. Each row runs in
+``--sweep-dir/<hash>/`` (default ``validation/dem/out/pair_restitution.sweep``, not committed);
+a re-run skips the rows already done there. The St = 1 rows of the van der Waals cases are the
+long ones: the pair creeps in for about 1.5-2.4 s of simulated time, 1e8-3e8 steps at the
+automatic dt. ``run_s`` is a row's wall time in its worker (exact e, DEM run, pair.json).
 """
 
 from __future__ import annotations
@@ -40,10 +40,10 @@ from cfddem.sweeps.table import read_result
 
 TOLERANCE = 0.005
 CASES = {
-    "case1_fcc": {"particle": {"material": "fcc"}},
-    "case2_gb": {"particle": {"material": "gb"}},
-    "case3_gb_vdw": {"particle": {"material": "gb"}, "collision": {"hmin": Z0}},
-    "wall_fcc": {"particle": {"material": "fcc", "wall": True}},
+    "case1_fcc": {"particles": {"material": "fcc"}},
+    "case2_gb": {"particles": {"material": "gb"}},
+    "case3_gb_vdw": {"particles": {"material": "gb"}, "near_contact": {"h_min": Z0}},
+    "wall_fcc": {"particles": {"material": "fcc", "wall": True}},
 }
 
 
@@ -57,7 +57,7 @@ def point_of(name: str, st: float, scheme: str) -> dict:
     point = {k: v for sec, keys in table.items() for k, v in
              ((f"{sec}.{k}", v) for k, v in keys.items())}
     point["collision.st"] = st
-    point["dem.scheme"] = scheme
+    point["near_contact.scheme"] = scheme
     return point
 
 
@@ -68,7 +68,7 @@ def row_of(name: str, st: float, result: dict) -> dict:
                 "failed": result["error"], "run_s": result["wall_s"]}
     summary = result["summary"]
     dem = dict(summary["dem"])
-    err = dem.pop("error")
+    err = dem.pop("e_error")
     row = {"case": name, "st": st, "e_exact": summary["exact"]["e"], **dem, "error": err,
            "run_s": result["wall_s"]}
     row["pass"] = bool(abs(row["error"]) <= TOLERANCE)
