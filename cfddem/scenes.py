@@ -23,7 +23,7 @@ def scene_module(raw: dict):
     """Return the scene module named by ``case.scene`` in a raw case table."""
     case = raw.get("case", {})
     name = case.get("scene") if isinstance(case, dict) else None
-    if name not in SCENES:
+    if not isinstance(name, str) or name not in SCENES:
         raise ConfigError(f"case.scene = {name!r}: unknown scene; allowed: "
                           + ", ".join(repr(s) for s in SCENES))
     return importlib.import_module(SCENES[name])

@@ -322,6 +322,10 @@ def jet_faces(cfg: CaseConfig) -> np.ndarray:
     if half > 0.0 and not mask.any():
         raise ConfigError(f"inlet.jet_width = {2 * half:g} m covers no gas cell centre (cells "
                           f"{dx:g} m wide); it must exceed {2 * off.min():g} m")
+    if half > 0.0 and mask.all():
+        raise ConfigError(f"inlet.jet_width = {2 * half:g} m covers every gas cell of "
+                          f"domain.width = {dom.width:g} m; allowed: below {2 * off.max():g} m "
+                          "(a uniform inlet is inlet.velocity)")
     return mask
 
 
@@ -375,6 +379,11 @@ def pair_setting(cfg: CaseConfig, ph: Physics) -> PairSetting:
 def check(cfg: CaseConfig, ph: Physics) -> None:
     """The cross-key checks that need no heavy work (``ph``: :func:`physics` of ``cfg``); a
     warning goes into ``ph.reasons``."""
+    if cfg.inlet.jet_velocity > 0.0 and cfg.inlet.jet_width == 0.0:
+        raise ConfigError(f"inlet.jet_velocity = {cfg.inlet.jet_velocity:g} m/s needs "
+                          "inlet.jet_width > 0 (allowed: the jet's width in m, or "
+                          "inlet.jet_velocity = 0)")
+    settled_file_name(cfg.bed)
     dom = cfg.domain
     dmax = ph.d + 2.0 * cfg.particles.diameter_sd
     if dom.mode == "pseudo3d" and dom.depth < dmax:
@@ -386,6 +395,17 @@ def check(cfg: CaseConfig, ph: Physics) -> None:
     if cfg.coupling.void_fraction == "centroid" and cell < 3.0 * dmax:
         ph.reasons.append(f"warning: cells ({cell:g} m) are below 3 particle diameters: the "
                           "centroid void fraction will be noisy; 'divided' is smoother")
+
+
+def settled_file_name(bed) -> None:
+    """``bed.settled_file`` names a .npz file (a folder, an empty name or the case file itself
+    cannot hold a settled bed); ConfigError otherwise."""
+    name = bed.settled_file
+    if bed.method == "settle" and (not name.strip() or name.endswith(("/", "\\"))
+                                   or not name.lower().endswith(".npz")):
+        raise ConfigError(f"bed.settled_file = {name!r}: not a settled-bed file name; allowed: "
+                          "a .npz file name relative to the case directory (default "
+                          "'initial_bed.npz')")
 
 
 def gravity_dem() -> tuple[float, float, float]:

@@ -133,14 +133,10 @@ def file_positions(case_dir, cfg, n: int, depth: float) -> tuple[np.ndarray, np.
         raise ConfigError("bed.positions_file: required with bed.method = 'positions'; allowed: a "
                           "file name relative to the case directory (OpenFOAM list, .csv or "
                           ".npz)")
-    axes, origin = b.positions_axes, b.positions_origin
-    if sorted(str(a) for a in axes) != list(AXES) or not all(isinstance(a, str) for a in axes):
+    axes, origin = b.positions_axes, b.positions_origin  # three axes, three numbers (schema)
+    if sorted(axes) != list(AXES):
         raise ConfigError(f"bed.positions_axes = {axes!r}: allowed: a permutation of 'x', 'y', "
                           "'z' (the file axes of cfddem's width, up and depth)")
-    if len(origin) != 3 or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
-                                   and math.isfinite(v) for v in origin):
-        raise ConfigError(f"bed.positions_origin = {origin!r}: allowed: three finite numbers "
-                          "[x, y, z] in metres (file coordinates of cfddem's domain corner)")
     path = Path(case_dir) / name
     key = f"bed.positions_file = {name!r}"
     try:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ..config.keys import Key
+from ..config.keys import Key, schedule_key
 from ..coupling.coupler import VOID_FRACTION_METHODS
 from ..dem.flags import MAX_OVERLAP
 from ..dem.timestep import STEPS_PER_CONTACT
@@ -106,10 +106,14 @@ SCHEMA = {
         "positions_axes": Key(["x", "y", "z"], "", "the file axes that become cfddem's width "
                               "(grid x), up (grid y, against gravity) and depth, in that order: "
                               "a permutation of 'x', 'y', 'z' (an OpenFOAM column with z up and "
-                              "x through the depth: ['y', 'z', 'x'])", type=list),
+                              "x through the depth: ['y', 'z', 'x'])", type=list,
+                              items=tuple(Key(None, "", name, type=str, choices=("x", "y", "z"))
+                                          for name in ("width", "up", "depth"))),
         "positions_origin": Key([0.0, 0.0, 0.0], "m", "file coordinates (x, y, z) of cfddem's "
                                 "domain corner (width 0, floor, front wall), subtracted before "
-                                "the axes are mapped", type=list),
+                                "the axes are mapped", type=list,
+                                items=tuple(Key(None, "m", name, lo=-100.0, hi=100.0)
+                                            for name in ("x", "y", "z"))),
         "positions_max_overlap": Key(0.01, "-", "largest overlap / smaller radius allowed in "
                                      "bed.positions_file between two particles or a particle "
                                      "and a wall (a starting overlap releases its elastic "
@@ -208,8 +212,11 @@ SCHEMA = {
         "velocity": Key(0.0, "m/s", "superficial gas velocity through the distributor",
                         lo=0.0, hi=100.0),
         "ramp_time": Key(0.0, "s", "linear ramp from 0 to velocity", lo=0.0, hi=1e4),
-        "profile": Key([], "[s, m/s]", "piecewise-linear [time, superficial velocity] pairs; "
-                       "replaces velocity and ramp_time when given", type=list),
+        "profile": Key([], "[s, m/s]", "piecewise-linear [time, superficial velocity] pairs, "
+                       "times increasing; replaces velocity and ramp_time when given",
+                       type=list, item=Key(None, "", "[time, velocity]", type=list, items=(
+                           Key(None, "s", "time", lo=0.0, hi=1e4),
+                           Key(None, "m/s", "superficial velocity", lo=0.0, hi=100.0)))),
         "jet_width": Key(0.0, "m", "width of a central jet in the distributor (0: none); it "
                          "covers the gas cells whose centres lie inside it", lo=0.0, hi=100.0),
         "jet_velocity": Key(0.0, "m/s", "superficial gas velocity through the jet, ramped over "
@@ -235,17 +242,17 @@ SCHEMA = {
     "output": {
         "vtk": Key(True, "", "write the VTK series (particles, gas) with .pvd files",
                    type=bool),
-        "vtk_every": Key({"time": 0.01}, "", "VTK schedule: {time = s} or {steps = n}",
-                         type=dict),
-        "monitors_every": Key({"steps": 5}, "", "monitors.csv schedule", type=dict),
-        "checkpoint_every": Key({"time": 0.05}, "", "checkpoint schedule (checkpoint_<step>.npz, "
-                                "the last two kept; also at a clean stop and at the end; "
-                                "cfddem run --restart continues from one)", type=dict),
-        "passages_every": Key({"time": 0.01}, "", "schedule of the passage writes "
-                              "(output/passages/, with passages.record)", type=dict),
-        "agglomerates_every": Key({"time": 0.005}, "", "schedule of the agglomerate samples "
-                                  "(agglomerates.csv, agglomerate_sizes.csv, with "
-                                  "passages.record)", type=dict),
+        "vtk_every": schedule_key({"time": 0.01}, "VTK schedule: {time = s} or {steps = n}"),
+        "monitors_every": schedule_key({"steps": 5}, "monitors.csv schedule"),
+        "checkpoint_every": schedule_key({"time": 0.05}, "checkpoint schedule "
+                                         "(checkpoint_<step>.npz, the last two kept; also at a "
+                                         "clean stop and at the end; cfddem run --restart "
+                                         "continues from one)"),
+        "passages_every": schedule_key({"time": 0.01}, "schedule of the passage writes "
+                                       "(output/passages/, with passages.record)"),
+        "agglomerates_every": schedule_key({"time": 0.005}, "schedule of the agglomerate "
+                                           "samples (agglomerates.csv, agglomerate_sizes.csv, "
+                                           "with passages.record)"),
         "snapshot": Key(True, "", "PNG snapshot of the final bed (pyvista, off-screen)",
                         type=bool),
     },

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import difflib
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from ..errors import ConfigError  # the configuration family of cfddem.errors
@@ -45,6 +45,14 @@ class Key:
         The key must be given (no default).
     nullable : bool
         ``None`` (key absent, no default) is allowed and means "not set / derive it".
+    item : Key, optional
+        For a list: the key every element is checked against (a list of any length).
+    items : tuple of Key, optional
+        For a list of fixed length: element i is checked against ``items[i]``.
+    fields : dict of str to Key, optional
+        For a table: its allowed fields, each checked against its key (none filled in).
+    one_of : bool
+        For a table with ``fields``: exactly one field must be given (a schedule).
     """
 
     default: Any
@@ -58,11 +66,22 @@ class Key:
     choices: tuple | None = None
     required: bool = False
     nullable: bool = False
+    item: Key | None = field(default=None, compare=False)
+    items: tuple | None = field(default=None, compare=False)
+    fields: dict | None = field(default=None, compare=False)
+    one_of: bool = False
 
     def allowed(self) -> str:
         """Human-readable description of the allowed values."""
         if self.choices is not None:
             return "one of " + ", ".join(repr(c) for c in self.choices)
+        if self.items is not None:
+            return "a list [" + ", ".join(f"{k.doc}: {k.allowed()}" for k in self.items) + "]"
+        if self.item is not None:
+            return f"a list of {self.item.allowed()}"
+        if self.fields is not None:
+            parts = [f"{{{name} = {k.allowed()}}}" for name, k in self.fields.items()]
+            return " or ".join(parts) if self.one_of else "a table " + ", ".join(parts)
         parts = [_TYPE_NAMES.get(self.type, self.type.__name__)]
         if self.lo is not None:
             parts.append(("> " if self.lo_open else ">= ") + f"{self.lo:g}")
@@ -107,6 +126,10 @@ class Key:
                 raise ConfigError(f"{name} = {value!r}: wrong type; allowed: {self.allowed()}")
         elif not isinstance(value, t):
             raise ConfigError(f"{name} = {value!r}: wrong type; allowed: {self.allowed()}")
+        elif t is list:
+            value = self._check_elements(name, value)
+        elif t is dict and self.fields is not None:
+            value = self._check_fields(name, value)
         if self.choices is not None and value not in self.choices:
             renamed = renamed_value_message(name, value)
             if renamed is not None:
@@ -117,6 +140,38 @@ class Key:
         if self.hi is not None and (value >= self.hi if self.hi_open else value > self.hi):
             raise ConfigError(f"{name} = {value!r}: out of range; allowed: {self.allowed()}")
         return value
+
+
+    def _check_elements(self, name: str, value: list) -> list:
+        if self.items is not None:
+            if len(value) != len(self.items):
+                raise ConfigError(f"{name} = {value!r}: {len(value)} element(s), expected "
+                                  f"{len(self.items)}; allowed: {self.allowed()}")
+            return [k._check(f"{name}[{i}]", v)
+                    for i, (k, v) in enumerate(zip(self.items, value, strict=True))]
+        if self.item is not None:
+            return [self.item._check(f"{name}[{i}]", v) for i, v in enumerate(value)]
+        return value
+
+    def _check_fields(self, name: str, value: dict) -> dict:
+        unknown = [k for k in value if k not in self.fields]
+        if unknown or (self.one_of and len(value) != 1):
+            what = f"unknown field {unknown[0]!r}" if unknown else \
+                f"{len(value)} fields, expected one"
+            raise ConfigError(f"{name} = {value!r}: {what}; allowed: {self.allowed()}")
+        return {k: self.fields[k]._check(f"{name}.{k}", v) for k, v in value.items()}
+
+
+SCHEDULE_FIELDS = {
+    "time": Key(None, "s", "every so many simulated seconds", lo=0.0, lo_open=True, hi=1e4),
+    "steps": Key(None, "-", "every so many CFD steps", type=int, lo=1, hi=10**9),
+}
+
+
+def schedule_key(default: dict, doc: str) -> Key:
+    """A schedule key: ``{time = seconds}`` or ``{steps = n}``
+    (:class:`cfddem.io.schedule.Schedule`)."""
+    return Key(default, "", doc, type=dict, fields=SCHEDULE_FIELDS, one_of=True)
 
 
 def _unknown(name: str, known: list[str]) -> str:
@@ -139,9 +194,9 @@ def resolve(user: dict, schema: dict, prefix: str = "", root: dict | None = None
     if not isinstance(user, dict):
         raise ConfigError(f"{prefix.rstrip('.') or 'case'}: expected a table, got {user!r}",
                           key=prefix.rstrip(".") or None)
-    for name in user:
+    for name, value in user.items():
         if name not in schema:
-            renamed = renamed_key_message(prefix + name, user[name], root)
+            renamed = renamed_key_message(prefix + name, value, root)
             raise ConfigError(renamed or _unknown(prefix + name, list(schema)),
                               key=prefix + name)
     out = {}

@@ -199,9 +199,8 @@ def test_bad_files_are_one_line_errors_naming_the_key(tmp_path, case, match):
         np.savez(tmp_path / name, pos=x)
     elif case not in ("missing", "empty_name"):
         _write(tmp_path, name, x, r)
-    cfg = _cfg(tmp_path, name, n, **bed)
-    with pytest.raises(ConfigError, match=match) as err:
-        _positions(tmp_path, cfg, n)
+    with pytest.raises(ConfigError, match=match) as err:  # origin: refused by the schema
+        _positions(tmp_path, _cfg(tmp_path, name, n, **bed), n)
     msg = str(err.value)
     assert "\n" not in msg
     assert "bed.positions" in msg

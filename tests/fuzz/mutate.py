@@ -2,9 +2,11 @@
 
 Each mutation is ``(kind, label, bytes)``. Kinds that are invalid by construction (an unknown
 or misspelt key, a wrong type, NaN, inf, a huge value, a negative value of a key whose schema
-bound is >= 0, broken TOML, binary data, wrong nesting) must be refused; the others (a key
-removed, zero, a unit slip x1000 or /1000) may be valid or not and are only required not to
-give a traceback.
+bound is >= 0, broken TOML, binary data, wrong nesting, a bad value inside an inline table
+such as a schedule, a list or table where a scalar is expected, a number written as a string,
+a list of the wrong shape or element type) must be refused; the others (a key removed, zero,
+a unit slip x or / 1e3 or 1e6) may be valid or not and are only required not to give a
+traceback.
 
 Run as a script for the counts: ``python -m tests.fuzz.mutate [--n 400] [--runs 6]``
 (``PYTHONPATH`` picks the cfddem it checks).
@@ -23,7 +25,20 @@ from pathlib import Path
 
 CASES = Path(__file__).parents[2] / "cases"
 INVALID = {"unknown_key", "misspelt_key", "wrong_type", "nan", "inf", "huge", "negative",
-           "broken_toml", "binary", "wrong_nesting"}
+           "broken_toml", "binary", "wrong_nesting", "inline_value", "container_for_scalar",
+           "string_number", "list_shape"}
+BAD_SCHEDULES = [{"time": "0.005"}, {"time": [0.005]}, {"steps": 1.5}, {"time": -1.0},
+                 {"time": {"a": 1}}, {}, {"time": 0.01, "steps": 2}, {"every": 3},
+                 {"steps": True}, {"time": 0.0}]
+BAD_LISTS = {
+    "profile": [[[0.0]], [["a", "b"]], [0.0, 1.0], [[0.0, 1.0, 2.0]], [[0.0, {"a": 1}]],
+                [[True, False]], [[-1.0, 1.0], [-0.5, 1.0]], [[0.0, 1.0], [0.0, 2.0]],
+                [[0.0, -1.0]], [["0.0", "1.0"]]],
+    "positions_axes": [["x", "y"], ["x", "y", "w"], [1, 2, 3], [["x"], "y", "z"],
+                       ["x", "y", "z", "x"]],
+    "positions_origin": [[0.0, 0.0], ["a", 0.0, 0.0], [[0.0], 0.0, 0.0], [True, 0.0, 0.0],
+                         [0.0, 0.0, 0.0, 0.0]],
+}
 OPEN = {"missing_key", "zero", "unit_slip"}
 
 
@@ -129,6 +144,41 @@ def mutations(n: int, seed: int = 12):
             else:
                 val = rng.choice(["x", 2.0, True])
             raw[sec][key] = val
+        elif kind == "inline_value":
+            sched = [(s, k) for s, k, sp in _leaves(schema) if sp.fields is not None]
+            if sched:
+                sec, key = rng.choice(sched)
+                raw.setdefault(sec, {})[key] = rng.choice(BAD_SCHEDULES)
+            else:  # a scene without inline tables: a table inside a number instead
+                sec, key, spec = rng.choice([(s, k, sp) for s, k, sp in _leaves(schema)
+                                             if sp.type in (float, int)])
+                raw.setdefault(sec, {})[key] = {"value": 1.0}
+            label = f"{path.parent.name}: inline_value {sec}.{key}"
+        elif kind == "container_for_scalar":
+            sec, key, spec = rng.choice([(s, k, sp) for s, k, sp in _leaves(schema)
+                                         if sp.type in (float, int, str, bool)])
+            if rng.random() < 0.1:  # the scene name itself (read before any schema)
+                sec, key = "case", "scene"
+            cur = raw.get(sec, {}).get(key, None if sec == "case" else spec.default)
+            cur = 1.0 if cur is None else cur
+            raw.setdefault(sec, {})[key] = rng.choice([[cur], {"name": cur}, [cur, cur]])
+            label = f"{path.parent.name}: container_for_scalar {sec}.{key}"
+        elif kind == "string_number":
+            sec, key, spec = rng.choice([(s, k, sp) for s, k, sp in _leaves(schema)
+                                         if sp.type in (float, int)])
+            cur = raw.get(sec, {}).get(key, spec.default)
+            raw.setdefault(sec, {})[key] = str(1.0 if cur is None else cur)
+            label = f"{path.parent.name}: string_number {sec}.{key}"
+        elif kind == "list_shape":
+            lists = [(s, k) for s, k, sp in _leaves(schema) if k in BAD_LISTS]
+            if lists:
+                sec, key = rng.choice(lists)
+                raw.setdefault(sec, {})[key] = rng.choice(BAD_LISTS[key])
+            else:  # a scene without list keys: a list where a number is expected
+                sec, key, spec = rng.choice([(s, k, sp) for s, k, sp in _leaves(schema)
+                                             if sp.type in (float, int)])
+                raw.setdefault(sec, {})[key] = [[0.0, 1.0]]
+            label = f"{path.parent.name}: list_shape {sec}.{key}"
         elif kind in ("nan", "inf", "huge", "negative", "zero", "unit_slip"):
             if spec.type not in (float, int):
                 sec, key, spec = rng.choice([(s, k, sp) for s, k, sp in _leaves(schema)
@@ -138,7 +188,9 @@ def mutations(n: int, seed: int = 12):
             base = current if isinstance(current, (int, float)) and current else 1.0
             val = {"nan": math.nan, "inf": rng.choice([math.inf, -math.inf]),
                    "huge": 1e300, "negative": -abs(base), "zero": 0.0,
-                   "unit_slip": base * rng.choice([1e3, 1e-3])}[kind]
+                   "unit_slip": base * rng.choice([1e3, 1e-3, 1e6, 1e-6])}[kind]
+            if spec.type is int and kind == "unit_slip":
+                val = round(val)
             if spec.type is int and kind in ("huge", "negative", "zero"):
                 val = {"huge": 10 ** 30, "negative": -int(abs(base)) or -1, "zero": 0}[kind]
             if kind == "negative" and not (spec.lo is not None and spec.lo >= 0.0):
