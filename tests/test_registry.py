@@ -158,8 +158,8 @@ def test_parameters_of_models_not_chosen_are_refused(kind):
                 kw = {kind: other.name, p.name: p.default + 1.0}
                 if kind == "normal" and other.name == "linear":
                     kw["kn_linear"] = kw.get("kn_linear", 800.0)
-                with pytest.raises(ValueError, match=f"{p.name} is a parameter of {kind} = "
-                                                     f"'{owner.name}'"):
+                with pytest.raises(ValueError, match=f"{p.key or p.name} is a parameter of "
+                                                     f"{kind} = '{owner.name}'"):
                     _model(**kw)
 
 

@@ -279,7 +279,8 @@ def contact_model(cfg: CaseConfig, ph: Physics, settling: bool = False) -> Conta
                                walls=nck.walls)
     return ContactModel([SolidMaterial(ph.young, ph.poisson)], p.restitution, p.friction,
                         p.rolling_friction, normal=k.normal, tangential=k.tangential,
-                        rolling=k.rolling, near_contact=near)
+                        rolling=k.rolling, kn_linear=k.kn_linear, kt_ratio=k.kt_ratio,
+                        near_contact=near)
 
 
 def depth(cfg: CaseConfig) -> float:

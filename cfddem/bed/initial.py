@@ -26,6 +26,7 @@ from ..cachedir import cache_dir
 from ..config import ConfigError
 from ..dem import DEMSystem, ParticleState
 from ..io.atomic import atomic_path
+from .schema import SCHEMA
 
 # keys whose values shape the settled bed (the gas grid does not: settling has no gas)
 BED_KEYS = ("domain", "particles", "bed", "contact", "near_contact")
@@ -37,6 +38,9 @@ FILE_ONLY = ("positions_file", "positions_format", "positions_axes", "positions_
 
 # renamed keys enter the hash under the names the shipped beds were hashed with
 HASH_NAMES = {"bed": {"settled_file": "file"}}
+# keys added after the shipped beds enter the hash only when set to other than their default
+# (their default shapes those beds as before the key existed)
+HASH_SINCE = {"contact": ("kn_linear", "kt_ratio")}
 
 
 def bed_hash(cfg) -> str:
@@ -45,7 +49,8 @@ def bed_hash(cfg) -> str:
     skip = {**GAS_ONLY, "bed": FILE_ONLY}
     sub = {k: {HASH_NAMES.get(k, {}).get(kk, kk): v
                for kk, v in dataclasses.asdict(getattr(cfg, k)).items()
-               if kk not in skip.get(k, ())}
+               if kk not in skip.get(k, ())
+               and not (kk in HASH_SINCE.get(k, ()) and v == SCHEMA[k][kk].default)}
            for k in BED_KEYS}
     return hashlib.sha256(json.dumps(sub, sort_keys=True, default=str).encode()).hexdigest()[:16]
 

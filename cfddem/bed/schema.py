@@ -19,6 +19,15 @@ from ..physics.submodels import (
 
 NEAR_CONTACT_CHOICES = ("auto",) + LAW_IDS.choices()
 
+
+def model_param(registry, model: str, name: str, **bounds) -> Key:
+    """The case key of a parameter that one registered sub-model reads: unit, doc and its
+    'not set' default from the registry (:mod:`cfddem.physics.submodels`), the one place it
+    is declared; ``bounds`` as :class:`Key` takes them."""
+    p = registry.entry(model).param(name)
+    return Key(p.default, p.unit, f"{p.doc} ({registry.kind} = {model!r} only)", **bounds)
+
+
 SCHEMA = {
     "case": {
         "scene": Key("bed", "", "scene kind", type=str, choices=("bed",)),
@@ -70,8 +79,8 @@ SCHEMA = {
         "restitution": Key(0.9, "-", "normal coefficient of restitution (particle and wall)",
                            lo=0.0, lo_open=True, hi=1.0),
         "friction": Key(0.3, "-", "Coulomb friction coefficient", lo=0.0, hi=10.0),
-        "rolling_friction": Key(0.0, "-", "rolling friction coefficient (needs "
-                                "contact.rolling = 'cdt')", lo=0.0, hi=1.0),
+        "rolling_friction": model_param(ROLLING_IDS, "cdt", "rolling_friction", lo=0.0,
+                                        hi=1.0),
         "seed": Key(1, "-", "random seed of sizes and insertion", type=int, lo=0,
                     hi=2**63 - 1),
     },
@@ -126,6 +135,8 @@ SCHEMA = {
                           choices=TANGENTIAL_IDS.choices()),
         "rolling": Key("none", "", "rolling resistance", type=str,
                        choices=ROLLING_IDS.choices()),
+        "kn_linear": model_param(NORMAL_IDS, "linear", "kn_linear", lo=0.0, hi=1e12),
+        "kt_ratio": model_param(NORMAL_IDS, "linear", "kt_ratio", lo=0.0, hi=10.0),
         "max_overlap": Key(MAX_OVERLAP, "-", "largest allowed overlap (measured from h_min) / "
                            "smaller radius before the run stops (a limit; the monitor "
                            "overlap_max_over_r is the measured geometric overlap, from "

@@ -268,15 +268,16 @@ def check_choices(chosen: dict, params: dict) -> None:
         mine = {p.name for p in registry.entry(name).params}
         for p in registry.entry(name).params:
             if p.positive and p.name in params and not np.all(np.asarray(params[p.name]) > 0.0):
-                raise ValueError(f"{kind} = {name!r} needs {p.name} > 0 [{p.unit}] (got "
-                                 f"{_show(params[p.name])})")
+                raise ValueError(f"{kind} = {name!r} needs {p.key or p.name} > 0 [{p.unit}] "
+                                 f"(got {_show(params[p.name])})")
         for other in registry.entries():
             for p in other.params:
                 if p.name in mine or p.default is None or p.name not in params:
                     continue
                 if np.any(np.asarray(params[p.name]) != p.default):
-                    raise ValueError(f"{p.name} is a parameter of {kind} = {other.name!r}, "
-                                     f"not {name!r} (got {_show(params[p.name])})")
+                    raise ValueError(f"{p.key or p.name} is a parameter of {kind} = "
+                                     f"{other.name!r}, not {name!r} (got "
+                                     f"{_show(params[p.name])})")
 
 
 def _show(value) -> str:

@@ -197,9 +197,10 @@ def evaluate(config: dict, path: bool = False) -> dict:
                           "h_stop": None if math.isnan(result.h_stop) else result.h_stop},
         "paper_closed_form": paper,
         "fig9_force_ratio": stages[0]["f_lub"][-1] / stages[0]["f_lub"][0]
-        if result.contact else None,
+        if result.contact and stages[0]["f_lub"][0] != 0.0 else None,  # law 'none': no force
         "notes": "None marks a value that does not exist (no collapse distance without "
-                 "attraction; St_e* and v_e* for e_c = 0; h_stop of an escaped pair)",
+                 "attraction; St_e* and v_e* for e_c = 0; h_stop of an escaped pair; the "
+                 "force ratio without lubrication)",
     }
     if path:
         summary["path"] = stages
@@ -245,7 +246,8 @@ def write_figure(summary: dict, png: Path) -> None:
     v0 = summary["inputs"]["v0"]
     fig = Figure(figsize=(10, 4))
     ax_v, ax_f = fig.subplots(1, 2)
-    f_ref = summary["path"][0]["f_lub"][0]
+    lubricated = summary["path"][0]["f_lub"][0] > 0.0  # law 'none': F_L = 0, plotted in N
+    f_ref = summary["path"][0]["f_lub"][0] if lubricated else 1.0
     for stage in summary["path"]:
         style = "-" if stage["approach"] else "--"
         label = "approach" if stage["approach"] else "separation"
@@ -257,8 +259,11 @@ def write_figure(summary: dict, png: Path) -> None:
         ax.set_xlabel("h / R")
         ax.legend()
     ax_v.set_ylabel("v / v0")
-    ax_f.set_ylabel("F_L / F_L(h0)")
-    ax_f.set_yscale("log")
+    if lubricated:
+        ax_f.set_ylabel("F_L / F_L(h0)")
+        ax_f.set_yscale("log")
+    else:
+        ax_f.set_ylabel("F_L [N]")
     ex = summary["exact"]
     fig.suptitle(f"{summary['inputs']['material']}, law {summary['law']}, St = "
                  f"{summary['st']:.3g}, e = {ex['e']:.4f} ({ex['stage']})")

@@ -58,6 +58,10 @@ class Param:
         ``None``: the parameter is shared (given whatever the choice), never refused.
     positive : bool
         The chosen model needs it > 0.
+    key : str
+        The dotted case-file key that sets it (bed scene, :mod:`cfddem.bed.schema`): the one
+        place a parameter of a registered model is named; the schema takes its unit, doc and
+        default from here where the parameter belongs to one model.
     """
 
     name: str
@@ -65,6 +69,7 @@ class Param:
     doc: str
     default: float | None = None
     positive: bool = False
+    key: str = ""
 
 
 @dataclass(frozen=True)
@@ -99,6 +104,13 @@ class SubModel:
     reach: str = REACH_CONTACT
     limits: tuple[str, ...] = ()
     tabulated: bool = False
+
+    def param(self, name: str) -> Param:
+        """The parameter ``name`` (``KeyError`` if the model does not read it)."""
+        for p in self.params:
+            if p.name == name:
+                return p
+        raise KeyError(f"{self.kind} = {self.name!r} reads no parameter {name!r}")
 
 
 class Registry(Mapping):
@@ -181,15 +193,17 @@ NORMAL_IDS = Registry("normal", [
     SubModel("normal", "hertz", 0,
              "Hertz, LIGGGHTS model hertz: k_n = 4/3 Y* sqrt(R* delta) (secant), "
              "k_t = 8 G* sqrt(R* delta) (cfddem.physics.contact)",
-             params=(Param("young", "Pa", "Young's modulus of each material"),
-                     Param("poisson", "-", "Poisson's ratio of each material")),
+             params=(Param("young", "Pa", "Young's modulus of each material",
+                           key="particles.young"),
+                     Param("poisson", "-", "Poisson's ratio of each material",
+                           key="particles.poisson")),
              limits=("rayleigh", "hertz")),
     SubModel("normal", "linear", 1,
              "linear spring: constant k_n, k_t = kt_ratio x k_n (cfddem.physics.contact)",
-             params=(Param("kn_linear", "N/m", "normal stiffness", default=0.0,
-                           positive=True),
-                     Param("kt_ratio", "-", "tangential / normal stiffness",
-                           default=2.0 / 7.0)),
+             params=(Param("kn_linear", "N/m", "normal stiffness k_n", default=0.0,
+                           positive=True, key="contact.kn_linear"),
+                     Param("kt_ratio", "-", "tangential over normal stiffness k_t / k_n",
+                           default=2.0 / 7.0, key="contact.kt_ratio")),
              limits=("linear",)),
 ])
 NORMAL_HERTZ = NORMAL_IDS["hertz"]
@@ -203,7 +217,7 @@ DAMPING_IDS = Registry("damping", [
              "linear gamma_n = 2 sqrt(m* k_n) (-ln e)/sqrt(pi^2 + ln^2 e) (Schwager & "
              "Poeschel 2007); e = 1: undamped",
              params=(Param("restitution", "-", "normal coefficient of restitution e, "
-                           "0 < e <= 1"),),
+                           "0 < e <= 1", key="particles.restitution"),),
              limits=("damping",)),
 ])
 
@@ -212,8 +226,9 @@ TANGENTIAL_IDS = Registry("tangential", [
     SubModel("tangential", "none", 0, "no tangential force"),
     SubModel("tangential", "history", 1,
              "spring-dashpot on the accumulated elongation with the Coulomb limit "
-             "|f_t| <= mu |f_n| (LAMMPS mindlin reset)",
-             params=(Param("friction", "-", "Coulomb friction coefficient"),),
+             "|f_t| <= friction |f_n| (LAMMPS mindlin reset)",
+             params=(Param("friction", "-", "Coulomb friction coefficient",
+                           key="particles.friction"),),
              history=("H_SX", "H_SY", "H_SZ")),
 ])
 TANGENTIAL_NONE = TANGENTIAL_IDS["none"]
@@ -223,16 +238,17 @@ TANGENTIAL_HISTORY = TANGENTIAL_IDS["history"]
 ROLLING_IDS = Registry("rolling", [
     SubModel("rolling", "none", 0, "no rolling resistance"),
     SubModel("rolling", "cdt", 1,
-             "constant directional torque M_r = -mu_r k_n delta R* w/|w| (Ai et al. 2011)",
+             "constant directional torque M_r = -rolling_friction k_n delta R* w/|w| (Ai et "
+             "al. 2011)",
              params=(Param("rolling_friction", "-", "rolling friction coefficient",
-                           default=0.0, positive=True),)),
+                           default=0.0, positive=True, key="particles.rolling_friction"),)),
 ])
 ROLLING_NONE = ROLLING_IDS["none"]
 ROLLING_CDT = ROLLING_IDS["cdt"]
 
 # -------------------------------------------------------------------- near-contact: laws
-_MU = Param("mu", "Pa s", "gas viscosity", positive=True)
-_L0 = Param("l0", "m", "mean free path (0: continuum)")
+_MU = Param("mu", "Pa s", "gas viscosity", positive=True, key="gas.mu")
+_L0 = Param("l0", "m", "mean free path (0: continuum)", key="gas.l0")
 _NEAR_HISTORY = ("H_STATE",)
 LAW_IDS = Registry("near_law", [
     SubModel("near_law", "none", 0, "no lubrication", history=_NEAR_HISTORY, reach=REACH_H0),

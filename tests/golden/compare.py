@@ -48,7 +48,7 @@ EXACT = ("gas_iterations", "clipped_cells", "steps", "n_particles", "passages", 
          "dem.touched", "exact.contact", "exact.escape", "regime.case", "regime.slip",
          "regime.vdw")
 GROUPS = {"dp_bed": "force per bed area", "wall_side_support": "force per bed area",
-          "wall_floor_support": "force per bed area", "dem.error": "exact.e"}
+          "wall_floor_support": "force per bed area", "dem.e_error": "exact.e"}
 """Keys measured against a shared scale: the group's largest magnitude over the golden rows
 (a group named after a key: that key's)."""
 REGEN = "PYTHONPATH=. python -m tests.golden.regen {case}"
