@@ -75,9 +75,8 @@ def test_bad_keys_are_errors_naming_the_key():
         load(CASES / "bubbling_bed", ["coupling.drag=stokes"])
     with pytest.raises(ConfigError, match="particles.diamter"):
         load(CASES / "bubbling_bed", ["particles.diamter=1e-3"])
-    scene, cfg = load(CASES / "bubbling_bed", ["output.vtk_every={every = 3}"])
-    with pytest.raises(ConfigError, match="output.vtk_every"):
-        scene.describe(cfg)
+    with pytest.raises(ConfigError, match="output.vtk_every"):  # typed by the schema
+        load(CASES / "bubbling_bed", ["output.vtk_every={every = 3}"])
     scene, cfg = load(CASES / "bubbling_bed", ["particles.bed_mass=0.01"])
     with pytest.raises(ConfigError, match="exactly one of particles.count"):
         scene.describe(cfg)
