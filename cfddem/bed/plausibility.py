@@ -30,8 +30,8 @@ def bed_height(cfg, ph) -> float:
 def resting_overlap(cfg, ph, layers: float) -> float:
     """Hertz overlap over R of two touching particles carrying the weight of ``layers``
     particles, delta = (3 F / (4 Y* sqrt(R*)))^(2/3) with F = (4/3) Y* sqrt(R*) delta^(3/2)
-    (Johnson 1985, Contact Mechanics, Sec. 4.2; Y*, R* of two identical spheres): an upper estimate of the
-    settled bed's overlaps (its bottom contacts share the load)."""
+    (Johnson 1985, Contact Mechanics, Sec. 4.2; Y*, R* of two identical spheres): an upper
+    estimate of the settled bed's overlaps (its bottom contacts share the load)."""
     y_eff, _ = effective_moduli(ph.young, ph.poisson, ph.young, ph.poisson)
     r = 0.5 * ph.d
     force = max(layers, 1.0) * ph.rho_p * math.pi * ph.d ** 3 / 6.0 * G
