@@ -36,6 +36,7 @@ from ..simulation import Simulation, SimulationStopped
 from . import build
 from .initial import initial_bed
 from .monitors import bed_height, overlap_max_over_r, pressure_drop, wall_support
+from .plausibility import warn_implausible
 from .preflight import preflight
 from .schema import SCHEMA
 from .setup import BedSetup, bed_setup
@@ -62,7 +63,10 @@ MONITOR_COLUMNS = list(MONITOR_UNITS)
 def describe(config: dict, case_dir=None) -> list[str]:
     """The active physics of a resolved configuration, each line saying why it is on or off
     (``case_dir``: where bed.positions_file is checked; None skips that file)."""
-    return _describe(bed_setup(config, case_dir))
+    setup = bed_setup(config, case_dir)
+    lines = _describe(setup)
+    warn_implausible(setup.cfg, setup.physics, case_dir)  # after every check passed
+    return lines
 
 
 def _describe(setup: BedSetup) -> list[str]:
@@ -317,6 +321,7 @@ def run(case_dir, config: dict, out_dir, restart: str | None = None) -> dict:
     log = logger.info  # the set-up and the end of the run; the CLI prints it (cfddem.cli)
     for line in _describe(setup):
         log("  " + line)
+    warn_implausible(setup.cfg, setup.physics, case_dir)
     make_dem = _dem_factory(setup)
     state, settle_s = _initial_state(setup, case_dir, make_dem, ck, ck_path, log)
     sim, inlet = _simulation(setup, make_dem(state), log)

@@ -21,7 +21,6 @@ from ..dem import ContactModel
 from ..io.schedule import Schedule
 from . import build
 from .initial import file_positions
-from .plausibility import warn_implausible
 from .schema import SCHEMA
 
 
@@ -92,7 +91,6 @@ def bed_setup(config: dict, case_dir=None) -> BedSetup:
     inlet = build.inlet_profile(cfg)
     jet = build.jet_faces(cfg)
     build.check(cfg, ph)
-    warn_implausible(cfg, ph, case_dir)
     model = _contact_model(cfg, ph)
     settling = _contact_model(cfg, ph, settling=True) if cfg.bed.method == "settle" else None
     depth = build.depth(cfg)
