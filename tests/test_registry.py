@@ -44,8 +44,8 @@ def test_every_entry_is_a_schema_and_cli_choice():
     assert BED["near_contact"]["law"].choices == ("auto",) + tuple(LAW_IDS)
     assert BED["near_contact"]["scheme"].choices == tuple(SCHEME_IDS)
     assert BED["coupling"]["drag"].choices == tuple(DRAG_LAWS)
-    assert PAIR["model"]["law"].choices == ("auto",) + tuple(LAW_IDS)
-    assert PAIR["dem"]["scheme"].choices == tuple(SCHEME_IDS)
+    assert PAIR["near_contact"]["law"].choices == ("auto",) + tuple(LAW_IDS)
+    assert PAIR["near_contact"]["scheme"].choices == tuple(SCHEME_IDS)
     assert tuple(_choices("--dem-scheme")) == tuple(SCHEME_IDS)
     assert _choices("--law") is None or tuple(_choices("--law")) == ("auto",) + tuple(LAW_IDS)
 
@@ -158,8 +158,8 @@ def test_parameters_of_models_not_chosen_are_refused(kind):
                 kw = {kind: other.name, p.name: p.default + 1.0}
                 if kind == "normal" and other.name == "linear":
                     kw["kn_linear"] = kw.get("kn_linear", 800.0)
-                with pytest.raises(ValueError, match=f"{p.name} is a parameter of {kind} = "
-                                                     f"'{owner.name}'"):
+                with pytest.raises(ValueError, match=f"{p.key or p.name} is a parameter of "
+                                                     f"{kind} = '{owner.name}'"):
                     _model(**kw)
 
 

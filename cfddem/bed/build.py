@@ -89,13 +89,12 @@ def physics(cfg: CaseConfig) -> Physics:
     gas = fluid(gas_cfg.fluid, rho_f=gas_cfg.rho, mu=gas_cfg.mu, l0=gas_cfg.l0)
     mat = material(p.material, rho_p=p.rho_p, young=p.young, poisson=p.poisson)
     d = p.diameter
-    r = 0.5 * d
     n = particle_count(cfg, mat.rho_p)
     u_t = terminal_velocity(d, mat.rho_p, gas.rho_f, gas.mu)
     u_mf_wy = min_fluidization_wen_yu(d, mat.rho_p, gas.rho_f, gas.mu)
     u_mf_er = min_fluidization_ergun(d, mat.rho_p, gas.rho_f, gas.mu, EPS_MF_NOMINAL)
     nc_cfg = cfg.near_contact
-    h_min = near_gap(cfg, mat.roughness_over_r * r)
+    h_min = near_gap(cfg, mat.roughness_over_r)
     hamaker = mat.hamaker if nc_cfg.hamaker is None else nc_cfg.hamaker
     reasons = [
         f"particles: {n} x {p.material} d = {d:g} m (sd {p.diameter_sd:g} m), "
@@ -139,18 +138,22 @@ def bond_number(d: float, rho_p: float, hamaker: float, h_min: float, z0: float)
     return vdw_force(h_min, 0.25 * d, hamaker, z0) / (rho_p * math.pi * d ** 3 / 6.0 * G)
 
 
-def near_gap(cfg: CaseConfig, preset: float) -> float:
-    """The roughness-limited minimum gap h_min [m]: near_contact.h_min, or h_min_over_r x R,
-    or the material preset ``preset``."""
+def near_gap(cfg: CaseConfig, roughness_over_r: float) -> float:
+    """The roughness-limited minimum gap h_min [m]: near_contact.h_min, or (h_min_over_r, else
+    the material's ``roughness_over_r``) x r_cut of the bed's smallest pair.
+
+    Every ``*_over_r`` gap key divides by r_cut = min(R1, R2), as in the pair scene: h0 is
+    taken per pair; h_min, one gap for the whole bed, at its smallest pair (r_cut = d_min / 2,
+    :func:`d_min`), so that h_min < h0 holds for every pair when h_min_over_r < h0_over_r.
+    In a monodisperse bed r_cut = particles.diameter / 2 for every pair."""
     nc_cfg = cfg.near_contact
     if nc_cfg.h_min is not None and nc_cfg.h_min_over_r is not None:
         raise ConfigError("near_contact: give near_contact.h_min or near_contact.h_min_over_r, "
                           "not both")
     if nc_cfg.h_min is not None:
         return nc_cfg.h_min
-    if nc_cfg.h_min_over_r is not None:
-        return nc_cfg.h_min_over_r * 0.5 * cfg.particles.diameter
-    return preset
+    over_r = roughness_over_r if nc_cfg.h_min_over_r is None else nc_cfg.h_min_over_r
+    return over_r * 0.5 * d_min(cfg)
 
 
 def near_on(ph: Physics) -> bool:
@@ -277,7 +280,8 @@ def contact_model(cfg: CaseConfig, ph: Physics, settling: bool = False) -> Conta
                                far_tol=nck.far_tolerance)
     return ContactModel([SolidMaterial(ph.young, ph.poisson)], p.restitution, p.friction,
                         p.rolling_friction, normal=k.normal, tangential=k.tangential,
-                        rolling=k.rolling, near_contact=near)
+                        rolling=k.rolling, kn_linear=k.kn_linear, kt_ratio=k.kt_ratio,
+                        near_contact=near)
 
 
 def depth(cfg: CaseConfig) -> float:
@@ -320,6 +324,10 @@ def jet_faces(cfg: CaseConfig) -> np.ndarray:
     if half > 0.0 and not mask.any():
         raise ConfigError(f"inlet.jet_width = {2 * half:g} m covers no gas cell centre (cells "
                           f"{dx:g} m wide); it must exceed {2 * off.min():g} m")
+    if half > 0.0 and mask.all():
+        raise ConfigError(f"inlet.jet_width = {2 * half:g} m covers every gas cell of "
+                          f"domain.width = {dom.width:g} m; allowed: below {2 * off.max():g} m "
+                          "(a uniform inlet is inlet.velocity)")
     return mask
 
 
@@ -357,10 +365,9 @@ def schedules(cfg: CaseConfig) -> dict[str, Schedule]:
             "monitors": Schedule.from_table("output.monitors_every", o.monitors_every),
             "checkpoint": Schedule.from_table("output.checkpoint_every",
                                               o.checkpoint_every),
-            "passages": Schedule.from_table("passages.write_every",
-                                            cfg.passages.write_every),
-            "agglomerates": Schedule.from_table("agglomerates.every",
-                                                cfg.agglomerates.every)}
+            "passages": Schedule.from_table("output.passages_every", o.passages_every),
+            "agglomerates": Schedule.from_table("output.agglomerates_every",
+                                                o.agglomerates_every)}
 
 
 def pair_setting(cfg: CaseConfig, ph: Physics) -> PairSetting:
@@ -374,6 +381,11 @@ def pair_setting(cfg: CaseConfig, ph: Physics) -> PairSetting:
 def check(cfg: CaseConfig, ph: Physics) -> None:
     """The cross-key checks that need no heavy work (``ph``: :func:`physics` of ``cfg``); a
     warning goes into ``ph.reasons``."""
+    if cfg.inlet.jet_velocity > 0.0 and cfg.inlet.jet_width == 0.0:
+        raise ConfigError(f"inlet.jet_velocity = {cfg.inlet.jet_velocity:g} m/s needs "
+                          "inlet.jet_width > 0 (allowed: the jet's width in m, or "
+                          "inlet.jet_velocity = 0)")
+    settled_file_name(cfg.bed)
     dom = cfg.domain
     dmax = ph.d + 2.0 * cfg.particles.diameter_sd
     if dom.mode == "pseudo3d" and dom.depth < dmax:
@@ -385,6 +397,17 @@ def check(cfg: CaseConfig, ph: Physics) -> None:
     if cfg.coupling.void_fraction == "centroid" and cell < 3.0 * dmax:
         ph.reasons.append(f"warning: cells ({cell:g} m) are below 3 particle diameters: the "
                           "centroid void fraction will be noisy; 'divided' is smoother")
+
+
+def settled_file_name(bed) -> None:
+    """``bed.settled_file`` names a .npz file (a folder, an empty name or the case file itself
+    cannot hold a settled bed); ConfigError otherwise."""
+    name = bed.settled_file
+    if bed.method == "settle" and (not name.strip() or name.endswith(("/", "\\"))
+                                   or not name.lower().endswith(".npz")):
+        raise ConfigError(f"bed.settled_file = {name!r}: not a settled-bed file name; allowed: "
+                          "a .npz file name relative to the case directory (default "
+                          "'initial_bed.npz')")
 
 
 def gravity_dem() -> tuple[float, float, float]:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ..config.keys import Key
+from ..config.keys import Key, schedule_key
 from ..coupling.coupler import VOID_FRACTION_METHODS
 from ..dem.flags import MAX_OVERLAP
 from ..dem.timestep import STEPS_PER_CONTACT
@@ -18,6 +18,15 @@ from ..physics.submodels import (
 )
 
 NEAR_CONTACT_CHOICES = ("auto",) + LAW_IDS.choices()
+
+
+def model_param(registry, model: str, name: str, **bounds) -> Key:
+    """The case key of a parameter that one registered sub-model reads: unit, doc and its
+    'not set' default from the registry (:mod:`cfddem.physics.submodels`), the one place it
+    is declared; ``bounds`` as :class:`Key` takes them."""
+    p = registry.entry(model).param(name)
+    return Key(p.default, p.unit, f"{p.doc} ({registry.kind} = {model!r} only)", **bounds)
+
 
 SCHEMA = {
     "case": {
@@ -70,17 +79,17 @@ SCHEMA = {
         "restitution": Key(0.9, "-", "normal coefficient of restitution (particle and wall)",
                            lo=0.0, lo_open=True, hi=1.0),
         "friction": Key(0.3, "-", "Coulomb friction coefficient", lo=0.0, hi=10.0),
-        "rolling_friction": Key(0.0, "-", "rolling friction coefficient (needs "
-                                "contact.rolling = 'cdt')", lo=0.0, hi=1.0),
+        "rolling_friction": model_param(ROLLING_IDS, "cdt", "rolling_friction", lo=0.0,
+                                        hi=1.0),
         "seed": Key(1, "-", "random seed of sizes and insertion", type=int, lo=0,
                     hi=2**63 - 1),
     },
     "bed": {
         "method": Key("settle", "", "settle: insert on a loose lattice and settle under gravity "
                       "(DEM, no gas); place: the lattice itself, at rest, its top layer at "
-                      "bed.place_height (e.g. one sphere to drop); file: the positions (and "
-                      "radii) of bed.positions_file, at rest", type=str,
-                      choices=("settle", "place", "file")),
+                      "bed.place_height (e.g. one sphere to drop); positions: the positions "
+                      "(and radii) of bed.positions_file, at rest", type=str,
+                      choices=("settle", "place", "positions")),
         "place_height": Key(None, "m", "centre height of the top lattice layer for "
                             "method = 'place' (default: the lattice from the floor)", lo=0.0,
                             lo_open=True, nullable=True),
@@ -88,13 +97,14 @@ SCHEMA = {
                            lo=0.0, lo_open=True, hi=100.0),
         "insert_fill": Key(0.35, "-", "solid fraction of the loose insertion lattice", lo=0.01,
                            hi=0.5),
-        "cache": Key(True, "", "reuse a settled bed (bed.file, else the user cache) while "
-                     "the particle, domain and contact keys are unchanged, and save a newly "
+        "cache": Key(True, "", "reuse a settled bed (bed.settled_file, else the user cache) "
+                     "while the particle, domain and contact keys are unchanged, and save a newly "
                      "settled one to the user cache ($CFDDEM_CACHE_DIR)", type=bool),
-        "file": Key("initial_bed.npz", "", "shipped settled-bed file, relative to the case "
-                    "directory (read if its hash matches, never written)", type=str),
-        "positions_file": Key("", "", "initial positions for method = 'file', relative to the "
-                              "case directory (or absolute): an OpenFOAM vector list "
+        "settled_file": Key("initial_bed.npz", "", "shipped settled-bed file, relative to the "
+                            "case directory (read if its hash matches, never written)",
+                            type=str),
+        "positions_file": Key("", "", "initial positions for method = 'positions', relative "
+                              "to the case directory (or absolute): an OpenFOAM vector list "
                               "(kinematicCloudPositions, may be gzipped), a CSV with a header "
                               "x, y, z [, r or d] or an npz "
                               "(positions, radii); in metres; without radii the diameters are "
@@ -105,10 +115,14 @@ SCHEMA = {
         "positions_axes": Key(["x", "y", "z"], "", "the file axes that become cfddem's width "
                               "(grid x), up (grid y, against gravity) and depth, in that order: "
                               "a permutation of 'x', 'y', 'z' (an OpenFOAM column with z up and "
-                              "x through the depth: ['y', 'z', 'x'])", type=list),
+                              "x through the depth: ['y', 'z', 'x'])", type=list,
+                              items=tuple(Key(None, "", name, type=str, choices=("x", "y", "z"))
+                                          for name in ("width", "up", "depth"))),
         "positions_origin": Key([0.0, 0.0, 0.0], "m", "file coordinates (x, y, z) of cfddem's "
                                 "domain corner (width 0, floor, front wall), subtracted before "
-                                "the axes are mapped", type=list),
+                                "the axes are mapped", type=list,
+                                items=tuple(Key(None, "m", name, lo=-100.0, hi=100.0)
+                                            for name in ("x", "y", "z"))),
         "positions_max_overlap": Key(0.01, "-", "largest overlap / smaller radius allowed in "
                                      "bed.positions_file between two particles or a particle "
                                      "and a wall (a starting overlap releases its elastic "
@@ -121,6 +135,8 @@ SCHEMA = {
                           choices=TANGENTIAL_IDS.choices()),
         "rolling": Key("none", "", "rolling resistance", type=str,
                        choices=ROLLING_IDS.choices()),
+        "kn_linear": model_param(NORMAL_IDS, "linear", "kn_linear", lo=0.0, hi=1e12),
+        "kt_ratio": model_param(NORMAL_IDS, "linear", "kt_ratio", lo=0.0, hi=10.0),
         "max_overlap": Key(MAX_OVERLAP, "-", "largest allowed overlap (measured from h_min) / "
                            "smaller radius before the run stops (a limit; the monitor "
                            "overlap_max_over_r is the measured geometric overlap, from "
@@ -149,12 +165,14 @@ SCHEMA = {
         "hamaker": Key(None, "J", "Hamaker constant (default: the material preset)", lo=0.0,
                        hi=1e-17, nullable=True),
         "h_min": Key(None, "m", "roughness-limited minimum gap, where the solid contact "
-                     "engages (default: the material's roughness x R; give h_min or "
-                     "h_min_over_r)", lo=0.0, lo_open=True, nullable=True),
-        "h_min_over_r": Key(None, "-", "minimum gap over the mean radius (alternative to "
-                            "h_min)", lo=0.0, lo_open=True, hi=0.5, nullable=True),
-        "h0_over_r": Key(1.0, "-", "lubrication cut-off h0 over min(R1, R2) (the paper's h0 = "
-                         "R)", lo=0.0, lo_open=True, hi=2.0),
+                     "engages, one for the bed (default: the material's roughness x r_cut of "
+                     "the smallest pair; give h_min or h_min_over_r)", lo=0.0, lo_open=True,
+                     nullable=True),
+        "h_min_over_r": Key(None, "-", "minimum gap over r_cut = min(R1, R2) of the bed's "
+                            "smallest pair, d_min / 2 (alternative to h_min)", lo=0.0,
+                            lo_open=True, hi=0.5, nullable=True),
+        "h0_over_r": Key(1.0, "-", "lubrication cut-off h0 over r_cut = min(R1, R2), per pair "
+                         "(the paper's h0 = R)", lo=0.0, lo_open=True, hi=2.0),
         "far_steps": Key(1, "-", "evaluate pairs far from contact once every this many DEM "
                          "steps, their lubrication and van der Waals impulse accumulated "
                          "exactly (cfddem.dem.far; 1: every pair every step)", type=int,
@@ -188,8 +206,6 @@ SCHEMA = {
         "capture_time": Key(0.02, "s", "a passage still inside the range this long after "
                             "entry is recorded as captured", lo=0.0, lo_open=True,
                             hi=1e4),
-        "write_every": Key({"time": 0.01}, "", "schedule of the passage writes: {time = s} "
-                           "or {steps = n}", type=dict),
     },
     "agglomerates": {
         "bond_gap_over_hmin": Key(1.0, "-", "bond gap over h_min: a bond is a particle pair "
@@ -197,8 +213,6 @@ SCHEMA = {
                                   lo=0.0, lo_open=True, hi=1e4),
         "persistence": Key(0.01, "s", "time a pair must stay within the bond gap to count "
                            "as bonded", lo=0.0, hi=1e4),
-        "every": Key({"time": 0.005}, "", "schedule of the agglomerate samples "
-                     "(agglomerates.csv, agglomerate_sizes.csv)", type=dict),
     },
     "coupling": {
         "drag": Key("gidaspow", "", "drag closure", type=str, choices=DRAG_LAWS.choices()),
@@ -220,8 +234,11 @@ SCHEMA = {
         "velocity": Key(0.0, "m/s", "superficial gas velocity through the distributor",
                         lo=0.0, hi=100.0),
         "ramp_time": Key(0.0, "s", "linear ramp from 0 to velocity", lo=0.0, hi=1e4),
-        "profile": Key([], "[s, m/s]", "piecewise-linear [time, superficial velocity] pairs; "
-                       "replaces velocity and ramp_time when given", type=list),
+        "profile": Key([], "[s, m/s]", "piecewise-linear [time, superficial velocity] pairs, "
+                       "times increasing; replaces velocity and ramp_time when given",
+                       type=list, item=Key(None, "", "[time, velocity]", type=list, items=(
+                           Key(None, "s", "time", lo=0.0, hi=1e4),
+                           Key(None, "m/s", "superficial velocity", lo=0.0, hi=100.0)))),
         "jet_width": Key(0.0, "m", "width of a central jet in the distributor (0: none); it "
                          "covers the gas cells whose centres lie inside it", lo=0.0, hi=100.0),
         "jet_velocity": Key(0.0, "m/s", "superficial gas velocity through the jet, ramped over "
@@ -247,12 +264,17 @@ SCHEMA = {
     "output": {
         "vtk": Key(True, "", "write the VTK series (particles, gas) with .pvd files",
                    type=bool),
-        "vtk_every": Key({"time": 0.01}, "", "VTK schedule: {time = s} or {steps = n}",
-                         type=dict),
-        "monitors_every": Key({"steps": 5}, "", "monitors.csv schedule", type=dict),
-        "checkpoint_every": Key({"time": 0.05}, "", "checkpoint schedule (checkpoint_<step>.npz, "
-                                "the last two kept; also at a clean stop and at the end; "
-                                "cfddem run --restart continues from one)", type=dict),
+        "vtk_every": schedule_key({"time": 0.01}, "VTK schedule: {time = s} or {steps = n}"),
+        "monitors_every": schedule_key({"steps": 5}, "monitors.csv schedule"),
+        "checkpoint_every": schedule_key({"time": 0.05}, "checkpoint schedule "
+                                         "(checkpoint_<step>.npz, the last two kept; also at a "
+                                         "clean stop and at the end; cfddem run --restart "
+                                         "continues from one)"),
+        "passages_every": schedule_key({"time": 0.01}, "schedule of the passage writes "
+                                       "(output/passages/, with passages.record)"),
+        "agglomerates_every": schedule_key({"time": 0.005}, "schedule of the agglomerate "
+                                           "samples (agglomerates.csv, agglomerate_sizes.csv, "
+                                           "with passages.record)"),
         "snapshot": Key(True, "", "PNG snapshot of the final bed (pyvista, off-screen)",
                         type=bool),
     },

@@ -1,4 +1,4 @@
-"""bed.method = 'file': the three position formats read back what an independent writer put in
+"""bed.method = 'positions': the three position formats read back what an independent writer put in
 them, the axis mapping puts a known point where the docs say, and every bad file is a one-line
 ConfigError naming the key before any work starts."""
 
@@ -103,7 +103,7 @@ def _cfg(tmp_path, name, n, **bed):
     cfg = resolve({"case": {"scene": "bed"},
                    "domain": {"width": 0.015, "height": 0.02, "depth": 0.008},
                    "particles": {"diameter": D, "count": n},
-                   "bed": {"method": "file", "positions_file": name, **bed}}, SCHEMA)
+                   "bed": {"method": "positions", "positions_file": name, **bed}}, SCHEMA)
     return cfg
 
 
@@ -199,9 +199,8 @@ def test_bad_files_are_one_line_errors_naming_the_key(tmp_path, case, match):
         np.savez(tmp_path / name, pos=x)
     elif case not in ("missing", "empty_name"):
         _write(tmp_path, name, x, r)
-    cfg = _cfg(tmp_path, name, n, **bed)
-    with pytest.raises(ConfigError, match=match) as err:
-        _positions(tmp_path, cfg, n)
+    with pytest.raises(ConfigError, match=match) as err:  # origin: refused by the schema
+        _positions(tmp_path, _cfg(tmp_path, name, n, **bed), n)
     msg = str(err.value)
     assert "\n" not in msg
     assert "bed.positions" in msg
