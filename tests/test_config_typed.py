@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from cfddem.bed.initial import BED_KEYS, FILE_ONLY, GAS_ONLY, bed_hash
+from cfddem.bed.initial import BED_KEYS, FILE_ONLY, GAS_ONLY, NEAR_RUN_ONLY, bed_hash
 from cfddem.bed.schema import SCHEMA as BED
 from cfddem.config.keys import Key, resolve
 from cfddem.config.typed import section_class, typed
@@ -35,7 +35,8 @@ def test_sections_mirror_the_schema_and_are_frozen(schema):
 
 def test_bed_hash_is_the_hash_of_the_resolved_sections():
     resolved = resolve({"case": {"scene": "bed"}, "particles": {"count": 10}}, BED)
-    skip = {**GAS_ONLY, "bed": FILE_ONLY}  # the grid and bed.method = 'positions' keys
+    # the grid, the bed.method = 'positions' keys and the run-only near-contact keys
+    skip = {**GAS_ONLY, "bed": FILE_ONLY, "near_contact": NEAR_RUN_ONLY}
     sections = {k: dict(resolved[k]) for k in BED_KEYS}
     sections["bed"]["file"] = sections["bed"].pop("settled_file")  # hashed by its old name
     for added in ("kn_linear", "kt_ratio"):  # added later: hashed only when set

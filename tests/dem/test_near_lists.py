@@ -98,8 +98,8 @@ def test_far_gap_is_where_the_lag_reaches_its_tolerance():
     assert math.isinf(far_gap(law, ncp, dem.nct[0], r, dem.state.mass[0], 1e3))
 
 
-@pytest.mark.parametrize("table", [{"particle": {"material": "fcc"}},
-                                   {"particle": {"material": "fcc", "wall": True}}],
+@pytest.mark.parametrize("table", [{"particles": {"material": "fcc"}},
+                                   {"particles": {"material": "fcc", "wall": True}}],
                          ids=["pair", "wall"])
 def test_far_evaluation_keeps_the_restitution_of_every_step(table):
     """Case 1 at St 20: e_DEM with the far pairs evaluated every 20 steps within 1e-3 of
