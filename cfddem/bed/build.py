@@ -273,7 +273,7 @@ def contact_model(cfg: CaseConfig, ph: Physics, settling: bool = False) -> Conta
                                scheme=nck.scheme, record=rec,
                                capture_time=cfg.passages.capture_time,
                                bond_gap=bond_gap(cfg, ph) if rec else 0.0,
-                               walls=nck.walls)
+                               walls=nck.walls, shell_over_r=cfg.passages.shell_over_r)
     return ContactModel([SolidMaterial(ph.young, ph.poisson)], p.restitution, p.friction,
                         p.rolling_friction, normal=k.normal, tangential=k.tangential,
                         rolling=k.rolling, near_contact=near)
@@ -378,6 +378,11 @@ def check(cfg: CaseConfig, ph: Physics) -> None:
     if dom.mode == "pseudo3d" and dom.depth < dmax:
         raise ConfigError(f"domain.depth = {dom.depth:g} m is thinner than the largest "
                           f"particle ({dmax:g} m)")
+    shell = cfg.passages.shell_over_r
+    if shell is not None and shell > cfg.near_contact.h0_over_r:
+        raise ConfigError(f"passages.shell_over_r = {shell:g} exceeds near_contact.h0_over_r "
+                          f"= {cfg.near_contact.h0_over_r:g}: the event shell lies inside the "
+                          "near-contact range")
     if cfg.particles.rolling_friction > 0 and cfg.contact.rolling == "none":
         raise ConfigError("particles.rolling_friction > 0 needs contact.rolling = 'cdt'")
     cell = min(dom.width / dom.nx, dom.height / dom.ny)

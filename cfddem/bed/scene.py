@@ -74,8 +74,11 @@ def _describe(setup: BedSetup) -> list[str]:
     lines.append(build.describe_inlet(cfg, ph, setup.jet_faces))
     if setup.recording:
         gap = setup.contact_model.near.bond_gap
-        lines.append("passages: recorded into passages/ (a passage still inside the range "
-                     f"after {cfg.passages.capture_time:g} s counts as captured); "
+        shell = cfg.passages.shell_over_r
+        where = "the range" if shell is None else f"h < {shell:g} min(R1, R2)"
+        lines.append(f"passages: recorded into passages/ (a passage: a stay inside {where}; "
+                     f"one still inside after {cfg.passages.capture_time:g} s counts as "
+                     "captured); "
                      f"agglomerates: bonds are pairs closer than {gap:.3g} m for "
                      f"{cfg.agglomerates.persistence:g} s"
                      + ("" if setup.near_on else "; CONTROL run: no near-contact forces, "

@@ -177,6 +177,11 @@ SCHEMA = {
         "capture_time": Key(0.02, "s", "a passage still inside the range this long after "
                             "entry is recorded as captured", lo=0.0, lo_open=True,
                             hi=1e4),
+        "shell_over_r": Key(None, "-", "event shell over min(R1, R2): a passage is a stay "
+                            "inside the gap h < shell_over_r x min(R1, R2) (default: the "
+                            "near-contact range, h0_over_r); at most near_contact.h0_over_r; "
+                            "the forces do not depend on it", lo=0.0, lo_open=True, hi=2.0,
+                            nullable=True),
         "write_every": Key({"time": 0.01}, "", "schedule of the passage writes: {time = s} "
                            "or {steps = n}", type=dict),
     },

@@ -37,6 +37,7 @@ from numba import njit, prange
 from .flags import FLAG_LEFT_DOMAIN, FLAG_NAN, FLAG_OVERLAP, raise_flag
 from .interaction import close_contact, contact_interaction, deposit_pair, store_elongation
 from .layout import (
+    H_PASS,
     H_STATE,
     H_SX,
     H_SY,
@@ -49,12 +50,16 @@ from .layout import (
     M_TANGENTIAL,
     NC_HAMAKER,
     NC_HMIN,
+    NC_SHELL,
     NC_Z0,
+    RP_DVX,
+    RP_DVY,
+    RP_DVZ,
     RP_NEAR,
     RP_NEAR_PREV,
     RP_PHI,
 )
-from .near import near_contact_normal, near_reach, passage_exit, passage_step
+from .near import near_contact_normal, near_reach, passage_exit, passage_force, passage_step
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -81,11 +86,18 @@ def owner_pairs(i, x, v, w, f, t, radius, mass, mat, nl_start, nl_j, hist, pp, n
         lim = ri + rj + (near_reach(near, ncp, 0.0, r_cut) if near != 0 else 0.0)
         if d2 >= lim * lim:
             if hist[s, H_STATE] != 0.0:
-                if record != 0:
+                if record != 0 and hist[s, H_PASS] != 0.0:
                     inv = 1.0 / math.sqrt(d2)
-                    vn = ((v[i, 0] - v[j, 0]) * dx + (v[i, 1] - v[j, 1]) * dy
-                          + (v[i, 2] - v[j, 2]) * dz) * inv
-                    passage_exit(hist, s, i, j, time, vn, ebuf, ecount)
+                    vrx = v[i, 0] - v[j, 0]
+                    vry = v[i, 1] - v[j, 1]
+                    vrz = v[i, 2] - v[j, 2]
+                    vn = (vrx * dx + vry * dy + vrz * dz) * inv
+                    passage_exit(ncp, hist, s, i, j, time, vn, dx, dy, dz, dx * inv, dy * inv,
+                                 dz * inv, vrx, vry, vrz, rec_p[i, RP_DVX] - rec_p[j, RP_DVX],
+                                 rec_p[i, RP_DVY] - rec_p[j, RP_DVY],
+                                 rec_p[i, RP_DVZ] - rec_p[j, RP_DVZ],
+                                 mass[i] * mass[j] / (mass[i] + mass[j]), dt, True, ebuf,
+                                 ecount)
                 close_contact(hist, s)
             continue
         r_eff = ri * rj / (ri + rj)
@@ -109,13 +121,18 @@ def owner_pairs(i, x, v, w, f, t, radius, mass, mat, nl_start, nl_j, hist, pp, n
                 # both members' counts unless it is entering now)
                 own = 2.0 if hist[s, H_STATE] != 0.0 else 0.0
                 third = rec_p[i, RP_NEAR_PREV] + rec_p[j, RP_NEAR_PREV] - own
-                passage_step(ncp, hist, s, h, vn, vt2, time,
+                passage_step(ncp, hist, s, h, ncp[NC_SHELL] * r_cut, vn, vt2, time,
                              0.5 * (rec_p[i, RP_PHI] + rec_p[j, RP_PHI]), third, ebuf,
-                             ecount, i, j)
+                             ecount, i, j, dx, dy, dz, enx, eny, enz, vrx, vry, vrz,
+                             rec_p[i, RP_DVX] - rec_p[j, RP_DVX],
+                             rec_p[i, RP_DVY] - rec_p[j, RP_DVY],
+                             rec_p[i, RP_DVZ] - rec_p[j, RP_DVZ], m_eff, dt, True)
                 rec_p[i, RP_NEAR] += 1.0
                 rec_p[j, RP_NEAR] += 1.0
             fn += near_contact_normal(model_ids, ncp, table, h, vn, r_eff, r_cut, m_eff, dt,
                                       fn, hist, s)
+            if record != 0:
+                passage_force(hist, s, fn + ftx * enx + fty * eny + ftz * enz, vn)
         else:
             hist[s, H_STATE] = 2.0
         store_elongation(hist, s, sx, sy, sz)
@@ -192,10 +209,13 @@ def wall_contacts(i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist
         row = i * n_walls + k
         if dist - ri >= reach:
             if whist[row, H_STATE] != 0.0:
-                if record != 0:
+                if record != 0 and whist[row, H_PASS] != 0.0:
                     vn = v[i, 0] * wall_n[k, 0] + v[i, 1] * wall_n[k, 1] \
                         + v[i, 2] * wall_n[k, 2]
-                    passage_exit(whist, row, i, -2 - k, time, vn, ebuf, ecount)
+                    passage_exit(ncp, whist, row, i, -2 - k, time, vn, 0.0, 0.0, 0.0,
+                                 wall_n[k, 0], wall_n[k, 1], wall_n[k, 2], v[i, 0], v[i, 1],
+                                 v[i, 2], rec_p[i, RP_DVX], rec_p[i, RP_DVY], rec_p[i, RP_DVZ],
+                                 mi, dt, False, ebuf, ecount)
                 close_contact(whist, row)
             continue
         enx, eny, enz, h, vn, delta, fn, ftx, fty, ftz, sx, sy, sz, mrx, mry, mrz = \
@@ -207,11 +227,16 @@ def wall_contacts(i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist
             if record != 0:
                 vt2 = max(v[i, 0] ** 2 + v[i, 1] ** 2 + v[i, 2] ** 2 - vn * vn, 0.0)
                 own = 1.0 if whist[row, H_STATE] != 0.0 else 0.0
-                passage_step(ncp, whist, row, h, vn, vt2, time, rec_p[i, RP_PHI],
-                             rec_p[i, RP_NEAR_PREV] - own, ebuf, ecount, i, -2 - k)
+                passage_step(ncp, whist, row, h, ncp[NC_SHELL] * ri, vn, vt2, time,
+                             rec_p[i, RP_PHI], rec_p[i, RP_NEAR_PREV] - own, ebuf, ecount, i,
+                             -2 - k, 0.0, 0.0, 0.0, enx, eny, enz, v[i, 0], v[i, 1], v[i, 2],
+                             rec_p[i, RP_DVX], rec_p[i, RP_DVY], rec_p[i, RP_DVZ], mi, dt,
+                             False)
                 rec_p[i, RP_NEAR] += 1.0
             fn += near_contact_normal(model_ids, ncp, table, h, vn, ri, ri, mi, dt, fn,
                                       whist, row)
+            if record != 0:
+                passage_force(whist, row, fn + ftx * enx + fty * eny + ftz * enz, vn)
         else:
             whist[row, H_STATE] = 2.0
         store_elongation(whist, row, sx, sy, sz)
@@ -301,6 +326,11 @@ def walls_kick_drift(particles, walls, contact, body, box, dt, closing, kick, dr
             t[i, 0] = tx
             t[i, 1] = ty
             t[i, 2] = tz
+            if record != 0:  # the velocity change this force makes, over dt (near.py)
+                c = 0.5 * (1.0 + kick) / mi
+                rec_p[i, RP_DVX] = c * fx * tmask[0]
+                rec_p[i, RP_DVY] = c * fy * tmask[1]
+                rec_p[i, RP_DVZ] = c * fz * tmask[2]
             a = 0.5 * dt * kick / mi
             v[i, 0] += a * fx * tmask[0]
             v[i, 1] += a * fy * tmask[1]

@@ -36,7 +36,8 @@ NC_HAMAKER = 4   # Hamaker constant A [J]
 NC_Z0 = 5        # minimum molecular distance z0 [m]
 NC_CAPTURE = 6   # a passage still inside h0 this long after entry is recorded captured [s]
 NC_BOND = 7      # bond gap of the agglomerate graph [m] (bond time kept for h < it)
-N_NC = 8
+NC_SHELL = 8     # the record's event shell h_s in units of r_cut (<= NC_H0; = NC_H0: the range)
+N_NC = 9
 
 # ---- contact history: hist[slot, H_*]
 H_SX, H_SY, H_SZ = 0, 1, 2   # tangential spring elongation [m]
@@ -51,7 +52,12 @@ H_PHI = 8        # local solids fraction on entry (mean over the members) [-]
 H_THIRD = 9      # most third bodies (particles and walls) within range of either member [-]
 H_CAPTURED = 10  # 1 once the passage has been recorded as captured
 H_BOND = 11      # time since when the gap has stayed below the bond gap (0: not bonded) [s]
-N_HIST_RECORD = 12
+H_PASS = 12      # 1 while a passage through the event shell (h < h_s) is open
+H_FN = 13        # the pair's own force on i along en at the last force evaluation [N]
+H_VN = 14        # normal velocity v_n at that evaluation [m/s]
+H_J_PAIR, H_J_EXT, H_J_GEO = 15, 16, 17  # impulse split of m_eff dv_n so far [N s]
+H_W_PAIR, H_W_EXT, H_W_GEO = 18, 19, 20  # its energy split of m_eff d(v_n^2)/2 so far [J]
+N_HIST_RECORD = 21
 
 # ---- passage events: event[row, E_*]
 E_I = 0          # particle i (storage row in the kernel buffer, permanent id once drained)
@@ -66,7 +72,13 @@ E_TOUCHED = 8    # 1 if the gap went below h_min (solid contact)
 E_OUTCOME = 9    # OUTCOME_*
 E_PHI = 10       # local solids fraction at entry [-]
 E_THIRD = 11     # most third bodies within range of either member during the passage [-]
-N_EVENT = 12
+E_J_PAIR = 12    # impulse of the pair's own forces along the line of centres [N s]
+E_J_EXT = 13     # impulse of every other force on i and j (m_eff-weighted difference) [N s]
+E_J_GEO = 14     # turning of the line of centres (tangential motion turned normal) [N s]
+E_W_PAIR = 15    # the same split of the normal kinetic energy change [J]
+E_W_EXT = 16
+E_W_GEO = 17
+N_EVENT = 18
 
 OUTCOME_ESCAPED = 1    # left the range (e = -v_out / v_in)
 OUTCOME_CAPTURED = 2   # still inside NC_CAPTURE after entry
@@ -79,4 +91,6 @@ OUTCOME_NAMES = {OUTCOME_ESCAPED: "escaped", OUTCOME_CAPTURED: "captured",
 RP_PHI = 0        # local solids fraction (set by the coupling; NaN without gas) [-]
 RP_NEAR = 1       # contacts within range counted in the current force evaluation
 RP_NEAR_PREV = 2  # the same count from the previous force evaluation
-N_REC_P = 3
+RP_DVX, RP_DVY, RP_DVZ = 3, 4, 5  # velocity change the integrator applies between this force
+                                  # evaluation and the next, over dt [m/s^2]
+N_REC_P = 6

@@ -92,6 +92,10 @@ class NearContact:
         the near-contact reach.
     walls : bool
         The sub-model acts between spheres and walls too (False: walls are dry).
+    shell_over_r : float or None
+        With ``record``: the event shell h_s = shell_over_r x r_cut inside which a passage
+        is recorded (None: the near-contact range, h_s = h0); at most ``h0_over_r``. The
+        forces are the same whatever the shell.
     """
 
     law: str
@@ -106,6 +110,7 @@ class NearContact:
     capture_time: float = math.inf
     bond_gap: float = 0.0
     walls: bool = True
+    shell_over_r: float | None = None
 
 
 class ContactModel:
@@ -180,13 +185,16 @@ class ContactModel:
                 raise ValueError("near_contact: h_min >= 0 and h0_over_r > 0 required")
             if not nc.capture_time > 0.0 or nc.bond_gap < 0.0:
                 raise ValueError("near_contact: capture_time > 0 and bond_gap >= 0 required")
+            if nc.shell_over_r is not None and not 0.0 < nc.shell_over_r <= nc.h0_over_r:
+                raise ValueError(f"passages.shell_over_r = {nc.shell_over_r:g}: allowed 0 < "
+                                 f"shell_over_r <= near_contact.h0_over_r = {nc.h0_over_r:g}")
             self.ids[M_NEAR] = 1
             self.ids[M_LAW] = LAW_IDS[nc.law]
             self.ids[M_SCHEME] = SCHEME_IDS[nc.scheme]
             self.ids[M_RECORD] = int(bool(nc.record))
             self.ids[M_NEAR_WALLS] = int(bool(nc.walls))
             self.ncp = near_params(nc.h_min, nc.h0_over_r, nc.mu, nc.l0, nc.hamaker, nc.z0,
-                                   nc.capture_time, nc.bond_gap)
+                                   nc.capture_time, nc.bond_gap, nc.shell_over_r)
 
     def law_tables(self, radius: np.ndarray) -> np.ndarray:
         """(2, L) tables of the lubrication law: row 0 particle pairs, row 1 particle-wall.

@@ -36,13 +36,38 @@ Time integration of the lubrication force (``SCHEME_IDS``, the registry of
 Each scheme turns its result into a force over the step, so velocity Verlet applies it like
 any other force (for an isolated pair the two half kicks sum to dt F).
 
-Passage record (``record`` on, columns in :mod:`cfddem.dem.layout`): on entry into the range
-the history keeps the time, the normal and tangential velocities, the local solids fraction
-and the number of third bodies in range of either member; during the passage the smallest gap,
-the most third bodies and whether h_min was reached (``H_STATE`` = 2). Each closed passage is
-written at once as one event row into a per-thread buffer (:func:`emit_event`), so a pair that
-passes twice between two collections keeps both passages: on exit (escaped, or released after
-a capture) and when a passage has lasted ``NC_CAPTURE`` inside the range (captured).
+Passage record (``record`` on, columns in :mod:`cfddem.dem.layout`). A passage is a stay of
+a pair (or a sphere and a wall) inside the event shell h < h_s = ``NC_SHELL`` x r_cut, at most
+the near-contact range (the default: the shell is the range, h_s = h0). On entry the history
+keeps the time, the normal and tangential velocities, the local solids fraction and the number
+of third bodies in range (h0) of either member; during the passage the smallest gap (touched:
+it went below h_min), the most third bodies, and the impulse split below. Each closed passage
+is written at once as one event row into a per-thread buffer (:func:`emit_event`), so a pair
+that passes twice between two collections keeps both passages: on exit (escaped, or released
+after a capture) and when a passage has lasted ``NC_CAPTURE`` inside the shell (captured).
+
+Impulse split (:func:`passage_impulse`). With the unit normal en (j to i), v_n = (v_i - v_j) .
+en and m_eff the reduced mass, the change of m_eff v_n over a passage is split exactly into
+J_pair (the pair's own forces), J_ext (all other forces on i and j) and J_geo (the turning of
+en), and the change of m_eff v_n^2 / 2 into W_pair + W_ext + W_geo. The velocities are the
+integrator's: with the kick-drift-kick step of :mod:`cfddem.dem.kernels`, force evaluation k
+sees the positions x^k and the half-step velocities u^(k-1/2), which is what the record
+measures (v_n^k = u^(k-1/2) . en^k, at entry and at exit), and the two half kicks around it
+give u^(k+1/2) - u^(k-1/2) = dt a^k exactly, a^k the acceleration from evaluation k's total
+force (``RP_DV*``: the kicks as applied, masked by the mode's degrees of freedom). Hence, per
+step, the discrete identity
+
+    m_eff (v_n^(k+1) - v_n^k) = dt F_ij^k . en^k                       (J_pair)
+                              + dt m_eff (a_i^k - a_j^k) . en^k - J_pair  (J_ext)
+                              + m_eff u^(k+1/2) . (en^(k+1) - en^k)     (J_geo)
+
+holds to round-off, and with the step-mean normal velocity (v_n^k + v_n^(k+1)) / 2 as the
+weight, W_x = sum of that mean times J_x closes the energy change the same way. F_ij is the
+pair's total force on i (solid contact, damping, tangential, lubrication, van der Waals; a wall's
+on the sphere), so J_ext holds gravity differences, drag, the other contacts and, in ``2d``,
+the constraint of the masked directions. The contribution of step k is added at evaluation
+k + 1 (or at the exit), from the normal, pair force and v_n kept at k (``H_NX`` .. ``H_VN``),
+every step while the passage is open.
 """
 
 from __future__ import annotations
@@ -65,6 +90,9 @@ from .layout import (
     E_H_LOW,
     E_I,
     E_J,
+    E_J_EXT,
+    E_J_GEO,
+    E_J_PAIR,
     E_OUTCOME,
     E_PHI,
     E_T_IN,
@@ -74,15 +102,27 @@ from .layout import (
     E_V_IN,
     E_V_OUT,
     E_VT_IN,
+    E_W_EXT,
+    E_W_GEO,
+    E_W_PAIR,
     H_BOND,
     H_CAPTURED,
+    H_FN,
     H_H_LOW,
+    H_J_EXT,
+    H_J_GEO,
+    H_J_PAIR,
+    H_PASS,
     H_PHI,
     H_STATE,
     H_T_IN,
     H_THIRD,
     H_V_IN,
+    H_VN,
     H_VT_IN,
+    H_W_EXT,
+    H_W_GEO,
+    H_W_PAIR,
     M_LAW,
     M_SCHEME,
     N_NC,
@@ -93,6 +133,7 @@ from .layout import (
     NC_HMIN,
     NC_L0,
     NC_MU,
+    NC_SHELL,
     NC_Z0,
     OUTCOME_CAPTURED,
     OUTCOME_ESCAPED,
@@ -105,9 +146,11 @@ PATH_FAST_TOL = 1e-12  # error bound / |v_pred| below which the Simpson step is 
 
 
 def near_params(h_min, h0_over_r, mu, l0, hamaker, z0, capture_time=math.inf,
-                bond_gap=0.0) -> np.ndarray:
-    """The ncp array (``cfddem.dem.layout.NC_*``), SI units."""
+                bond_gap=0.0, shell_over_r=None) -> np.ndarray:
+    """The ncp array (``cfddem.dem.layout.NC_*``), SI units; ``shell_over_r`` (the record's
+    event shell, default None: the range h0_over_r) is clipped to at most h0_over_r."""
     ncp = np.zeros(N_NC)
+    ncp[NC_SHELL] = h0_over_r if shell_over_r is None else min(shell_over_r, h0_over_r)
     ncp[NC_CAPTURE] = capture_time
     ncp[NC_BOND] = bond_gap
     ncp[NC_HMIN] = h_min
@@ -253,10 +296,11 @@ def near_contact_normal(ids, ncp, table, h, vn, r_eff, r_cut, m_eff, dt, f_other
 
 
 @njit(cache=True)
-def emit_event(ebuf, ecount, hist, hrow, i, j, t_out, v_out, outcome):
+def emit_event(ebuf, ecount, hist, hrow, i, j, t_out, v_out, outcome, h_min):
     """Append one passage event (``cfddem.dem.layout.E_*``) to this thread's buffer
     ``ebuf[thread]``; the count goes on past the capacity so that the caller sees an
-    overflow (the row is then dropped)."""
+    overflow (the row is then dropped). Touched: the smallest gap of the passage is below
+    ``h_min``."""
     k = numba.get_thread_id()
     n = ecount[k]
     if n < ebuf.shape[1]:
@@ -268,40 +312,105 @@ def emit_event(ebuf, ecount, hist, hrow, i, j, t_out, v_out, outcome):
         ebuf[k, n, E_VT_IN] = math.sqrt(hist[hrow, H_VT_IN])
         ebuf[k, n, E_V_OUT] = v_out
         ebuf[k, n, E_H_LOW] = hist[hrow, H_H_LOW]
-        ebuf[k, n, E_TOUCHED] = 1.0 if hist[hrow, H_STATE] == 2.0 else 0.0
+        ebuf[k, n, E_TOUCHED] = 1.0 if hist[hrow, H_H_LOW] < h_min else 0.0
         ebuf[k, n, E_OUTCOME] = outcome
         ebuf[k, n, E_PHI] = hist[hrow, H_PHI]
         ebuf[k, n, E_THIRD] = hist[hrow, H_THIRD]
+        ebuf[k, n, E_J_PAIR] = hist[hrow, H_J_PAIR]
+        ebuf[k, n, E_J_EXT] = hist[hrow, H_J_EXT]
+        ebuf[k, n, E_J_GEO] = hist[hrow, H_J_GEO]
+        ebuf[k, n, E_W_PAIR] = hist[hrow, H_W_PAIR]
+        ebuf[k, n, E_W_EXT] = hist[hrow, H_W_EXT]
+        ebuf[k, n, E_W_GEO] = hist[hrow, H_W_GEO]
     ecount[k] = n + 1
 
 
+@njit(cache=True, inline="always")
+def passage_impulse(hist, hrow, enx, eny, enz, nx, ny, nz, vn, vrx, vry, vrz, dax, day, daz,
+                    m_eff, dt):
+    """Add the step since the passage's last force evaluation to its impulse and energy split
+    (module docstring): ``en``, ``vn`` and ``vr`` = v_i - v_j are this evaluation's, ``n`` the
+    last evaluation's normal, ``da`` = a_i - a_j the acceleration the integrator applied over
+    the step (a wall: a_i)."""
+    j_pair = dt * hist[hrow, H_FN]
+    j_ext = dt * m_eff * (dax * nx + day * ny + daz * nz) - j_pair
+    j_geo = m_eff * (vrx * (enx - nx) + vry * (eny - ny) + vrz * (enz - nz))
+    v_mid = 0.5 * (vn + hist[hrow, H_VN])
+    hist[hrow, H_J_PAIR] += j_pair
+    hist[hrow, H_J_EXT] += j_ext
+    hist[hrow, H_J_GEO] += j_geo
+    hist[hrow, H_W_PAIR] += v_mid * j_pair
+    hist[hrow, H_W_EXT] += v_mid * j_ext
+    hist[hrow, H_W_GEO] += v_mid * j_geo
+
+
+@njit(cache=True, inline="always")
+def previous_normal(dx, dy, dz, vrx, vry, vrz, dt, turning, enx, eny, enz):
+    """The unit normal of the last force evaluation: the drift moved x_i - x_j by dt (v_i -
+    v_j) since, so it is the direction of (dx, dy, dz) - dt vr (round-off apart; kept from the
+    positions rather than stored, because the pair's order i < j, hence the sign of a stored
+    normal, may change at a re-sort). A wall (``turning`` False) does not turn: en."""
+    if not turning:
+        return enx, eny, enz
+    px = dx - dt * vrx
+    py = dy - dt * vry
+    pz = dz - dt * vrz
+    inv = 1.0 / math.sqrt(px * px + py * py + pz * pz)
+    return px * inv, py * inv, pz * inv
+
+
+@njit(cache=True, inline="always")
+def passage_force(hist, hrow, f_pair, vn):
+    """Keep this evaluation's pair force along en [N] and v_n for the next step's
+    :func:`passage_impulse` (an open passage only)."""
+    if hist[hrow, H_PASS] != 0.0:
+        hist[hrow, H_FN] = f_pair
+        hist[hrow, H_VN] = vn
+
+
 @njit(cache=True)
-def passage_step(ncp, hist, hrow, h, vn, vt2, t, phi, third, ebuf, ecount, i, j):
+def passage_step(ncp, hist, hrow, h, h_s, vn, vt2, t, phi, third, ebuf, ecount, i, j, dx, dy,
+                 dz, enx, eny, enz, vrx, vry, vrz, dax, day, daz, m_eff, dt, turning):
     """Passage record of a contact within the near-contact range at time t (called before
-    :func:`near_contact_normal`, so ``H_STATE`` = 0 means this is the entry): on entry keep
-    t, the normal velocity, the squared tangential speed ``vt2`` (the square root is taken
-    only when the event is written), the solids fraction ``phi`` and the third-body count;
-    afterwards track the smallest gap and the largest third-body count, and record the
-    passage as captured once it has lasted ``NC_CAPTURE``. Keeps the bond time (``H_BOND``)
-    while h < ``NC_BOND``. Columns are written only when they change (the loop is hot)."""
-    if hist[hrow, H_STATE] == 0.0:
-        hist[hrow, H_T_IN] = t
-        hist[hrow, H_V_IN] = vn
-        hist[hrow, H_VT_IN] = vt2
-        hist[hrow, H_H_LOW] = h
-        hist[hrow, H_PHI] = phi
-        hist[hrow, H_THIRD] = third
-        hist[hrow, H_CAPTURED] = 0.0
-    else:
-        if h < hist[hrow, H_H_LOW]:
+    :func:`near_contact_normal`): an open passage first adds the last step to its split
+    (:func:`passage_impulse`; ``d`` = x_i - x_j, ``turning`` False for a wall). Inside the event shell (h < ``h_s``; always when the shell is
+    the range): on entry keep t, the normal velocity, the squared tangential speed ``vt2``
+    (the square root is taken only when the event is written), the solids fraction ``phi``
+    and the third-body count, and zero the split; afterwards track the smallest gap and the
+    largest third-body count, and record the passage as captured once it has lasted
+    ``NC_CAPTURE``. Outside the shell an open passage is closed (escaped or released). Keeps
+    the bond time (``H_BOND``) while h < ``NC_BOND``. Columns are written only when they
+    change (the loop is hot)."""
+    is_open = hist[hrow, H_PASS] != 0.0
+    if is_open:
+        nx, ny, nz = previous_normal(dx, dy, dz, vrx, vry, vrz, dt, turning, enx, eny, enz)
+        passage_impulse(hist, hrow, enx, eny, enz, nx, ny, nz, vn, vrx, vry, vrz, dax, day,
+                        daz, m_eff, dt)
+    if h < h_s or ncp[NC_SHELL] >= ncp[NC_H0]:
+        if not is_open:
+            hist[hrow, H_PASS] = 1.0
+            hist[hrow, H_T_IN] = t
+            hist[hrow, H_V_IN] = vn
+            hist[hrow, H_VT_IN] = vt2
             hist[hrow, H_H_LOW] = h
-        if third > hist[hrow, H_THIRD]:
+            hist[hrow, H_PHI] = phi
             hist[hrow, H_THIRD] = third
-        if hist[hrow, H_CAPTURED] == 0.0 and t - hist[hrow, H_T_IN] >= ncp[NC_CAPTURE]:
-            if h < ncp[NC_HMIN]:
-                hist[hrow, H_STATE] = 2.0
-            emit_event(ebuf, ecount, hist, hrow, i, j, t, vn, OUTCOME_CAPTURED)
-            hist[hrow, H_CAPTURED] = 1.0
+            hist[hrow, H_CAPTURED] = 0.0
+            for c in range(H_J_PAIR, H_W_GEO + 1):
+                hist[hrow, c] = 0.0
+        else:
+            if h < hist[hrow, H_H_LOW]:
+                hist[hrow, H_H_LOW] = h
+            if third > hist[hrow, H_THIRD]:
+                hist[hrow, H_THIRD] = third
+            if hist[hrow, H_CAPTURED] == 0.0 and t - hist[hrow, H_T_IN] >= ncp[NC_CAPTURE]:
+                if h < ncp[NC_HMIN]:
+                    hist[hrow, H_STATE] = 2.0
+                emit_event(ebuf, ecount, hist, hrow, i, j, t, vn, OUTCOME_CAPTURED,
+                           ncp[NC_HMIN])
+                hist[hrow, H_CAPTURED] = 1.0
+    elif is_open:
+        passage_close(ncp, hist, hrow, i, j, t, vn, ebuf, ecount)
     if h < ncp[NC_BOND]:
         if hist[hrow, H_BOND] == 0.0:
             hist[hrow, H_BOND] = t
@@ -310,8 +419,22 @@ def passage_step(ncp, hist, hrow, h, vn, vt2, t, phi, third, ebuf, ecount, i, j)
 
 
 @njit(cache=True)
-def passage_exit(hist, hrow, i, j, t, vn, ebuf, ecount):
-    """A recorded contact left the near-contact range at time t with normal velocity vn:
-    emit its event (escaped, or released after a capture)."""
+def passage_close(ncp, hist, hrow, i, j, t, vn, ebuf, ecount):
+    """An open passage left the event shell at time t with normal velocity vn (its split
+    already brought up to this evaluation): emit its event (escaped, or released after a
+    capture) and mark it closed."""
     outcome = OUTCOME_RELEASED if hist[hrow, H_CAPTURED] != 0.0 else OUTCOME_ESCAPED
-    emit_event(ebuf, ecount, hist, hrow, i, j, t, vn, outcome)
+    emit_event(ebuf, ecount, hist, hrow, i, j, t, vn, outcome, ncp[NC_HMIN])
+    hist[hrow, H_PASS] = 0.0
+
+
+@njit(cache=True)
+def passage_exit(ncp, hist, hrow, i, j, t, vn, dx, dy, dz, enx, eny, enz, vrx, vry, vrz, dax,
+                 day, daz, m_eff, dt, turning, ebuf, ecount):
+    """A contact with an open passage left the near-contact range at time t (normal velocity
+    vn, separation d, unit normal en, relative velocity vr): add the last step to its split
+    and emit its event."""
+    nx, ny, nz = previous_normal(dx, dy, dz, vrx, vry, vrz, dt, turning, enx, eny, enz)
+    passage_impulse(hist, hrow, enx, eny, enz, nx, ny, nz, vn, vrx, vry, vrz, dax, day, daz,
+                    m_eff, dt)
+    passage_close(ncp, hist, hrow, i, j, t, vn, ebuf, ecount)

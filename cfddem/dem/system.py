@@ -35,6 +35,9 @@ from .layout import (
     E_H_LOW,
     E_I,
     E_J,
+    E_J_EXT,
+    E_J_GEO,
+    E_J_PAIR,
     E_OUTCOME,
     E_PHI,
     E_T_IN,
@@ -43,16 +46,26 @@ from .layout import (
     E_TOUCHED,
     E_V_IN,
     E_VT_IN,
+    E_W_EXT,
+    E_W_GEO,
+    E_W_PAIR,
     H_BOND,
     H_H_LOW,
+    H_J_EXT,
+    H_J_GEO,
+    H_J_PAIR,
+    H_PASS,
     H_PHI,
-    H_STATE,
     H_T_IN,
     H_THIRD,
     H_V_IN,
     H_VT_IN,
+    H_W_EXT,
+    H_W_GEO,
+    H_W_PAIR,
     N_EVENT,
     N_REC_P,
+    NC_HMIN,
     OUTCOME_OPEN,
     RP_PHI,
 )
@@ -374,11 +387,12 @@ class DEMSystem:
         return np.vstack(self.events) if self.events else np.zeros((0, N_EVENT))
 
     def open_passages(self) -> np.ndarray:
-        """Passages still inside the range, as event rows with outcome ``OUTCOME_OPEN`` (exit
-        time and velocity NaN): particle pairs, then particle-wall pairs. Needs the record."""
+        """Passages still open (inside the event shell), as event rows with outcome
+        ``OUTCOME_OPEN`` (exit time and velocity NaN; the impulse split up to the last force
+        evaluation): particle pairs, then particle-wall pairs. Needs the record."""
         nl, pid = self.nlist, self.state.pid
-        slots = np.nonzero(nl.hist[:, H_STATE])[0]
-        wrows = np.nonzero(self.whist[:, H_STATE])[0]
+        slots = np.nonzero(nl.hist[:, H_PASS])[0]
+        wrows = np.nonzero(self.whist[:, H_PASS])[0]
         p, k = np.divmod(wrows, max(self.walls.count, 1))
         owner = np.searchsorted(nl.start, slots, side="right") - 1
         h = np.vstack([nl.hist[slots], self.whist[wrows]])
@@ -386,10 +400,12 @@ class DEMSystem:
         ev[:, E_I] = pid[np.concatenate([owner, p])]
         ev[:, E_J] = np.concatenate([pid[nl.nbr[slots]], -2 - k])
         for e_col, h_col in ((E_T_IN, H_T_IN), (E_V_IN, H_V_IN), (E_H_LOW, H_H_LOW),
-                             (E_PHI, H_PHI), (E_THIRD, H_THIRD)):
+                             (E_PHI, H_PHI), (E_THIRD, H_THIRD), (E_J_PAIR, H_J_PAIR),
+                             (E_J_EXT, H_J_EXT), (E_J_GEO, H_J_GEO), (E_W_PAIR, H_W_PAIR),
+                             (E_W_EXT, H_W_EXT), (E_W_GEO, H_W_GEO)):
             ev[:, e_col] = h[:, h_col]
         ev[:, E_VT_IN] = np.sqrt(h[:, H_VT_IN])
-        ev[:, E_TOUCHED] = h[:, H_STATE] == 2.0
+        ev[:, E_TOUCHED] = h[:, H_H_LOW] < self.model.ncp[NC_HMIN]
         ev[:, E_OUTCOME] = OUTCOME_OPEN
         return ev
 

@@ -52,16 +52,17 @@ BOX_HEIGHT = 0.05  # m: room along z for a chunk of free flight after the exit a
 
 
 def pair_dem_system(built: PairSetup, scheme: str = "path", dt: float | None = None,
-                    capture_time: float = math.inf) -> DEMSystem:
+                    capture_time: float = math.inf,
+                    shell_over_r: float | None = None) -> DEMSystem:
     """A DEMSystem for the pair set-up ``built`` (``cfddem.pair.scene.build(config)``, a
     frozen :class:`cfddem.pair.setup.PairSetup`)
-    (``capture_time``: see :class:`cfddem.dem.NearContact`)."""
+    (``capture_time``, ``shell_over_r``: see :class:`cfddem.dem.NearContact`)."""
     geo, mat, mdl = built.geometry, built.material, built.model
     v0, h0, h_min, e_c = built.v0, built.h0, built.h_min, built.e_c
     r1 = geo.r1
     nc = NearContact(law=mdl.law, mu=mdl.mu, h_min=h_min, l0=mdl.l0, hamaker=mdl.hamaker,
                      z0=mdl.z0, h0_over_r=h0 / geo.r_cut, scheme=scheme, record=True,
-                     capture_time=capture_time)
+                     capture_time=capture_time, shell_over_r=shell_over_r)
     model = ContactModel([SolidMaterial(mat.young, mat.poisson)],
                          restitution=max(e_c, 1e-6), friction=0.0, tangential="none",
                          near_contact=nc)
