@@ -368,7 +368,7 @@ def passage_force(hist, hrow, f_pair, vn):
         hist[hrow, H_VN] = vn
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def passage_step(ncp, hist, hrow, h, h_s, vn, vt2, t, phi, third, ebuf, ecount, i, j, dx, dy,
                  dz, enx, eny, enz, vrx, vry, vrz, dax, day, daz, m_eff, dt, turning):
     """Passage record of a contact within the near-contact range at time t (called before
@@ -380,7 +380,8 @@ def passage_step(ncp, hist, hrow, h, h_s, vn, vt2, t, phi, third, ebuf, ecount, 
     largest third-body count, and record the passage as captured once it has lasted
     ``NC_CAPTURE``. Outside the shell an open passage is closed (escaped or released). Keeps
     the bond time (``H_BOND``) while h < ``NC_BOND``. Columns are written only when they
-    change (the loop is hot)."""
+    change, and the function is inlined into the loop kernels (the loop is hot: as a call,
+    its array arguments' reference counts were updated for every contact and step)."""
     is_open = hist[hrow, H_PASS] != 0.0
     if is_open:
         nx, ny, nz = previous_normal(dx, dy, dz, vrx, vry, vrz, dt, turning, enx, eny, enz)

@@ -143,6 +143,18 @@ def test_small_gas_clean_passages_are_isolated_pair_passages(small_nc_gas):
     assert not head["pass"]
 
 
+def test_small_gas_binary_passages_are_isolated_pair_passages(small_nc_gas):
+    """Passages with chi = |J_ext| / (m_eff |v_in|) < 0.05, whatever their cosine and third
+    bodies, fall on the oblique isolated pair within the measured scatter + the DEM pair
+    accuracy, and capture as often as it predicts."""
+    run = small_nc_gas
+    fr = events_frame(run["events"], np.full(run["n"], gc.RADIUS),
+                      np.full(run["n"], gc.mass()), gc.MU_AIR)
+    b = gg.check_binary(fr, gg.case1_setting(), run["capture_time"])
+    assert b["n"] >= 100 and b["with_third_bodies"] >= 10
+    assert b["pass"], b
+
+
 def test_small_gas_early_impacts_are_flux_weighted_maxwellian(small_nc_gas):
     run = small_nc_gas
     fr = events_frame(run["events"], np.full(run["n"], gc.RADIUS),

@@ -90,6 +90,8 @@ COS_MIN = 0.9        # passages.clean default
 MIN_BIN = 20         # events for a bin to be judged
 EARLY_T = 0.85       # early window: T(t) > EARLY_T T0
 LEVEL = 0.95
+CHI_BINARY = 0.05     # |J_ext| / (m_eff |v_in|) below which a passage counts as binary
+MAX_BOUNCES = 200    # reflections at h_min after which an oblique pair counts as held
 DEM_PAIR_TOL = 0.005  # the DEM's accuracy for one isolated pair (tests/pair/test_pair_dem.py)
 
 
@@ -133,8 +135,10 @@ def oblique_pass(setting: PairSetting, st: float, cos: float, t_max: float,
     """One passage of an isolated *oblique* pair through h0 (impact cosine ``cos`` at entry,
     normal Stokes number ``st``), by exact integration of the same law in the plane of the
     relative motion: m_eff dv/dt = -g(h) (v . n) n for h_min <= h < h0 (the law acts on the
-    normal velocity only, as in the DEM; no tangential lubrication, frictionless contact),
-    the contact at h_min an instantaneous reflection v_n -> -e_c v_n. scipy solve_ivp
+    normal velocity only, as in the DEM; no tangential lubrication, frictionless contact;
+    with a Hamaker constant the attraction F_vdW(h) along -n as well), the contact at h_min
+    an instantaneous reflection v_n -> -e_c v_n (``MAX_BOUNCES`` reflections: held, as the
+    record's captured). scipy solve_ivp
     (LSODA) with terminal events at h = h_min and at the exit |r| = D = 2R + h0, up to
     ``t_max``. Returns (left h0, v_n at the end, |v_rel|^2 at entry, |v_rel|^2 at the end)."""
     from scipy.integrate import solve_ivp
@@ -154,6 +158,8 @@ def oblique_pass(setting: PairSetting, st: float, cos: float, t_max: float,
             return [y[2], y[3], 0.0, 0.0]
         nx, nz = y[0] / r, y[1] / r
         a = -m.resistance_at(h) * (y[2] * nx + y[3] * nz) / m_eff
+        if m.hamaker > 0.0:
+            a -= m.vdw_at(h) / m_eff
         return [y[2], y[3], a * nx, a * nz]
 
     def touch(_t, y):
@@ -165,9 +171,12 @@ def oblique_pass(setting: PairSetting, st: float, cos: float, t_max: float,
     leave.terminal, leave.direction = True, 1.0
 
     t = 0.0
-    while True:
-        sol = solve_ivp(rhs, (t, t_max), y, method="LSODA", events=(touch, leave),
-                        rtol=rtol, atol=1e-12 * dist, max_step=setting.h0 / (10.0 * g))
+    for _ in range(MAX_BOUNCES):
+        try:
+            sol = solve_ivp(rhs, (t, t_max), y, method="LSODA", events=(touch, leave),
+                            rtol=rtol, atol=1e-12 * dist, max_step=setting.h0 / (10.0 * g))
+        except ValueError:  # an attracted pair pulled back onto h_min at once: held there
+            return False, 0.0, g * g, y[2] ** 2 + y[3] ** 2
         y, t = sol.y[:, -1].copy(), float(sol.t[-1])
         r = math.hypot(y[0], y[1])
         nx, nz = y[0] / r, y[1] / r
@@ -177,6 +186,7 @@ def oblique_pass(setting: PairSetting, st: float, cos: float, t_max: float,
         y[2] -= (1.0 + setting.e_c) * v_n * nx  # reflection at h_min
         y[3] -= (1.0 + setting.e_c) * v_n * nz
         y[0:2] *= (big + setting.h_min * (1.0 + 1e-9)) / r
+    return False, v_n, g * g, y[2] ** 2 + y[3] ** 2
 
 
 def oblique_pair_e(setting: PairSetting, st: float, cos: float, capture_time: float) -> float:
@@ -284,6 +294,33 @@ def check_restitution(cl, e_theory: np.ndarray) -> dict:
             "n": int(st.size)}
 
 
+def binary_passages(frame):
+    """Approaching, closed particle-pair passages with chi = |J_ext| / (m_eff |v_in|) below
+    ``CHI_BINARY``: the other forces changed their normal velocity by less than 5 %, whatever
+    their third bodies and impact cosine."""
+    return frame[(frame["wall"] < 0) & (frame["v_in"] < 0) & (frame["chi"] < CHI_BINARY)
+                 & frame["outcome"].isin(["escaped", "captured"])]
+
+
+def check_binary(frame, setting: PairSetting, capture_time: float) -> dict:
+    """The binary passages against the oblique isolated pair at each one's (St, cos): e as
+    in (a), and the capture fraction (Wilson 95 %) against the pair's."""
+    b = binary_passages(frame)
+    e_obl = np.array([oblique_pair_e(setting, s_, c_, capture_time)
+                      for s_, c_ in zip(b["st"], b["impact_cos"], strict=True)])
+    res = check_restitution(b, e_obl)
+    cap = (b["outcome"] == "captured").to_numpy()
+    lo, hi = wilson_interval(int(cap.sum()), cap.size)
+    pred = float(np.mean(e_obl == 0.0))
+    return {"n": int(len(b)), "of_approaching_pairs": float(len(b) / max(len(
+        frame[(frame["wall"] < 0) & (frame["v_in"] < 0)
+              & frame["outcome"].isin(["escaped", "captured"])]), 1)),
+            "with_third_bodies": int((b["third"] > 0).sum()),
+            "restitution": res, "capture": float(cap.mean()), "capture_ci": [float(lo),
+                                                                              float(hi)],
+            "capture_pair": pred, "pass": bool(res["pass"] and lo <= pred <= hi)}
+
+
 def analyse(run: dict, log=print) -> dict:
     setting = case1_setting()
     crit = critical_stokes(setting)
@@ -328,6 +365,7 @@ def analyse(run: dict, log=print) -> dict:
                            "median_e_minus_oblique": float(np.median((cl["e"].to_numpy()
                                                                       - e_obl)[sel]))})
     out["residual_by_cos"] = by_cos
+    out["binary"] = check_binary(frame, setting, run["capture_time"])
 
     # (b1) capture of the clean passages against the pair theory at their (St, cos) and, for
     # the head-on theory, against their St (the measured impact distribution)
@@ -421,6 +459,7 @@ def analyse(run: dict, log=print) -> dict:
                                   "largest_cluster": int(sizes.max()),
                                   "clusters": int(np.sum(sizes > 1))}
     out["pass"] = bool(out["restitution"]["pass"] and out["capture_clean"]["pass"]
+                       and out["binary"]["pass"]
                        and all(c["pass"] for c in closed.values())
                        and all(c["pass"] for c in mc.values()))
     out["_plot"] = {"clean": cl, "grid": grid, "curve": curve, "e_obl": e_obl,
@@ -558,6 +597,11 @@ def main(argv=None) -> int:
               f"{r['monte_carlo']:.4f} +- {r['se']:.4f}")
     print("(b3)", out["capture_early_head_on_any_third"])
     print("counts", out["counts"], "captured at end", out.get("captured_at_end"))
+    b = out["binary"]
+    print(f"binary passages (chi < {CHI_BINARY}): {b['n']} ({b['with_third_bodies']} with third "
+          f"bodies), capture {b['capture']:.3f} {b['capture_ci']} vs pair "
+          f"{b['capture_pair']:.3f}; e against the oblique pair: "
+          + ("PASS" if b["restitution"]["pass"] else "FAIL"))
     print("granular_gas:", "PASS" if out["pass"] else "FAIL")
     return 0 if out["pass"] else 1
 
