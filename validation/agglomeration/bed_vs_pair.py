@@ -17,7 +17,9 @@ approaching, closed (escaped or captured) particle-pair passages:
 - e_pair: the isolated pair's e at each passage's own measured entry state (St, impact cosine)
   at that shell, by exact integration of the same law in the plane of the relative motion
   (``granular_gas.oblique_pass``, with the attraction when A > 0; captured: still inside after
-  ``passages.capture_time``), interpolated in (ln St, cos) on a table;
+  ``passages.capture_time``), interpolated in (ln St, cos) on a table (passage by passage
+  when there are fewer passages than table nodes); a shell at or inside h_min is the contact
+  itself, and e_pair its restitution ``particles.restitution``;
 - ``e_minus_pair_by_chi.png``: median (IQR) of e - e_pair against St, one line per chi bin
   (``CHI_EDGES``), the two shells side by side;
 - ``capture_by_chi.png``: capture probability (95 % Wilson) against St per chi bin, with the
@@ -67,6 +69,7 @@ CHI_LOW = 0.1       # the fraction reported by solids fraction
 PHI_BINS = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.7]
 SHELL = 0.1         # the narrower shell over min(R1, R2)
 CONTROL = ["near_contact.law=none", "near_contact.van_der_waals=false", "passages.record=true"]
+TABLE_ST = 28
 COS_GRID = np.array([0.05, 0.2, 0.35, 0.5, 0.6, 0.7, 0.8, 0.88, 0.94, 0.98, 1.0])
 
 
@@ -92,7 +95,7 @@ def load(out: Path):
 def pair_table(setting, st_lo: float, st_hi: float, capture_time: float):
     """e of the isolated oblique pair entering the shell ``setting.h0`` on a (ln St, cos) grid
     (0: captured), as an interpolator of (St, cos)."""
-    st = np.geomspace(st_lo, st_hi, 28)
+    st = np.geomspace(st_lo, st_hi, TABLE_ST)
     e = np.array([[gg.oblique_pair_e(setting, s, c, capture_time) for c in COS_GRID]
                   for s in st])
     f = RegularGridInterpolator((np.log(st), COS_GRID), e)
@@ -120,9 +123,17 @@ def closure(frame: pd.DataFrame) -> dict:
 
 
 def with_pair(p: pd.DataFrame, setting, capture_time: float) -> pd.DataFrame:
-    st = p["st"].to_numpy()
-    e_of = pair_table(setting, max(st.min(), 1e-3), st.max() * 1.01, capture_time)
-    e_pair = e_of(st, p["impact_cos"].to_numpy())
+    """``p`` with e_pair, the pair's prediction per passage (on the table, or passage by
+    passage when there are fewer passages than table nodes)."""
+    st, cos = p["st"].to_numpy(), p["impact_cos"].to_numpy()
+    if setting.h0 <= setting.h_min:  # the shell is the contact itself: its restitution
+        e_pair = np.full(st.size, setting.e_c)
+    elif st.size < TABLE_ST * COS_GRID.size:
+        e_pair = np.array([gg.oblique_pair_e(setting, a, b, capture_time)
+                           for a, b in zip(st, cos, strict=True)])
+    else:
+        e_pair = pair_table(setting, max(st.min(), 1e-3), st.max() * 1.01, capture_time)(st,
+                                                                                          cos)
     return p.assign(e_pair=e_pair, captured_pair=e_pair == 0.0,
                     captured=p["outcome"] == "captured", residual=p["e"] - e_pair,
                     chi_bin=pd.cut(p["chi"], CHI_EDGES, right=False))
@@ -241,8 +252,9 @@ def figures(out: Path, shells: dict) -> None:
         t = pd.DataFrame(s["by_phi"])
         if len(t):
             mid = 0.5 * (t["phi_lo"] + t["phi_hi"])
-            ax.errorbar(mid, t["chi_below_0.1"], yerr=[t["chi_below_0.1"] - t["ci_lo"],
-                                                        t["ci_hi"] - t["chi_below_0.1"]],
+            ax.errorbar(mid, t["chi_below_0.1"],
+                        yerr=[np.maximum(t["chi_below_0.1"] - t["ci_lo"], 0),
+                              np.maximum(t["ci_hi"] - t["chi_below_0.1"], 0)],
                         fmt="o-", capsize=3, color=col, label=label)
     ax.set_xlabel("local solids fraction at entry")
     ax.set_ylabel("fraction of passages with chi < 0.1")
@@ -313,6 +325,8 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, default=None)
     ap.add_argument("--shell", type=float, default=SHELL,
                     help="the narrower event shell over min(R1, R2)")
+    ap.add_argument("--shell-run", default="run_shell",
+                    help="folder (under out/<case>/) of the narrower shell's run")
     ap.add_argument("--no-control", action="store_true",
                     help="skip the control run (and the agglomerate comparison)")
     ap.add_argument("--set", dest="overrides", action="append", default=[])
@@ -322,13 +336,13 @@ def main(argv=None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     runs.mkdir(parents=True, exist_ok=True)
     ensure_run(args.case, runs / "run", args.overrides)
-    ensure_run(args.case, runs / "run_shell",
+    ensure_run(args.case, runs / args.shell_run,
                args.overrides + [f"passages.shell_over_r={args.shell:g}"])
     if not args.no_control:
         ensure_run(args.case, runs / "control", args.overrides + CONTROL
                    + [f"bed.file={(out / 'control_bed.npz').resolve()}"])
     wide = analyse(runs / "run", None)
-    narrow = analyse(runs / "run_shell", args.shell)
+    narrow = analyse(runs / args.shell_run, args.shell)
     shells = {f"shell h0 = {wide['shell_over_r']:g} R": wide,
               f"shell h_s = {args.shell:g} R": narrow}
     figures(out, shells)
