@@ -23,13 +23,13 @@ import pytest
 
 from cfddem.agglomeration.passages import events_frame
 from cfddem.dem import ContactModel, DEMSystem, NearContact, ParticleState, SolidMaterial, Walls
-from cfddem.dem.pair_run import pair_dem_system
 from cfddem.pair import scene
+from cfddem.pair.dem_run import pair_dem_system
 from cfddem.physics.pair_theory import collide, velocity_along
-from tests.dem.test_pair_dem import CASES, config_for
+from tests.pair.test_pair_dem import CASES, config_for
 
 CLOSURE_TOL = 1e-3  # issue 23: per passage, of m_eff |v_in|
-DEM_PAIR_TOL = 0.005  # tests/dem/test_pair_dem.py
+DEM_PAIR_TOL = 0.005  # tests/pair/test_pair_dem.py
 R, RHO, MU = 30e-6, 1400.0, 1.94e-5  # FCC of cases/fcc_bed
 YOUNG, V_CHAR = 1e5, 0.05  # the beds' softened stiffness and impact velocity
 
