@@ -35,6 +35,7 @@ approaching, closed (escaped or captured) particle-pair passages:
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import math
 import subprocess
@@ -44,23 +45,23 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-from scipy.interpolate import RegularGridInterpolator  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from scipy.interpolate import RegularGridInterpolator
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
-import granular_gas as gg  # noqa: E402
+import granular_gas as gg
 
-from cfddem.agglomeration.compare import log_bins, wilson_interval  # noqa: E402
-from cfddem.agglomeration.theory import critical_stokes  # noqa: E402
-from cfddem.bed import build  # noqa: E402
-from cfddem.bed.schema import SCHEMA  # noqa: E402
-from cfddem.config import resolve  # noqa: E402
-from cfddem.config.typed import typed  # noqa: E402
-from cfddem.io.tables import read_parts  # noqa: E402
+from cfddem.agglomeration.compare import log_bins, wilson_interval
+from cfddem.agglomeration.theory import critical_stokes
+from cfddem.bed import build
+from cfddem.bed.schema import SCHEMA
+from cfddem.config import resolve
+from cfddem.config.typed import typed
+from cfddem.io.tables import read_parts
 
 MIN_BIN = 10
 CHI_EDGES = [0.0, 0.05, 0.1, 0.3, 1.0, math.inf]
@@ -117,7 +118,7 @@ def closure(frame: pd.DataFrame) -> dict:
     dj = (m * (vo - vi) - f["j_pair"] - f["j_ext"] - f["j_geo"]).abs() / (m * vi.abs())
     dw = (0.5 * m * (vo ** 2 - vi ** 2) - f["w_pair"] - f["w_ext"] - f["w_geo"]).abs() \
         / (0.5 * m * vi ** 2)
-    return {"passages": int(len(f)), "impulse_max": float(dj.max()),
+    return {"passages": len(f), "impulse_max": float(dj.max()),
             "impulse_p99": float(dj.quantile(0.99)), "energy_max": float(dw.max()),
             "below_1e-3": float((dj < 1e-3).mean())}
 
@@ -168,7 +169,7 @@ def binary_check(p: pd.DataFrame, edges: np.ndarray) -> dict:
     res = gg.check_restitution(b, b["e_pair"].to_numpy()) if len(b) >= MIN_BIN else \
         {"bins": [], "pass": False}
     lo, hi = wilson_interval(int(b["captured"].sum()), len(b))
-    return {"n": int(len(b)), "restitution": res, "capture": float(b["captured"].mean()),
+    return {"n": len(b), "restitution": res, "capture": float(b["captured"].mean()),
             "capture_ci": [float(lo), float(hi)],
             "capture_pair": float(b["captured_pair"].mean()),
             "pass": bool(res["pass"] and lo <= b["captured_pair"].mean() <= hi)}
@@ -198,7 +199,7 @@ def above_one(p: pd.DataFrame) -> dict:
         return {"n": 0, "of_escaped": 0.0}
     k = 0.5 * up["m_eff"] * up["v_in"] ** 2
     gain = up["w_ext"] + up["w_geo"]
-    return {"n": int(len(up)), "of_escaped": float(len(up) / max(len(esc), 1)),
+    return {"n": len(up), "of_escaped": float(len(up) / max(len(esc), 1)),
             "needs_ext_plus_geo_above_minus_w_pair": float((gain > -up["w_pair"]).mean()),
             "w_ext_over_k_median": float((up["w_ext"] / k).median()),
             "w_geo_over_k_median": float((up["w_geo"] / k).median()),
@@ -212,7 +213,7 @@ def above_one(p: pd.DataFrame) -> dict:
 def figures(out: Path, shells: dict) -> None:
     colours = [f"C{k}" for k in range(len(CHI_EDGES) - 1)]
     labels = [f"chi {a:g}-{b:g}" if math.isfinite(b) else f"chi > {a:g}"
-              for a, b in zip(CHI_EDGES[:-1], CHI_EDGES[1:], strict=True)]
+              for a, b in itertools.pairwise(CHI_EDGES)]
     for name, draw in (("e_minus_pair_by_chi.png", "residual"), ("capture_by_chi.png", "cap")):
         fig, axes = plt.subplots(1, len(shells), figsize=(5.5 * len(shells), 4.2),
                                  constrained_layout=True, squeeze=False)
@@ -309,8 +310,8 @@ def analyse(run_dir: Path, shell_over_r: float | None) -> dict:
     p = with_pair(passages(frame), setting, cfg.passages.capture_time)
     edges = log_bins(p["st"], 4)
     return {"shell_over_r": h0_over_r if shell_over_r is None else shell_over_r,
-            "pair": critical_stokes(setting), "passages": int(len(frame)),
-            "approaching_pair_passages": int(len(p)), "closure": closure(frame),
+            "pair": critical_stokes(setting), "passages": len(frame),
+            "approaching_pair_passages": len(p), "closure": closure(frame),
             "chi_quantiles": {q: float(p["chi"].quantile(q)) for q in (0.1, 0.25, 0.5, 0.75,
                                                                        0.9)},
             "chi_bins": {str(k): int(v) for k, v in
