@@ -65,12 +65,15 @@ def test_case_runs_a_few_steps(name, tmp_path):
         assert events["t_out"][~closed].isna().all()
         # the impulse split closes on the recorded velocities, per passage, at the bed's own
         # DEM step with gas forces, walls and gravity (cfddem/dem/near.py; issue 23's bound
-        # 1e-3 of m_eff |v_in|; the passages closed in these 3 CFD steps, none in cohesive_bed,
-        # whose 0.008 s run in validation/agglomeration/bed_vs_pair.py measures it at scale)
+        # 1e-3 of m_eff |v_in|, of m_eff max(|v_in|, |v_out|) here: passages opened at set-up
+        # in the bed at rest enter with v_in = 0; measured ~1e-12 of it). The passages closed
+        # in these 3 CFD steps (none in cohesive_bed, whose 0.008 s run in
+        # validation/agglomeration/bed_vs_pair.py measures it at scale)
         done = events[closed]
         m, v_in, v_out = done["m_eff"], done["v_in"], done["v_out"]
         split = done["j_pair"] + done["j_ext"] + done["j_geo"]
-        assert ((m * (v_out - v_in) - split).abs() < 1e-3 * m * v_in.abs()).all()
+        scale = m * np.maximum(v_in.abs(), v_out.abs())
+        assert ((m * (v_out - v_in) - split).abs() < 1e-3 * scale).all()
         last = sorted(out.glob("particles_*.vtu"))[-1]
         agg = pv.read(last).point_data["agglomerate"]
         assert agg.shape == (summary["n_particles"],)
