@@ -34,7 +34,7 @@ KEEP = 2
 # Version of what a checkpoint holds: raise it whenever a STATE / REBUILT declaration
 # (cfddem.statedict), Simulation.state_dict or the encoding changes. 0: checkpoints written
 # before the format was versioned (state taken from whatever attributes existed).
-FORMAT = 1
+FORMAT = 2  # 2: the passage record's history (21 columns) and rec_p (6) carry the impulse split
 PATTERN = re.compile(r"checkpoint_(\d+)\.npz$")
 # keys a restart may change: how far to run (end time, step and wall-time limits of one
 # invocation) and whether to draw a progress bar
