@@ -21,6 +21,13 @@ every step by the scheme of :mod:`cfddem.dem.near`. Walls are always evaluated e
 History columns (near-contact list): ``H_T_EVAL`` the time of the last far evaluation (0: the
 pair is evaluated every step), ``H_H_PAID`` the gap up to which its lubrication impulse has
 been applied (0: nothing owed).
+
+Passage record: a far pair's own force is 0 at its skipped steps and the owed impulse at its
+evaluations, where the record's J_pair takes it. The record still follows every in-range pair
+every step (:func:`cfddem.dem.kernels.owner_near`), because the impulse split sums each step's
+applied kicks, so it closes per passage as with K = 1. The owed force given to a far pair that
+leaves the range acts after its exit velocity was taken: it belongs to no passage. A pair that
+leaves the range between two far evaluations is seen leaving at the next one.
 """
 
 from __future__ import annotations

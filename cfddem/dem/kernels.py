@@ -52,6 +52,7 @@ from .interaction import (
     store_elongation,
 )
 from .layout import (
+    H_PASS,
     H_STATE,
     H_SX,
     H_SY,
@@ -68,12 +69,16 @@ from .layout import (
     NC_H_FAR,
     NC_HAMAKER,
     NC_HMIN,
+    NC_SHELL,
     NC_Z0,
+    RP_DVX,
+    RP_DVY,
+    RP_DVZ,
     RP_NEAR,
     RP_NEAR_PREV,
     RP_PHI,
 )
-from .near import near_contact_normal, near_reach, passage_exit, passage_step
+from .near import near_contact_normal, near_reach, passage_exit, passage_force, passage_step
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -117,6 +122,26 @@ def owner_contacts(i, x, v, w, f, t, radius, mass, mat, nl_start, nl_j, hist, pp
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def near_record(ncp, hist, s, i, j, h, r_cut, dx, dy, dz, enx, eny, enz, vrx, vry, vrz, vn,
+                m_eff, dt, time, rec_p, ebuf, ecount):
+    """Passage record of near-list pair (i, j) (history slot s) at this evaluation, before
+    its force (:func:`passage_step`, event shell ``NC_SHELL`` x r_cut), and its in-range
+    counts."""
+    vt2 = max(vrx * vrx + vry * vry + vrz * vrz - vn * vn, 0.0)
+    # third bodies in range in the last evaluation (the pair itself counted in both
+    # members' counts unless it is entering now)
+    own = 2.0 if hist[s, H_STATE] != 0.0 else 0.0
+    third = rec_p[i, RP_NEAR_PREV] + rec_p[j, RP_NEAR_PREV] - own
+    passage_step(ncp, hist, s, h, ncp[NC_SHELL] * r_cut, vn, vt2, time,
+                 0.5 * (rec_p[i, RP_PHI] + rec_p[j, RP_PHI]), third, ebuf, ecount, i, j, dx,
+                 dy, dz, enx, eny, enz, vrx, vry, vrz, rec_p[i, RP_DVX] - rec_p[j, RP_DVX],
+                 rec_p[i, RP_DVY] - rec_p[j, RP_DVY], rec_p[i, RP_DVZ] - rec_p[j, RP_DVZ],
+                 m_eff, dt, True)
+    rec_p[i, RP_NEAR] += 1.0
+    rec_p[j, RP_NEAR] += 1.0
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def owner_near(i, x, v, f, radius, mass, mat, nl_start, nl_j, hist, pp, n_mat, model_ids,
                ncp, table, dt, time, rec_p, ebuf, ecount):
     """The near-contact forces of particle i's near-list pairs (i, j > i), h < h0: the
@@ -125,7 +150,8 @@ def owner_near(i, x, v, f, radius, mass, mat, nl_start, nl_j, hist, pp, n_mat, m
     in-range counts. The path scheme's other normal force of the contact is its solid
     contact force (:func:`solid_normal_force`, zero above h_min), as the contact list
     computes it. With ``ncp[NC_FAR_DT]`` > 0, pairs far from contact are evaluated once per
-    that interval with their impulse accumulated exactly (:mod:`cfddem.dem.far`)."""
+    that interval with their impulse accumulated exactly (:mod:`cfddem.dem.far`); the record
+    follows a skipped in-range pair all the same (its force that step: 0)."""
     normal = model_ids[M_NORMAL]
     record = model_ids[M_RECORD]
     law = model_ids[M_LAW]
@@ -136,8 +162,22 @@ def owner_near(i, x, v, f, radius, mass, mat, nl_start, nl_j, hist, pp, n_mat, m
     for s in range(nl_start[i], nl_start[i + 1]):
         if far_dt > 0.0 and skip_far(hist, s, time, dt, ncp):
             if record != 0 and hist[s, H_STATE] != 0.0:
-                rec_p[i, RP_NEAR] += 1.0
-                rec_p[nl_j[s], RP_NEAR] += 1.0
+                # the record follows every step (the split sums each step's kicks): a
+                # skipped far pair exerts no force this step
+                j = nl_j[s]
+                dx = x[i, 0] - x[j, 0]
+                dy = x[i, 1] - x[j, 1]
+                dz = x[i, 2] - x[j, 2]
+                d = math.sqrt(dx * dx + dy * dy + dz * dz)
+                vrx = v[i, 0] - v[j, 0]
+                vry = v[i, 1] - v[j, 1]
+                vrz = v[i, 2] - v[j, 2]
+                vn = (vrx * dx + vry * dy + vrz * dz) / d
+                near_record(ncp, hist, s, i, j, d - (ri + radius[j]), min(ri, radius[j]), dx,
+                            dy, dz, dx / d, dy / d, dz / d, vrx, vry, vrz, vn,
+                            mass[i] * mass[j] / (mass[i] + mass[j]), dt, time, rec_p, ebuf,
+                            ecount)
+                passage_force(hist, s, 0.0, vn)
             continue
         j = nl_j[s]
         rj = radius[j]
@@ -155,10 +195,19 @@ def owner_near(i, x, v, f, radius, mass, mat, nl_start, nl_j, hist, pp, n_mat, m
                     fo = owed_force(law, ncp, table, hist, s, math.sqrt(d2) - (ri + rj),
                                     r_eff, r_cut, time, dt, False) * inv
                     deposit_normal(f, i, j, fo * dx, fo * dy, fo * dz)
-                if record != 0:
-                    vn = ((v[i, 0] - v[j, 0]) * dx + (v[i, 1] - v[j, 1]) * dy
-                          + (v[i, 2] - v[j, 2]) * dz) * inv
-                    passage_exit(hist, s, i, j, time, vn, ebuf, ecount)
+                if record != 0 and hist[s, H_PASS] != 0.0:
+                    # v_out is this evaluation's v_n, taken before its kicks: the owed force
+                    # just deposited acts after the passage and is not in its split
+                    vrx = v[i, 0] - v[j, 0]
+                    vry = v[i, 1] - v[j, 1]
+                    vrz = v[i, 2] - v[j, 2]
+                    vn = (vrx * dx + vry * dy + vrz * dz) * inv
+                    passage_exit(ncp, hist, s, i, j, time, vn, dx, dy, dz, dx * inv, dy * inv,
+                                 dz * inv, vrx, vry, vrz, rec_p[i, RP_DVX] - rec_p[j, RP_DVX],
+                                 rec_p[i, RP_DVY] - rec_p[j, RP_DVY],
+                                 rec_p[i, RP_DVZ] - rec_p[j, RP_DVZ],
+                                 mass[i] * mass[j] / (mass[i] + mass[j]), dt, True, ebuf,
+                                 ecount)
                 close_contact(hist, s)
             if far_dt > 0.0:  # look again in far_dt if it cannot enter the range before
                 speed = math.sqrt((v[i, 0] - v[j, 0]) ** 2 + (v[i, 1] - v[j, 1]) ** 2
@@ -181,16 +230,8 @@ def owner_near(i, x, v, f, radius, mass, mat, nl_start, nl_j, hist, pp, n_mat, m
         f_solid = solid_normal_force(normal, pp, mat[i] * n_mat + mat[j], h_min - h, r_eff,
                                      m_eff, vn) if h < h_min else 0.0
         if record != 0:
-            vt2 = max(vrx * vrx + vry * vry + vrz * vrz - vn * vn, 0.0)
-            # third bodies in range in the last evaluation (the pair itself counted in
-            # both members' counts unless it is entering now)
-            own = 2.0 if hist[s, H_STATE] != 0.0 else 0.0
-            third = rec_p[i, RP_NEAR_PREV] + rec_p[j, RP_NEAR_PREV] - own
-            passage_step(ncp, hist, s, h, vn, vt2, time,
-                         0.5 * (rec_p[i, RP_PHI] + rec_p[j, RP_PHI]), third, ebuf,
-                         ecount, i, j)
-            rec_p[i, RP_NEAR] += 1.0
-            rec_p[j, RP_NEAR] += 1.0
+            near_record(ncp, hist, s, i, j, h, r_cut, dx, dy, dz, enx, eny, enz, vrx, vry,
+                        vrz, vn, m_eff, dt, time, rec_p, ebuf, ecount)
         if far_dt > 0.0:
             fn = owed_force(law, ncp, table, hist, s, h, r_eff, r_cut, time, dt,
                             hist[s, H_STATE] == 0.0)
@@ -207,6 +248,11 @@ def owner_near(i, x, v, f, radius, mass, mat, nl_start, nl_j, hist, pp, n_mat, m
         else:
             fn = near_contact_normal(model_ids, ncp, table, h, vn, r_eff, r_cut, m_eff, dt,
                                      f_solid, hist, s)
+        if record != 0:
+            # the pair's own force along en: this list's (with a far pair's owed lump) and
+            # the contact list's solid normal force f_solid (its tangential force lies in
+            # the tangent plane)
+            passage_force(hist, s, fn + f_solid, vn)
         deposit_normal(f, i, j, fn * enx, fn * eny, fn * enz)
 
 
@@ -286,10 +332,13 @@ def wall_contacts(i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist
         row = i * n_walls + k
         if dist - ri >= reach:
             if whist[row, H_STATE] != 0.0:
-                if record != 0:
+                if record != 0 and whist[row, H_PASS] != 0.0:
                     vn = v[i, 0] * wall_n[k, 0] + v[i, 1] * wall_n[k, 1] \
                         + v[i, 2] * wall_n[k, 2]
-                    passage_exit(whist, row, i, -2 - k, time, vn, ebuf, ecount)
+                    passage_exit(ncp, whist, row, i, -2 - k, time, vn, 0.0, 0.0, 0.0,
+                                 wall_n[k, 0], wall_n[k, 1], wall_n[k, 2], v[i, 0], v[i, 1],
+                                 v[i, 2], rec_p[i, RP_DVX], rec_p[i, RP_DVY], rec_p[i, RP_DVZ],
+                                 mi, dt, False, ebuf, ecount)
                 close_contact(whist, row)
             continue
         enx, eny, enz, h, vn, delta, fn, ftx, fty, ftz, sx, sy, sz, mrx, mry, mrz = \
@@ -301,11 +350,16 @@ def wall_contacts(i, x, v, w, radius, mass, mat, wall_n, wall_d, wall_mat, whist
             if record != 0:
                 vt2 = max(v[i, 0] ** 2 + v[i, 1] ** 2 + v[i, 2] ** 2 - vn * vn, 0.0)
                 own = 1.0 if whist[row, H_STATE] != 0.0 else 0.0
-                passage_step(ncp, whist, row, h, vn, vt2, time, rec_p[i, RP_PHI],
-                             rec_p[i, RP_NEAR_PREV] - own, ebuf, ecount, i, -2 - k)
+                passage_step(ncp, whist, row, h, ncp[NC_SHELL] * ri, vn, vt2, time,
+                             rec_p[i, RP_PHI], rec_p[i, RP_NEAR_PREV] - own, ebuf, ecount, i,
+                             -2 - k, 0.0, 0.0, 0.0, enx, eny, enz, v[i, 0], v[i, 1], v[i, 2],
+                             rec_p[i, RP_DVX], rec_p[i, RP_DVY], rec_p[i, RP_DVZ], mi, dt,
+                             False)
                 rec_p[i, RP_NEAR] += 1.0
             fn += near_contact_normal(model_ids, ncp, table, h, vn, ri, ri, mi, dt, fn,
                                       whist, row)
+            if record != 0:
+                passage_force(whist, row, fn + ftx * enx + fty * eny + ftz * enz, vn)
         else:
             whist[row, H_STATE] = 2.0
         store_elongation(whist, row, sx, sy, sz)
@@ -397,6 +451,11 @@ def walls_kick_drift(particles, walls, contact, body, box, dt, closing, kick, dr
             t[i, 0] = tx
             t[i, 1] = ty
             t[i, 2] = tz
+            if record != 0:  # the velocity change this force makes, over dt (near.py)
+                c = 0.5 * (1.0 + kick) / mi
+                rec_p[i, RP_DVX] = c * fx * tmask[0]
+                rec_p[i, RP_DVY] = c * fy * tmask[1]
+                rec_p[i, RP_DVZ] = c * fz * tmask[2]
             a = 0.5 * dt * kick / mi
             v[i, 0] += a * fx * tmask[0]
             v[i, 1] += a * fy * tmask[1]
