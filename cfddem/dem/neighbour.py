@@ -20,6 +20,8 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from .layout import H_SX, H_SZ
+
 HIST_ORDER = "F"
 STRIPE_MULTIPLE = 4
 
@@ -102,7 +104,11 @@ def gather_pairs(x, radius, extra, cid, order, cell_start, dims, rows, counts):
 def compact_pairs(rows, start, nbr, hist, perm, old_start, old_nbr, old_hist):
     """The half list from :func:`gather_pairs`' rows: row i into slots ``start[i] ..
     start[i+1]``, sorted by j (memory-order access in the force loop), each slot with the
-    history of the same pair in the old list (``perm``: new row -> old row), zero if new."""
+    history of the same pair in the old list (``perm``: new row -> old row), zero if new. Where
+    the re-sort swapped the pair's order (the new i was the old j), the tangential spring
+    elongation, a vector of i relative to j, changes sign; every other history column is
+    symmetric in i and j (states, times, gaps, speeds, normal forces and impulses along the
+    normal from j to i)."""
     n = start.shape[0] - 1
     nh = hist.shape[1]
     for i in prange(n):
@@ -130,6 +136,9 @@ def compact_pairs(rows, start, nbr, hist, perm, old_start, old_nbr, old_hist):
             if found >= 0:
                 for k in range(nh):
                     hist[a, k] = old_hist[found, k]
+                if pi > pj:  # the pair's i and j swapped: the elongation (of i relative to
+                    for k in range(H_SX, H_SZ + 1):  # j) changes sign; the rest is symmetric
+                        hist[a, k] = -hist[a, k]
             else:
                 for k in range(nh):
                     hist[a, k] = 0.0

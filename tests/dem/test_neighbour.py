@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from cfddem.dem.layout import H_STATE, H_SX, H_SZ, H_V_IN
 from cfddem.dem.neighbour import NeighbourList, compact_pairs, gather_pairs, stripes
 
 
@@ -45,17 +46,24 @@ def test_history_follows_the_pair_through_rebuild_and_permutation():
     nl = NeighbourList(np.zeros(3), np.full(3, 0.006), reach=0.0, skin=1e-4, r_max=4e-4,
                        n_hist=8)
     nl.build(x, radius)
-    # tag each slot's history with its pair's identity (i, j)
+    # tag each slot's history with its pair's identity (i, j), and give it an elongation of i
+    # relative to j (a vector that changes sign with the pair's order): x_i - x_j
     for i in range(n):
         for s in range(nl.start[i], nl.start[i + 1]):
-            nl.hist[s, 0], nl.hist[s, 1] = i, nl.nbr[s]
+            nl.hist[s, H_STATE], nl.hist[s, H_V_IN] = i, nl.nbr[s]
+            nl.hist[s, H_SX:H_SZ + 1] = x[i] - x[nl.nbr[s]]
     perm = nl.sort_order(x)  # new row k = old row perm[k]
     x2 = x[perm]
     nl.build(x2, radius[perm], perm)
+    swapped = 0
     for k in range(n):
         for s in range(nl.start[k], nl.start[k + 1]):
             a, b = perm[k], perm[nl.nbr[s]]
-            assert (nl.hist[s, 0], nl.hist[s, 1]) == (min(a, b), max(a, b))
+            assert (nl.hist[s, H_STATE], nl.hist[s, H_V_IN]) == (min(a, b), max(a, b))
+            # the elongation follows the new order: x_i - x_j of the new rows
+            assert np.array_equal(nl.hist[s, H_SX:H_SZ + 1], x2[k] - x2[nl.nbr[s]])
+            swapped += a > b
+    assert swapped > 0  # the re-sort did swap pairs' order
 
 
 def test_neighbour_kernels_against_numpy_brute_force():
