@@ -106,7 +106,7 @@ def main(argv=None) -> int:
     case_dir, _, _, raw = load_case(args.case, [])
     cfg = typed(raw, SCHEMA)
     ph = build.check(cfg)
-    bed = np.load(case_dir / cfg.bed.file)
+    bed = np.load(case_dir / cfg.bed.settled_file)
     runs = {}
     for v in args.variants:
         for k in ([1] if v == "dry" else args.far_steps):

@@ -33,15 +33,15 @@ from cfddem.pair.dem_run import simulate_pair
 from cfddem.physics.constants import Z0
 
 CASES = {
-    "case1_fcc": {"particle": {"material": "fcc"}},
-    "case2_gb": {"particle": {"material": "gb"}},
-    "case3_gb_vdw": {"particle": {"material": "gb"}, "collision": {"hmin": Z0}},
-    "wall_fcc": {"particle": {"material": "fcc", "wall": True}},
+    "case1_fcc": {"particles": {"material": "fcc"}},
+    "case2_gb": {"particles": {"material": "gb"}},
+    "case3_gb_vdw": {"particles": {"material": "gb"}, "near_contact": {"h_min": Z0}},
+    "wall_fcc": {"particles": {"material": "fcc", "wall": True}},
     # the pairs of the shipped fine-powder beds, at their softened stiffness and DEM step
-    "fcc_bed": {"particle": {"material": "fcc", "diameter": 60e-6},
-                "model": {"law": "k1", "vdw": "off"}},
-    "cohesive_bed": {"particle": {"material": "gb"}, "collision": {"hmin": 5e-9},
-                     "model": {"law": "slip_k15", "vdw": "on"}},
+    "fcc_bed": {"particles": {"material": "fcc", "diameter": 60e-6},
+                "near_contact": {"law": "k1", "van_der_waals": "off"}},
+    "cohesive_bed": {"particles": {"material": "gb"},
+                     "near_contact": {"h_min": 5e-9, "law": "slip_k15", "van_der_waals": "on"}},
 }
 BED_DEM = {"fcc_bed": (1e5, 1.1e-6), "cohesive_bed": (2e6, 3.61e-7)}  # young [Pa], dt [s]
 TOL_LAG, TOL_EXACT = 1e-3, 5e-3
