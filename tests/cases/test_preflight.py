@@ -21,7 +21,7 @@ REFUSED = [
     ("bed_2d", "particles.count=100000", "particles.count"),
     ("bed_2d", "inlet.profile=[[0,0],[1,nan]]", "inlet.profile"),
     ("bubbling_bed", "domain.nx=2000", "domain.nx"),
-    ("pair_fcc", "particle.rho_p=1e30", "particle.rho_p"),
+    ("pair_fcc", "particles.rho_p=1e30", "particles.rho_p"),
 ]
 
 
